@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.20)
+project(uavsim VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Discrete-event simulator of energy- and priority-aware UAV base station trajectories")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(UAVSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(UAVSIM_WERROR "Treat warnings as errors" OFF)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SimGrid REQUIRED IMPORTED_TARGET simgrid>=3.32)
+find_package(Eigen3 3.4 REQUIRED CONFIG)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(nlohmann_json 3.10 REQUIRED)
+
+add_library(uavsim_warnings INTERFACE)
+target_compile_options(uavsim_warnings INTERFACE -Wall -Wextra -Wshadow $<$<BOOL:${UAVSIM_WERROR}>:-Werror>)
+
+# Generated headers: the version and the embedded default scenario.
+set(UAVSIM_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/generated)
+configure_file(include/uavsim/version.hpp.in ${UAVSIM_GENERATED}/uavsim/version.hpp @ONLY)
+file(READ scenarios/paper-scenario1.ini UAVSIM_DEFAULT_SCENARIO)
+configure_file(cmake/default_scenario.hpp.in ${UAVSIM_GENERATED}/default_scenario.hpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS scenarios/paper-scenario1.ini)
+
+# The engine-free model: geometry, energy, revenue, the decision problem, the policies, the episode loop,
+# the scenario as data. No SimGrid, no Boost.
+add_library(uavsim_model SHARED
+  src/model/propulsion.cpp src/model/revenue.cpp src/model/decision_problem.cpp
+  src/policy/registry.cpp src/policy/q_table.cpp src/policy/greedy.cpp src/policy/random_policy.cpp
+  src/policy/q_learning.cpp src/policy/double_q.cpp src/policy/optimal.cpp
+  src/run/episode.cpp src/run/training.cpp src/run/mission.cpp
+  src/scenario/scenario.cpp)
+target_include_directories(uavsim_model PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${UAVSIM_GENERATED}>)
+target_link_libraries(uavsim_model PUBLIC Eigen3::Eigen PRIVATE uavsim_warnings)
+
+# Input and output: the scenario reader (Boost.Program_options) and the output writers (nlohmann-json).
+add_library(uavsim_io SHARED src/scenario/scenario_reader.cpp src/output/outputs.cpp src/output/atomic_file.cpp)
+target_include_directories(uavsim_io PRIVATE ${UAVSIM_GENERATED})
+target_link_libraries(uavsim_io PUBLIC uavsim_model PRIVATE Boost::program_options nlohmann_json::nlohmann_json uavsim_warnings)
+
+# The SimGrid layer: platform, sensor-node actors, the UAV's simulated world.
+add_library(uavsim_sim SHARED src/sim/platform.cpp src/sim/sensor_node.cpp src/sim/simulated_world.cpp src/sim/simulation.cpp)
+target_link_libraries(uavsim_sim PUBLIC uavsim_model PkgConfig::SimGrid PRIVATE uavsim_warnings)
+target_precompile_headers(uavsim_sim PRIVATE <simgrid/s4u.hpp>)
+
+add_executable(uavsim src/cli/main.cpp)
+target_link_libraries(uavsim PRIVATE uavsim_sim uavsim_io uavsim_warnings)
+
+if(UAVSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,26 @@
+#pragma once
+// What a run writes: summary.json, episodes.csv and trajectory.csv (--output=DIR), or a short comparison
+// table on stdout. All of it is read from the run's Recorder; nothing here computes a metric of its own
+// beyond means over what was recorded.
+
+#include <filesystem>
+#include <string>
+
+#include "uavsim/run/recorder.hpp"
+#include "uavsim/scenario/scenario.hpp"
+
+namespace uavsim {
+
+/// summary.json: scenario, seed and one object per policy run.
+std::string summary_json(const Scenario& scenario, const Recorder& recorder);
+/// episodes.csv: one row per training episode per policy.
+std::string episodes_csv(const Recorder& recorder);
+/// trajectory.csv: the legs of each policy's evaluation round.
+std::string trajectory_csv(const Scenario& scenario, const Recorder& recorder);
+/// The stdout table: one line per policy.
+std::string comparison_table(const Scenario& scenario, const Recorder& recorder);
+
+/// Writes the three files into `dir` (created if needed), each atomically.
+void write_outputs(const std::filesystem::path& dir, const Scenario& scenario, const Recorder& recorder);
+
+}  // namespace uavsim

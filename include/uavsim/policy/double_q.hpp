@@ -1,0 +1,48 @@
+#pragma once
+// Tabular Double Q-learning (van Hasselt, "Double Q-learning", NIPS 2010; the paper's eqs. 1-4 and
+// Algorithm 1). Two tables; the one updated bootstraps on the other at the argmax of its own:
+//
+//   Q_A(s,a) <- (1 - alpha) Q_A(s,a) + alpha (R + gamma Q_B(s', a*)),  a* = argmax_a Q_A(s',a)   (1), (3)
+//   Q_B(s,a) <- (1 - alpha) Q_B(s,a) + alpha (R + gamma Q_A(s', b*)),  b* = argmax_a Q_B(s',a)   (2), (4)
+//
+// Which table a step updates, and which table the behaviour policy reads, is the selector:
+// - Selector::random (default): a fair coin at each update; epsilon-greedy on Q_A + Q_B (van Hasselt).
+// - Selector::alternate: Algorithm 1 as printed: A at the start of each episode, toggled after every
+//   step, epsilon-greedy on the selected table, which is also the one updated. Q_A then only learns states
+//   at even depths and Q_B at odd ones, so the argmax in (3)-(4) reads a table that never learned s' and
+//   the target picks an arbitrary action: it reaches the optimum far less often (docs/model.md).
+
+#include "uavsim/common/rng.hpp"
+#include "uavsim/policy/policy.hpp"
+#include "uavsim/policy/q_table.hpp"
+#include "uavsim/policy/registry.hpp"
+
+namespace uavsim {
+
+class DoubleQPolicy final : public Policy {
+ public:
+  enum class Selector { random, alternate };
+
+  DoubleQPolicy(const DecisionProblem& problem, const LearningParams& learning, Selector selector, Rng& rng);
+
+  bool learns() const override { return true; }
+  void begin_episode(const EpisodeContext& context) override;
+  int choose(const State& state) override;
+  void learn(const Transition& transition) override;
+
+  const QTable& table_a() const { return table_a_; }
+  const QTable& table_b() const { return table_b_; }
+  Selector selector() const { return selector_; }
+
+ private:
+  LearningParams learning_;
+  Selector selector_;
+  Rng& rng_;
+  QTable table_a_;
+  QTable table_b_;
+  double epsilon_ = 0.0;
+  bool next_is_a_ = true;   // alternate: the table the next step selects
+  bool acting_on_a_ = true; // alternate: the table the current step selected
+};
+
+}  // namespace uavsim

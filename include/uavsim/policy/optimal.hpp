@@ -1,0 +1,43 @@
+#pragma once
+// The exact optimum of the discounted return sum_k gamma^k R_k, by dynamic programming over (UAV location,
+// set of waiting nodes) for the priorities of the nodes still waiting:
+//
+//   V(l, W) = max_{a in W} [ R(l, W, a) + gamma V(a, W \ {a}) ],   V(l, {}) = 0
+//
+// with R from DecisionProblem::step (eq. 5 on the analytic leg). (n + 1) 2^n values: about 22 nodes at
+// most (8 bytes a value plus 1 byte of argmax; 20 nodes take 190 MB). It is the reference for optimality
+// gaps. When a state's waiting priorities differ from those the table was built for (the dynamic system's
+// rounds), it rebuilds the table.
+
+#include <vector>
+
+#include "uavsim/policy/policy.hpp"
+
+namespace uavsim {
+
+class OptimalPolicy final : public Policy {
+ public:
+  static constexpr int kMaxNodes = 22;
+
+  /// Throws InputError if the problem has more than kMaxNodes nodes.
+  OptimalPolicy(const DecisionProblem& problem, double gamma);
+
+  int choose(const State& state) override;
+  /// The optimal discounted return from `state` (rebuilding the table for its priorities if needed).
+  double value(const State& state);
+
+ private:
+  void prepare(const State& state);
+  std::size_t index(std::uint64_t waiting, int location) const {
+    return static_cast<std::size_t>(waiting) * (problem_.node_count() + 1) + location;
+  }
+
+  const DecisionProblem& problem_;
+  double gamma_;
+  std::vector<int> priorities_;      // the priorities the table is built for
+  std::vector<double> value_;        // V(l, W) at index(W, l)
+  std::vector<std::uint8_t> best_;   // the argmax
+  bool built_ = false;
+};
+
+}  // namespace uavsim

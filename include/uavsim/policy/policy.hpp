@@ -1,0 +1,45 @@
+#pragma once
+// The interface every decision policy implements: the UAV asks choose() at each decision; learners also
+// get learn() with each transition. Policies never print and never touch SimGrid: metrics flow out
+// through the run's Recorder, and the same policy runs in the simulation and in the offline trainer.
+
+#include "uavsim/model/decision_problem.hpp"
+
+namespace uavsim {
+
+/// What a policy is told at the start of an episode.
+struct EpisodeContext {
+  int episode = 0;        ///< 1-based training episode; 0 for the evaluation round
+  double epsilon = 0.0;   ///< exploration rate for this episode, in [0, 1]
+  bool learning = false;  ///< whether learn() follows each choose() in this episode
+};
+
+/// One step of experience: in `from`, serving node `action` earned `revenue` and led to `to`.
+struct Transition {
+  const State& from;
+  int action;
+  double revenue;
+  const State& to;
+};
+
+class Policy {
+ public:
+  virtual ~Policy() = default;
+
+  /// Whether the policy learns from experience. Only learners run training episodes.
+  virtual bool learns() const { return false; }
+
+  /// Called before the first decision of every episode.
+  virtual void begin_episode(const EpisodeContext& context) { (void)context; }
+
+  /// The next node to serve: the index of a node waiting in `state` (never called in a terminal state).
+  virtual int choose(const State& state) = 0;
+
+  /// Called after each step of an episode in which context.learning is true.
+  virtual void learn(const Transition& transition) { (void)transition; }
+
+  /// Called after the last step of every episode.
+  virtual void end_episode() {}
+};
+
+}  // namespace uavsim

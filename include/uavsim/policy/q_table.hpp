@@ -1,0 +1,47 @@
+#pragma once
+// Action values of a tabular learner: one row of n values per state key. Dense (one flat array over all
+// (n + 1) * 5^n keys) while that fits in `dense_limit_bytes`, else only the visited states, hashed.
+
+#include <cstddef>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+namespace uavsim {
+
+class QTable {
+ public:
+  static constexpr std::size_t kDefaultDenseLimitBytes = std::size_t{64} << 20;
+
+  QTable(std::uint64_t state_count, int action_count, std::size_t dense_limit_bytes = kDefaultDenseLimitBytes);
+
+  /// The values of every action at `key`; a state seen for the first time starts at zeros.
+  double* values(std::uint64_t key) {
+    if (dense_) return &values_[key * action_count_];
+    auto [slot, inserted] = rows_.try_emplace(key, values_.size());
+    if (inserted) values_.resize(values_.size() + action_count_, 0.0);
+    return &values_[slot->second];
+  }
+
+  /// The values at `key`, or nullptr for a state never stored (all its values are zero).
+  const double* find(std::uint64_t key) const {
+    if (dense_) return &values_[key * action_count_];
+    auto slot = rows_.find(key);
+    return slot == rows_.end() ? nullptr : &values_[slot->second];
+  }
+
+  int action_count() const { return action_count_; }
+  bool dense() const { return dense_; }
+  /// States that have a row: all of them when dense, the visited ones when hashed.
+  std::size_t stored_states() const { return dense_ ? values_.size() / action_count_ : rows_.size(); }
+  /// Approximate memory held, in bytes.
+  std::size_t memory_bytes() const;
+
+ private:
+  int action_count_;
+  bool dense_;
+  std::vector<double> values_;
+  std::unordered_map<std::uint64_t, std::size_t> rows_;  // hashed: key -> offset into values_
+};
+
+}  // namespace uavsim

@@ -1,0 +1,98 @@
+#pragma once
+// Policies are chosen by name at run time. Each one registers a PolicyInfo: its name, a one-line summary
+// (what --policy=help prints), the keys of its own settings section, and a factory. A new policy is one
+// class and one registration:
+//
+//   const uavsim::PolicyRegistrar kMine{{"mine", "nearest node of the highest priority", {},
+//       [](const uavsim::PolicyContext& c) { return std::make_unique<Mine>(c.problem); }}};
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "uavsim/common/rng.hpp"
+#include "uavsim/policy/policy.hpp"
+
+namespace uavsim {
+
+/// The learning parameters shared by the learners ([training] alpha and gamma; defaults: Table I).
+struct LearningParams {
+  double alpha = 0.5;   ///< learning rate, in (0, 1]
+  double gamma = 0.95;  ///< discount factor, in [0, 1]
+};
+
+/// A policy's own settings: the keys of its section ([double_q] for double-q), each with its value as
+/// text (its default when the scenario does not set it). The getters check the value and throw a
+/// SettingError naming "section.key".
+class PolicyOptions {
+ public:
+  PolicyOptions() = default;
+  PolicyOptions(std::string section, std::map<std::string, std::string> values)
+      : section_(std::move(section)), values_(std::move(values)) {}
+
+  const std::string& section() const { return section_; }
+  const std::string& text(const std::string& key) const;
+  double real(const std::string& key, double min, double max) const;
+  long integer(const std::string& key, long min, long max) const;
+  /// The value, which must be one of `allowed`.
+  const std::string& choice(const std::string& key, const std::vector<std::string>& allowed) const;
+
+ private:
+  std::string section_;
+  std::map<std::string, std::string> values_;
+};
+
+/// Everything a factory may use to build a policy for one run.
+struct PolicyContext {
+  const DecisionProblem& problem;
+  const LearningParams& learning;
+  const PolicyOptions& options;
+  Rng& rng;  ///< the run's one generator: all of the policy's randomness comes from it
+};
+
+/// A key of a policy's settings section.
+struct PolicyOption {
+  std::string key;            ///< "selector"
+  std::string default_value;  ///< "random"
+  std::string help;           ///< one line
+};
+
+struct PolicyInfo {
+  std::string name;                   ///< what --policy names it by: lower case, digits and '-'
+  std::string summary;                ///< one line for --policy=help
+  std::vector<PolicyOption> options;  ///< keys of the section named section_of(name)
+  std::function<std::unique_ptr<Policy>(const PolicyContext&)> make;
+};
+
+class PolicyRegistry {
+ public:
+  /// The registry that the command line, the scenario reader and plugins use.
+  static PolicyRegistry& global();
+
+  /// Adds a policy. Throws InputError on an empty or malformed name, a name already taken, or no factory.
+  void add(PolicyInfo info);
+  /// The policy called `name`, or nullptr.
+  const PolicyInfo* find(std::string_view name) const;
+  /// The policy called `name`; throws InputError listing the valid names if there is none.
+  const PolicyInfo& at(std::string_view name) const;
+  /// Every policy, sorted by name.
+  std::vector<const PolicyInfo*> all() const;
+  /// The names, sorted, comma-separated.
+  std::string names() const;
+
+  /// The settings section of a policy: its name with '-' turned into '_' ("double-q" -> "double_q").
+  static std::string section_of(std::string_view policy_name);
+
+ private:
+  std::map<std::string, PolicyInfo, std::less<>> policies_;
+};
+
+/// Registers a policy in the global registry when constructed (a static object per policy).
+struct PolicyRegistrar {
+  explicit PolicyRegistrar(PolicyInfo info) { PolicyRegistry::global().add(std::move(info)); }
+};
+
+}  // namespace uavsim

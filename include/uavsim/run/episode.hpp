@@ -1,0 +1,35 @@
+#pragma once
+// One episode: from the initial state, the policy picks, the world carries it out and measures, and the
+// revenue is computed from what was measured; until no node waits. The same loop serves training,
+// evaluation, the simulation and the offline model.
+
+#include <vector>
+
+#include "uavsim/model/decision_problem.hpp"
+#include "uavsim/policy/policy.hpp"
+#include "uavsim/run/recorder.hpp"
+#include "uavsim/run/world.hpp"
+
+namespace uavsim {
+
+/// What one episode produced. Reused from episode to episode, so its vectors stop allocating.
+struct EpisodeResult {
+  EpisodeTotals totals;
+  std::vector<int> order;       ///< 0-based nodes in service order
+  std::vector<LegRecord> legs;  ///< filled only when asked for
+};
+
+class EpisodeRunner {
+ public:
+  EpisodeRunner(const DecisionProblem& problem, double gamma) : problem_(problem), gamma_(gamma) {}
+
+  /// Runs one episode of `policy` in `world` from the scenario's initial state. Throws InputError if the
+  /// policy picks a node that is not waiting.
+  void run(Policy& policy, World& world, const EpisodeContext& context, bool record_legs, EpisodeResult& out) const;
+
+ private:
+  const DecisionProblem& problem_;
+  double gamma_;
+};
+
+}  // namespace uavsim

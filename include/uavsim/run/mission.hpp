@@ -1,0 +1,29 @@
+#pragma once
+// The runs of a scenario's policies, in order, each from the same initial state and each with its own
+// generator seeded from the scenario's seed and the policy's name (so a policy's numbers do not depend
+// on which other policies run with it). Used by the simulation and by the offline trainer alike.
+
+#include <memory>
+#include <vector>
+
+#include "uavsim/common/rng.hpp"
+#include "uavsim/run/recorder.hpp"
+#include "uavsim/run/world.hpp"
+#include "uavsim/scenario/scenario.hpp"
+
+namespace uavsim {
+
+struct PolicyRun {
+  std::unique_ptr<Rng> rng;  // the policy keeps a reference: it lives on the heap, where moves leave it
+  std::unique_ptr<Policy> policy;
+  PolicyRecord* record = nullptr;
+};
+
+/// Builds every policy of `scenario` (InputError for an unknown one, SettingError for a bad option),
+/// each recording into `recorder`.
+std::vector<PolicyRun> make_policy_runs(const Scenario& scenario, const DecisionProblem& problem, Recorder& recorder);
+
+/// Trains and evaluates each run in `world`, in order.
+void run_policies(const Scenario& scenario, const DecisionProblem& problem, std::vector<PolicyRun>& runs, World& world);
+
+}  // namespace uavsim

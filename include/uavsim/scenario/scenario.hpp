@@ -1,0 +1,68 @@
+#pragma once
+// A scenario: everything one run of uavsim needs, as plain data. The defaults here are the only ones:
+// they are the paper's (Table I, Sec. IV-A) where the paper gives a value, and documented where it does
+// not. scenario_reader.hpp fills a Scenario from an INI file and the command line.
+
+#include <cstdint>
+#include <map>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "uavsim/model/battery.hpp"
+#include "uavsim/model/decision_problem.hpp"
+#include "uavsim/model/propulsion.hpp"
+#include "uavsim/model/revenue.hpp"
+#include "uavsim/policy/registry.hpp"
+#include "uavsim/run/training.hpp"
+
+namespace uavsim {
+
+/// A node line of the scenario: where it stands and its service priority.
+struct NodeSpec {
+  Position position_m{0.0, 0.0};
+  int priority = 1;  ///< 1 low .. 4 very high
+};
+
+struct Scenario {
+  std::string name = "unnamed";
+  std::vector<std::string> policies{"greedy", "double-q"};  ///< run in this order, each from the same start
+  std::uint64_t seed = 1;
+  std::string platform_file;  ///< SimGrid XML platform; empty: built in code from [radio]
+
+  struct Uav {
+    Position start_m{0.0, 0.0};  ///< start and base: the grid's bottom-left corner
+    double speed_mps = 5.0;      ///< V, Table I
+    RotaryWingParams rotor;      ///< P(V), Table I
+  } uav;
+
+  std::vector<NodeSpec> nodes;  ///< node-1 .. node-n in file order
+
+  struct Nodes {
+    double data_bytes = 0.0;  ///< buffered data per node at the start of an episode (0: the paper's negligible service)
+    NodeEnergyParams energy;  ///< every node's battery
+  } node_settings;
+
+  struct Radio {
+    double rate_bps = 250000.0;  ///< IEEE 802.15.4 at 2.4 GHz: 250 kbit/s
+    double latency_s = 0.0;      ///< per upload; 0 keeps the paper's negligible service time
+  } radio;
+
+  RevenueWeights revenue;
+
+  struct Training {
+    TrainingSchedule schedule;  ///< 8000 episodes, epsilon 1 until 1000, 0 at 6400
+    LearningParams learning;    ///< alpha 0.5, gamma 0.95
+  } training;
+
+  /// Each registered policy's own section, by section name ("double_q"), defaults filled in.
+  std::map<std::string, PolicyOptions> policy_options;
+};
+
+/// The decision problem of a scenario, with node i's service time `service_time_s[i]`.
+DecisionProblem::Config problem_config(const Scenario& scenario, std::span<const double> service_time_s);
+
+/// Every node's service time when it uploads [nodes] data_bytes over the [radio] link.
+std::vector<double> radio_service_times_s(const Scenario& scenario);
+
+}  // namespace uavsim

@@ -1,0 +1,45 @@
+#pragma once
+// One scenario in SimGrid: the engine (one per process), the platform, the node actors, and the UAV
+// actor, the one non-daemon actor, which runs every policy of the scenario in order through a
+// SimulatedWorld. Network model CM02 without crosstraffic and without the TCP window bound by default
+// (a dedicated radio link, so an upload takes exactly latency + bytes / rate); any SimGrid --cfg= given
+// by the user wins.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "uavsim/model/decision_problem.hpp"
+#include "uavsim/run/recorder.hpp"
+#include "uavsim/scenario/scenario.hpp"
+#include "uavsim/sim/platform.hpp"
+#include "uavsim/sim/sensor_node.hpp"
+
+namespace uavsim {
+
+class Simulation {
+ public:
+  /// The --cfg= options that uavsim sets before the user's.
+  static std::vector<std::string> default_simgrid_args();
+
+  /// Creates the engine with uavsim's defaults then `simgrid_args` (--cfg=..., --log=...), and the
+  /// platform. Throws InputError on a bad platform.
+  Simulation(const Scenario& scenario, const std::vector<std::string>& simgrid_args);
+  ~Simulation();
+
+  /// The decision problem, with service times taken from the platform's routes.
+  const DecisionProblem& problem() const { return *problem_; }
+
+  /// Runs every policy of the scenario in the simulation and returns what was recorded. Throws what a
+  /// policy threw (InputError, SettingError), or std::runtime_error if the simulation deadlocked.
+  Recorder run();
+
+ private:
+  const Scenario& scenario_;
+  std::unique_ptr<simgrid::s4u::Engine> engine_;
+  FieldHosts hosts_;
+  std::unique_ptr<DecisionProblem> problem_;
+  std::vector<std::unique_ptr<SensorNode>> nodes_;
+};
+
+}  // namespace uavsim

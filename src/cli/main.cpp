@@ -1,0 +1,66 @@
+// The uavsim command: reads the scenario and options, runs the simulation, writes the outputs.
+// Exit status: 0 success, 2 bad input (one line on stderr), 1 any other failure. Nothing is written
+// unless the whole run succeeded.
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "uavsim/common/errors.hpp"
+#include "uavsim/output/outputs.hpp"
+#include "uavsim/scenario/scenario_reader.hpp"
+#include "uavsim/sim/simulation.hpp"
+#include "uavsim/version.hpp"
+
+namespace {
+
+/// Fails early, before a long run, if the results could not be written to `dir` at the end.
+void check_output_dir(const std::filesystem::path& dir) {
+  std::filesystem::path existing = std::filesystem::absolute(dir);
+  while (!std::filesystem::exists(existing)) existing = existing.parent_path();
+  if (!std::filesystem::is_directory(existing) || ::access(existing.c_str(), W_OK | X_OK) != 0) {
+    throw uavsim::InputError("--output=" + dir.string() + ": " + existing.string() + " is not a writable directory");
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  uavsim::Invocation invocation;
+  try {
+    invocation = uavsim::parse_command_line(std::vector<std::string>(argv + 1, argv + argc));
+    const uavsim::RunOptions& options = invocation.options;
+    if (options.help) {
+      std::cout << uavsim::help_text();
+      return 0;
+    }
+    if (options.version) {
+      std::cout << "uavsim " << uavsim::kVersion << "\n";
+      return 0;
+    }
+    if (options.list_policies) {
+      std::cout << uavsim::policy_help_text();
+      return 0;
+    }
+    if (!options.output_dir.empty()) check_output_dir(options.output_dir);
+
+    uavsim::Simulation simulation(invocation.scenario, options.simgrid_args);
+    const uavsim::Recorder recorder = simulation.run();
+    if (options.output_dir.empty()) {
+      std::cout << uavsim::comparison_table(invocation.scenario, recorder);
+    } else {
+      uavsim::write_outputs(options.output_dir, invocation.scenario, recorder);
+    }
+    return 0;
+  } catch (const uavsim::SettingError& e) {
+    std::cerr << "uavsim: " << invocation.sources.describe(e) << "\n";
+    return 2;
+  } catch (const uavsim::InputError& e) {
+    std::cerr << "uavsim: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "uavsim: error: " << e.what() << "\n";
+    return 1;
+  }
+}

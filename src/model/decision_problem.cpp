@@ -1,0 +1,87 @@
+#include "uavsim/model/decision_problem.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "uavsim/common/errors.hpp"
+
+namespace uavsim {
+
+DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
+  const int n = node_count();
+  if (n < 1) throw InputError("the scenario has no nodes: at least one is needed");
+  if (n > kMaxNodes) {
+    throw InputError("the scenario has " + std::to_string(n) + " nodes: at most " + std::to_string(kMaxNodes));
+  }
+  if (!(config_.speed_mps > 0.0) || !std::isfinite(config_.speed_mps)) {
+    throw InputError("the UAV speed must be finite and > 0 m/s, not " + std::to_string(config_.speed_mps));
+  }
+  for (int i = 0; i < n; ++i) {
+    const NodeSite& site = config_.nodes[i];
+    if (site.priority < 1 || site.priority > kMaxPriority) {
+      throw InputError("node-" + std::to_string(i + 1) + " has priority " + std::to_string(site.priority) +
+                       ": it must be 1..4");
+    }
+    if (!(site.service_time_s >= 0.0) || !std::isfinite(site.service_time_s)) {
+      throw InputError("node-" + std::to_string(i + 1) + " has service time " + std::to_string(site.service_time_s) +
+                       " s: it must be finite and >= 0");
+    }
+  }
+
+  flight_power_w_ = propulsion_power_w(config_.rotor, config_.speed_mps);
+  hover_power_w_ = propulsion_power_w(config_.rotor, 0.0);
+
+  legs_.resize(static_cast<std::size_t>(n + 1) * n);
+  for (int from = 0; from <= n; ++from) {
+    for (int to = 0; to < n; ++to) {
+      Leg& l = legs_[from * n + to];
+      l.distance_m = distance_m(position_of(from), config_.nodes[to].position_m);
+      l.flight_s = l.distance_m / config_.speed_mps;
+      l.hover_s = config_.nodes[to].service_time_s;
+      l.energy_j = flight_power_w_ * l.flight_s + hover_power_w_ * l.hover_s;
+    }
+  }
+
+  keyed_ = n <= kMaxKeyedNodes;
+  if (keyed_) {
+    power_of_5_.resize(n);
+    std::uint64_t power = 1;
+    for (int i = 0; i < n; ++i) {
+      power_of_5_[i] = power;
+      power *= 5;
+    }
+    location_stride_ = power;
+  }
+}
+
+State DecisionProblem::initial_state() const {
+  std::vector<int> priorities(node_count());
+  for (int i = 0; i < node_count(); ++i) priorities[i] = config_.nodes[i].priority;
+  return initial_state(priorities);
+}
+
+State DecisionProblem::initial_state(std::span<const int> priorities, int location) const {
+  if (static_cast<int>(priorities.size()) != node_count()) {
+    throw InputError("a state needs " + std::to_string(node_count()) + " priorities, not " +
+                     std::to_string(priorities.size()));
+  }
+  if (location < 0 || location > node_count()) {
+    throw InputError("location " + std::to_string(location) + " is outside 0.." + std::to_string(node_count()));
+  }
+  State state;
+  state.location = location;
+  for (int i = 0; i < node_count(); ++i) {
+    const int sp = priorities[i];
+    if (sp < 0 || sp > kMaxPriority) {
+      throw InputError("node-" + std::to_string(i + 1) + " has priority " + std::to_string(sp) + ": it must be 0..4");
+    }
+    state.priority[i] = static_cast<std::uint8_t>(sp);
+    state.priority_sum += sp;
+    if (sp > 0) state.waiting_mask |= std::uint64_t{1} << i;
+    if (keyed_) state.key += sp * power_of_5_[i];
+  }
+  if (keyed_) state.key += static_cast<std::uint64_t>(location) * location_stride_;
+  return state;
+}
+
+}  // namespace uavsim

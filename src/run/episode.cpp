@@ -1,0 +1,60 @@
+#include "uavsim/run/episode.hpp"
+
+#include <string>
+
+#include "uavsim/common/errors.hpp"
+
+namespace uavsim {
+
+void EpisodeRunner::run(Policy& policy, World& world, const EpisodeContext& context, bool record_legs,
+                        EpisodeResult& out) const {
+  out.totals = EpisodeTotals{};
+  out.order.clear();
+  out.legs.clear();
+
+  world.reset();
+  const double start_s = world.now_s();
+  State state = problem_.initial_state();
+  double discount = 1.0;
+  policy.begin_episode(context);
+  while (!DecisionProblem::is_terminal(state)) {
+    const int node = policy.choose(state);
+    if (node < 0 || node >= problem_.node_count() || !DecisionProblem::is_waiting(state, node)) {
+      throw InputError("policy chose node " + std::to_string(node + 1) + ", which is not waiting to be served");
+    }
+    const double depart_s = world.now_s() - start_s;
+    const Visit visit = world.visit(state.location, node);
+    const double elapsed_s = visit.flight_s + visit.hover_s;
+    const double revenue = problem_.revenue(state, node, elapsed_s, visit.energy_j);
+    const State next = problem_.next_state(state, node);
+    if (context.learning) policy.learn(Transition{state, node, revenue, next});
+
+    EpisodeTotals& t = out.totals;
+    t.revenue += revenue;
+    t.discounted_return += discount * revenue;
+    discount *= gamma_;
+    t.energy_j += visit.energy_j;
+    t.distance_m += visit.distance_m;
+    t.duration_s += elapsed_s;
+    ++t.decisions;
+    out.order.push_back(node);
+    if (record_legs) {
+      LegRecord& leg = out.legs.emplace_back();
+      leg.leg = t.decisions;
+      leg.from_location = state.location;
+      leg.node = node;
+      leg.to_m = problem_.node(node).position_m;
+      leg.depart_s = depart_s;
+      leg.arrive_s = depart_s + visit.flight_s;
+      leg.service_end_s = leg.arrive_s + visit.hover_s;
+      leg.distance_m = visit.distance_m;
+      leg.energy_j = visit.energy_j;
+      leg.revenue = revenue;
+      leg.reported_residual_j = visit.reported_residual_j;
+    }
+    state = next;
+  }
+  policy.end_episode();
+}
+
+}  // namespace uavsim

@@ -1,0 +1,31 @@
+#include "uavsim/run/mission.hpp"
+
+#include "uavsim/run/training.hpp"
+
+namespace uavsim {
+
+std::vector<PolicyRun> make_policy_runs(const Scenario& scenario, const DecisionProblem& problem, Recorder& recorder) {
+  std::vector<PolicyRun> runs;
+  for (const std::string& name : scenario.policies) {
+    const PolicyInfo& info = PolicyRegistry::global().at(name);
+    const std::string section = PolicyRegistry::section_of(name);
+    auto options = scenario.policy_options.find(section);
+    const PolicyOptions empty(section, {});
+    PolicyRun run;
+    run.rng = std::make_unique<Rng>(Rng::for_stream(scenario.seed, name));
+    run.policy = info.make(PolicyContext{problem, scenario.training.learning,
+                                         options == scenario.policy_options.end() ? empty : options->second, *run.rng});
+    run.record = &recorder.begin_policy(name);
+    runs.push_back(std::move(run));
+  }
+  return runs;
+}
+
+void run_policies(const Scenario& scenario, const DecisionProblem& problem, std::vector<PolicyRun>& runs, World& world) {
+  for (PolicyRun& run : runs) {
+    train_and_evaluate(problem, scenario.training.learning.gamma, scenario.training.schedule, *run.policy, world,
+                       *run.record);
+  }
+}
+
+}  // namespace uavsim

@@ -1,0 +1,40 @@
+#include "uavsim/run/training.hpp"
+
+#include <chrono>
+#include <limits>
+
+namespace uavsim {
+
+void train_and_evaluate(const DecisionProblem& problem, double gamma, const TrainingSchedule& schedule, Policy& policy,
+                        World& world, PolicyRecord& record) {
+  const EpisodeRunner runner(problem, gamma);
+  EpisodeResult result;
+
+  const int episodes = policy.learns() ? schedule.episodes : 0;
+  record.episodes.reserve(episodes);
+  record.orders.reserve(static_cast<std::size_t>(episodes) * problem.node_count());
+  const auto wall_start = std::chrono::steady_clock::now();
+  for (int episode = 1; episode <= episodes; ++episode) {
+    const EpisodeContext context{episode, schedule.epsilon.at(episode), true};
+    runner.run(policy, world, context, false, result);
+    EpisodeRow& row = record.episodes.emplace_back();
+    row.episode = episode;
+    row.epsilon = context.epsilon;
+    row.totals = result.totals;
+    row.order_begin = static_cast<std::uint32_t>(record.orders.size());
+    row.order_size = static_cast<std::uint32_t>(result.order.size());
+    record.orders.insert(record.orders.end(), result.order.begin(), result.order.end());
+    record.training_decisions += result.totals.decisions;
+  }
+  record.training_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  runner.run(policy, world, EpisodeContext{0, 0.0, false}, true, result);
+  Evaluation& evaluation = record.evaluation;
+  evaluation.totals = result.totals;
+  evaluation.order = result.order;
+  evaluation.legs = result.legs;
+  evaluation.service_delay_s.assign(problem.node_count(), std::numeric_limits<double>::quiet_NaN());
+  for (const LegRecord& leg : result.legs) evaluation.service_delay_s[leg.node] = leg.service_end_s;
+}
+
+}  // namespace uavsim

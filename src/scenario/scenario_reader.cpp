@@ -1,0 +1,507 @@
+// Scenario files are INI files read by Boost.Program_options, which knows the grammar, the sections, the
+// unknown keys and the keys given twice, but not line numbers. A light index of the file's lines (the same
+// grammar: '#' comments, [section], key = value) lets every error name its line.
+
+#include "uavsim/scenario/scenario_reader.hpp"
+
+#include <boost/program_options.hpp>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+
+#include "default_scenario.hpp"
+
+namespace uavsim {
+
+namespace po = boost::program_options;
+
+namespace {
+
+// ---- values -----------------------------------------------------------------------------------------
+
+std::string format_number(double v) {
+  char buffer[32];
+  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return std::string(buffer, end);
+}
+
+std::string trim(const std::string& s) {
+  const auto first = s.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos) return "";
+  const auto last = s.find_last_not_of(" \t\r\n");
+  return s.substr(first, last - first + 1);
+}
+
+std::vector<std::string> split(const std::string& text, char separator) {
+  std::vector<std::string> parts;
+  std::string part;
+  std::istringstream in(text);
+  if (separator == ' ') {
+    while (in >> part) parts.push_back(part);
+  } else {
+    while (std::getline(in, part, separator)) parts.push_back(trim(part));
+  }
+  return parts;
+}
+
+double parse_real(const std::string& key, const std::string& text) {
+  double value = 0.0;
+  const char* begin = text.data();
+  const char* end = begin + text.size();
+  if (begin != end && *begin == '+') ++begin;
+  auto [stop, ec] = std::from_chars(begin, end, value);
+  if (ec != std::errc() || stop != end || begin == end) throw SettingError(key, text, "not a number");
+  if (!std::isfinite(value)) throw SettingError(key, text, "must be finite");
+  return value;
+}
+
+long long parse_integer(const std::string& key, const std::string& text) {
+  long long value = 0;
+  const char* begin = text.data();
+  const char* end = begin + text.size();
+  if (begin != end && *begin == '+') ++begin;
+  auto [stop, ec] = std::from_chars(begin, end, value);
+  if (ec == std::errc::result_out_of_range) throw SettingError(key, text, "out of range");
+  if (ec != std::errc() || stop != end || begin == end) throw SettingError(key, text, "not an integer");
+  return value;
+}
+
+/// An interval of allowed values; open ends exclude the bound.
+struct Bounds {
+  double min = -INFINITY;
+  double max = INFINITY;
+  bool min_open = false;
+  bool max_open = false;
+
+  bool contains(double v) const {
+    return (min_open ? v > min : v >= min) && (max_open ? v < max : v <= max);
+  }
+  std::string describe() const {
+    if (std::isinf(max)) return std::string(min_open ? "> " : ">= ") + format_number(min);
+    if (std::isinf(min)) return std::string(max_open ? "< " : "<= ") + format_number(max);
+    return std::string("in ") + (min_open ? "(" : "[") + format_number(min) + ", " + format_number(max) +
+           (max_open ? ")" : "]");
+  }
+};
+
+const Bounds kAny{};
+const Bounds kPositive{0.0, INFINITY, true, false};
+const Bounds kNonNegative{0.0, INFINITY, false, false};
+
+// ---- the settings table: every scenario key, once ---------------------------------------------------
+
+struct Setting {
+  std::string key;
+  std::string help;
+  std::function<std::string(const Scenario&)> show;  // the value as text (the default, for --help)
+  std::function<void(Scenario&, const std::vector<std::string>&)> apply;  // checks and sets; throws SettingError
+  bool repeated = false;  // given once per item (nodes.node)
+};
+
+template <class Access>
+Setting real(std::string key, std::string help, Access access, Bounds bounds) {
+  auto show = [access](const Scenario& s) { return format_number(access(s)); };
+  auto apply = [access, bounds, key](Scenario& s, const std::vector<std::string>& values) {
+    const double v = parse_real(key, values.back());
+    if (!bounds.contains(v)) throw SettingError(key, values.back(), "must be " + bounds.describe());
+    access(s) = v;
+  };
+  return {std::move(key), std::move(help), show, apply};
+}
+
+template <class Access>
+Setting integer(std::string key, std::string help, Access access, long long min, long long max) {
+  auto show = [access](const Scenario& s) { return std::to_string(access(s)); };
+  auto apply = [access, min, max, key](Scenario& s, const std::vector<std::string>& values) {
+    const long long v = parse_integer(key, values.back());
+    if (v < min || v > max) {
+      throw SettingError(key, values.back(), "must be in " + std::to_string(min) + ".." + std::to_string(max));
+    }
+    access(s) = static_cast<std::remove_reference_t<decltype(access(s))>>(v);
+  };
+  return {std::move(key), std::move(help), show, apply};
+}
+
+Position parse_position(const std::string& key, const std::string& text) {
+  const auto parts = split(text, ' ');
+  if (parts.size() != 2) throw SettingError(key, text, "expected 'x y' in metres");
+  return {parse_real(key, parts[0]), parse_real(key, parts[1])};
+}
+
+const std::vector<Setting>& settings() {
+  static const std::vector<Setting> table = [] {
+    std::vector<Setting> t;
+    t.push_back({"name", "scenario name, copied into the outputs", [](const Scenario& s) { return s.name; },
+                 [](Scenario& s, const std::vector<std::string>& v) { s.name = v.back(); }});
+    t.push_back({"policy", "policies to run, comma-separated, each from the same initial state (help: list them)",
+                 [](const Scenario& s) {
+                   std::string out;
+                   for (const auto& p : s.policies) out += (out.empty() ? "" : ",") + p;
+                   return out;
+                 },
+                 [](Scenario& s, const std::vector<std::string>& v) {
+                   s.policies = split(v.back(), ',');
+                   if (s.policies.empty()) throw SettingError("policy", v.back(), "names no policy");
+                   for (const auto& p : s.policies) {
+                     if (p != "help" && PolicyRegistry::global().find(p) == nullptr) {
+                       throw SettingError("policy", v.back(),
+                                          "unknown policy '" + p + "': valid policies are " + PolicyRegistry::global().names());
+                     }
+                   }
+                 }});
+    t.push_back(integer("seed", "seed of the run's random generator", [](auto& s) -> auto& { return s.seed; }, 0,
+                        std::numeric_limits<long long>::max()));
+    t.push_back({"platform", "SimGrid XML platform with hosts uav and node-1..node-n (default: built from [radio])",
+                 [](const Scenario& s) { return s.platform_file; },
+                 [](Scenario& s, const std::vector<std::string>& v) { s.platform_file = v.back(); }});
+
+    t.push_back({"uav.start_m", "start and base of the UAV, 'x y' in metres",
+                 [](const Scenario& s) { return format_number(s.uav.start_m.x()) + " " + format_number(s.uav.start_m.y()); },
+                 [](Scenario& s, const std::vector<std::string>& v) { s.uav.start_m = parse_position("uav.start_m", v.back()); }});
+    t.push_back(real("uav.speed_mps", "cruise speed V, m/s", [](auto& s) -> auto& { return s.uav.speed_mps; }, kPositive));
+    t.push_back(real("uav.blade_profile_power_w", "P0, blade profile power in hover, W",
+                     [](auto& s) -> auto& { return s.uav.rotor.blade_profile_power_w; }, kNonNegative));
+    t.push_back(real("uav.induced_power_w", "Pi, induced power in hover, W",
+                     [](auto& s) -> auto& { return s.uav.rotor.induced_power_w; }, kNonNegative));
+    t.push_back(real("uav.tip_speed_mps", "U, tip speed of the rotor blade, m/s",
+                     [](auto& s) -> auto& { return s.uav.rotor.tip_speed_mps; }, kPositive));
+    t.push_back(real("uav.mean_induced_velocity_mps", "v0, mean rotor induced velocity in hover, m/s",
+                     [](auto& s) -> auto& { return s.uav.rotor.mean_induced_velocity_mps; }, kPositive));
+    t.push_back(real("uav.fuselage_drag_ratio", "d0, fuselage drag ratio",
+                     [](auto& s) -> auto& { return s.uav.rotor.fuselage_drag_ratio; }, kNonNegative));
+    t.push_back(real("uav.air_density_kgpm3", "rho, air density, kg/m^3",
+                     [](auto& s) -> auto& { return s.uav.rotor.air_density_kgpm3; }, kNonNegative));
+    t.push_back(real("uav.rotor_solidity", "s, rotor solidity",
+                     [](auto& s) -> auto& { return s.uav.rotor.rotor_solidity; }, kNonNegative));
+    t.push_back(real("uav.rotor_disc_area_m2", "A, rotor disc area, m^2",
+                     [](auto& s) -> auto& { return s.uav.rotor.rotor_disc_area_m2; }, kNonNegative));
+
+    Setting node{"nodes.node", "a node: 'x_m y_m priority' (priority 1..4); one line per node, node-1 first",
+                 [](const Scenario&) { return std::string(); },
+                 [](Scenario& s, const std::vector<std::string>& values) {
+                   s.nodes.clear();
+                   for (const std::string& text : values) {
+                     const auto parts = split(text, ' ');
+                     if (parts.size() != 3) throw SettingError("nodes.node", text, "expected 'x_m y_m priority'");
+                     NodeSpec spec;
+                     spec.position_m = {parse_real("nodes.node", parts[0]), parse_real("nodes.node", parts[1])};
+                     const long long priority = parse_integer("nodes.node", parts[2]);
+                     if (priority < 1 || priority > kMaxPriority) throw SettingError("nodes.node", text, "priority must be 1..4");
+                     spec.priority = static_cast<int>(priority);
+                     s.nodes.push_back(spec);
+                   }
+                   if (s.nodes.size() > static_cast<std::size_t>(kMaxNodes)) {
+                     throw SettingError("nodes.node", values.back(), "at most " + std::to_string(kMaxNodes) + " nodes");
+                   }
+                 },
+                 true};
+    t.push_back(node);
+    t.push_back(real("nodes.data_bytes", "data each node uploads per visit, bytes (0: negligible service time)",
+                     [](auto& s) -> auto& { return s.node_settings.data_bytes; }, kNonNegative));
+    t.push_back(real("nodes.battery_j", "node battery capacity, J",
+                     [](auto& s) -> auto& { return s.node_settings.energy.capacity_j; }, kPositive));
+    t.push_back(real("nodes.idle_power_w", "node power while sensing (not transmitting), W",
+                     [](auto& s) -> auto& { return s.node_settings.energy.idle_power_w; }, kNonNegative));
+    t.push_back(real("nodes.tx_power_w", "node power while uploading, W",
+                     [](auto& s) -> auto& { return s.node_settings.energy.tx_power_w; }, kNonNegative));
+
+    t.push_back(real("radio.rate_bps", "rate of each node's radio link, bit/s",
+                     [](auto& s) -> auto& { return s.radio.rate_bps; }, kPositive));
+    t.push_back(real("radio.latency_s", "latency of each node's radio link, s",
+                     [](auto& s) -> auto& { return s.radio.latency_s; }, kNonNegative));
+
+    t.push_back(real("revenue.w1", "w1, reward per priority level served", [](auto& s) -> auto& { return s.revenue.w1; }, kAny));
+    t.push_back(real("revenue.w2", "w2, delay penalty per waiting priority level and second, 1/s",
+                     [](auto& s) -> auto& { return s.revenue.w2; }, kAny));
+    t.push_back(real("revenue.w3", "w3, energy penalty per joule, 1/J", [](auto& s) -> auto& { return s.revenue.w3; }, kAny));
+
+    t.push_back(integer("training.episodes", "training episodes of each learning policy (0: evaluate only)",
+                        [](auto& s) -> auto& { return s.training.schedule.episodes; }, 0, 100000000));
+    t.push_back(integer("training.epsilon_hold", "episodes at epsilon = 1",
+                        [](auto& s) -> auto& { return s.training.schedule.epsilon.hold_episodes; }, 0, 100000000));
+    t.push_back(integer("training.epsilon_zero", "episode at which epsilon reaches 0, linearly from epsilon_hold",
+                        [](auto& s) -> auto& { return s.training.schedule.epsilon.zero_episode; }, 0, 100000000));
+    t.push_back(real("training.alpha", "learning rate alpha, in (0, 1]",
+                     [](auto& s) -> auto& { return s.training.learning.alpha; }, Bounds{0.0, 1.0, true, false}));
+    t.push_back(real("training.gamma", "discount factor gamma, in [0, 1]",
+                     [](auto& s) -> auto& { return s.training.learning.gamma; }, Bounds{0.0, 1.0, false, false}));
+    return t;
+  }();
+  return table;
+}
+
+/// Every policy section key: "double_q.selector" -> its declaration.
+std::vector<std::pair<std::string, const PolicyOption*>> policy_keys() {
+  std::vector<std::pair<std::string, const PolicyOption*>> keys;
+  for (const PolicyInfo* info : PolicyRegistry::global().all()) {
+    for (const PolicyOption& option : info->options) {
+      keys.emplace_back(PolicyRegistry::section_of(info->name) + "." + option.key, &option);
+    }
+  }
+  return keys;
+}
+
+po::options_description key_options() {
+  po::options_description keys("Scenario keys");
+  for (const Setting& s : settings()) {
+    if (s.repeated) {
+      keys.add_options()(s.key.c_str(), po::value<std::vector<std::string>>(), s.help.c_str());
+    } else {
+      keys.add_options()(s.key.c_str(), po::value<std::string>(), s.help.c_str());
+    }
+  }
+  for (const auto& [key, option] : policy_keys()) {
+    keys.add_options()(key.c_str(), po::value<std::string>(), option->help.c_str());
+  }
+  return keys;
+}
+
+po::options_description run_options() {
+  po::options_description run("Run options");
+  run.add_options()("output", po::value<std::string>(), "write summary.json, episodes.csv and trajectory.csv into DIR")(
+      "quiet", "no progress or informational messages")("help", "this help")("version", "print the version")(
+      "scenario", po::value<std::string>(), "scenario file (positional)");
+  return run;
+}
+
+constexpr int kCommandLineStyle =
+    po::command_line_style::allow_long | po::command_line_style::long_allow_adjacent |
+    po::command_line_style::long_allow_next;  // no guessing of abbreviations, no short options
+
+// ---- the line index -----------------------------------------------------------------------------------
+
+/// Where each key of a file stands (1-based lines; every occurrence).
+struct LineIndex {
+  std::map<std::string, std::vector<int>> lines;
+
+  int first(const std::string& key) const {
+    auto it = lines.find(key);
+    return it == lines.end() ? 0 : it->second.front();
+  }
+};
+
+LineIndex index_lines(const std::string& text, const std::string& source) {
+  LineIndex index;
+  std::istringstream in(text);
+  std::string raw;
+  std::string prefix;
+  for (int number = 1; std::getline(in, raw); ++number) {
+    std::string line = raw;
+    if (auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
+    line = trim(line);
+    if (line.empty()) continue;
+    if (line.front() == '[' && line.back() == ']') {
+      const std::string section = line.substr(1, line.size() - 2);
+      if (section.empty() || section.find_first_of(" \t[]=") != std::string::npos) {
+        throw InputError(source + ":" + std::to_string(number) + ": malformed section header '" + trim(raw) + "'");
+      }
+      prefix = section + ".";
+      continue;
+    }
+    const auto equals = line.find('=');
+    if (equals == std::string::npos || trim(line.substr(0, equals)).empty()) {
+      throw InputError(source + ":" + std::to_string(number) + ": malformed line '" + trim(raw) +
+                       "': expected 'key = value' or '[section]'");
+    }
+    index.lines[prefix + trim(line.substr(0, equals))].push_back(number);
+  }
+  return index;
+}
+
+// ---- reading ------------------------------------------------------------------------------------------
+
+
+/// Reads `text` with `cli` (already-parsed command-line options) winning, into a Scenario.
+Scenario read(const std::string& text, const std::string& source, const std::string& base_dir,
+              const po::parsed_options* cli, SettingSources& sources) {
+  const LineIndex index = index_lines(text, source);
+  const po::options_description keys = key_options();
+
+  std::set<std::string> from_cli;
+  if (cli != nullptr) {
+    for (const auto& option : cli->options) from_cli.insert(option.string_key);
+  }
+
+  po::variables_map vm;
+  if (cli != nullptr) po::store(*cli, vm);
+  std::istringstream in(text);
+  try {
+    po::store(po::parse_config_file(in, keys, false), vm);
+  } catch (const po::multiple_occurrences& e) {
+    const auto& at = index.lines.at(e.get_option_name());
+    throw InputError(source + ":" + std::to_string(at.size() > 1 ? at[1] : at[0]) + ": " + e.get_option_name() +
+                     " is given more than once (first at line " + std::to_string(at[0]) + ")");
+  } catch (const po::unknown_option& e) {
+    const std::string key = e.get_option_name();
+    throw InputError(source + ":" + std::to_string(index.first(key)) + ": unknown key '" + key +
+                     "' (uavsim --help lists the keys)");
+  } catch (const po::error& e) {
+    throw InputError(source + ": " + e.what());
+  }
+
+  sources.set_default(source);
+  for (const auto& [key, lines] : index.lines) sources.set(key, source + ":" + std::to_string(lines.front()));
+  for (const auto& key : from_cli) sources.set(key, "command line");
+
+  Scenario scenario;
+  try {
+    for (const Setting& s : settings()) {
+      if (!vm.count(s.key)) continue;
+      if (s.repeated) {
+        s.apply(scenario, vm[s.key].as<std::vector<std::string>>());
+      } else {
+        s.apply(scenario, {vm[s.key].as<std::string>()});
+      }
+    }
+    for (const PolicyInfo* info : PolicyRegistry::global().all()) {
+      const std::string section = PolicyRegistry::section_of(info->name);
+      std::map<std::string, std::string> values;
+      for (const PolicyOption& option : info->options) {
+        const std::string key = section + "." + option.key;
+        values[option.key] = vm.count(key) ? vm[key].as<std::string>() : option.default_value;
+      }
+      scenario.policy_options[section] = PolicyOptions(section, std::move(values));
+    }
+    if (scenario.nodes.empty()) throw SettingError("nodes.node", "", "the scenario needs at least one node");
+    const EpsilonSchedule& epsilon = scenario.training.schedule.epsilon;
+    if (epsilon.hold_episodes > epsilon.zero_episode) {
+      throw SettingError("training.epsilon_hold", std::to_string(epsilon.hold_episodes),
+                         "must be <= training.epsilon_zero (" + std::to_string(epsilon.zero_episode) + ")");
+    }
+  } catch (const SettingError& e) {
+    throw InputError(sources.describe(e));
+  }
+
+  if (!scenario.platform_file.empty() && !from_cli.count("platform") && !base_dir.empty()) {
+    const std::filesystem::path platform(scenario.platform_file);
+    if (platform.is_relative()) scenario.platform_file = (std::filesystem::path(base_dir) / platform).string();
+  }
+  return scenario;
+}
+
+po::parsed_options parse_overrides(const std::vector<std::string>& args, const po::options_description& description,
+                                   const po::positional_options_description* positional) {
+  try {
+    po::command_line_parser parser(args);
+    parser.options(description).style(kCommandLineStyle);
+    if (positional != nullptr) parser.positional(*positional);
+    return parser.run();
+  } catch (const po::error& e) {
+    throw InputError(std::string("command line: ") + e.what());
+  }
+}
+
+}  // namespace
+
+std::string SettingSources::where(const std::string& key) const {
+  auto it = where_.find(key);
+  return it == where_.end() ? default_ : it->second;
+}
+
+Scenario read_scenario(std::istream& in, const std::string& source, const std::vector<std::string>& overrides,
+                       SettingSources* sources) {
+  std::ostringstream text;
+  text << in.rdbuf();
+  std::vector<std::string> args;
+  for (const std::string& o : overrides) args.push_back("--" + o);
+  const po::options_description keys = key_options();  // parsed options point into it: keep it alive
+  const po::parsed_options cli = parse_overrides(args, keys, nullptr);
+  SettingSources local;
+  return read(text.str(), source, "", &cli, sources ? *sources : local);
+}
+
+Invocation parse_command_line(const std::vector<std::string>& args) {
+  Invocation invocation;
+  std::vector<std::string> ours;
+  for (const std::string& arg : args) {
+    if (arg.rfind("--cfg=", 0) == 0 || arg.rfind("--log=", 0) == 0) {
+      invocation.options.simgrid_args.push_back(arg);
+    } else {
+      ours.push_back(arg);
+    }
+  }
+
+  po::options_description all;
+  all.add(run_options()).add(key_options());
+  po::positional_options_description positional;
+  positional.add("scenario", 1);
+  const po::parsed_options cli = parse_overrides(ours, all, &positional);
+
+  po::variables_map vm;
+  po::store(cli, vm);
+  RunOptions& options = invocation.options;
+  options.help = vm.count("help") > 0;
+  options.version = vm.count("version") > 0;
+  options.quiet = vm.count("quiet") > 0;
+  options.list_policies = vm.count("policy") && vm["policy"].as<std::string>() == "help";
+  if (vm.count("output")) {
+    options.output_dir = vm["output"].as<std::string>();
+    if (options.output_dir.empty()) throw InputError("command line: --output needs a directory");
+  }
+  if (options.help || options.version || options.list_policies) return invocation;
+
+  if (vm.count("scenario")) {
+    const std::string path = vm["scenario"].as<std::string>();
+    std::ifstream file(path);
+    if (!file) throw InputError("cannot read scenario file '" + path + "'");
+    std::ostringstream text;
+    text << file.rdbuf();
+    if (file.bad()) throw InputError("cannot read scenario file '" + path + "'");
+    const std::string base_dir = std::filesystem::path(path).parent_path().string();
+    invocation.scenario = read(text.str(), path, base_dir.empty() ? "." : base_dir, &cli, invocation.sources);
+  } else {
+    invocation.scenario = read(default_scenario_text(), "embedded paper-scenario1.ini", "", &cli, invocation.sources);
+  }
+  return invocation;
+}
+
+std::string help_text() {
+  std::ostringstream out;
+  out << "usage: uavsim [SCENARIO.ini] [--key=value ...] [--output=DIR] [--cfg=simgrid/option:value ...]\n\n"
+         "Simulates a UAV base station that collects data from IoT nodes with service priorities, choosing\n"
+         "the next node with a policy (--policy=help lists them). Without SCENARIO, runs the embedded paper\n"
+         "scenario 1 with greedy and double-q. Every scenario key is also an option: --section.key=value.\n\n"
+         "Run options:\n"
+         "  --output=DIR      write summary.json, episodes.csv and trajectory.csv into DIR\n"
+         "  --quiet           no progress or informational messages\n"
+         "  --cfg=NAME:VALUE  a SimGrid configuration (for example --cfg=network/model:LV08)\n"
+         "  --log=SPEC        a SimGrid log setting (for example --log=uavsim.thres:verbose)\n"
+         "  --help, --version\n\n"
+         "Scenario keys (default in brackets):\n";
+  const Scenario defaults;
+  std::string section;
+  for (const Setting& s : settings()) {
+    const auto dot = s.key.find('.');
+    const std::string this_section = dot == std::string::npos ? "" : s.key.substr(0, dot);
+    if (this_section != section) {
+      section = this_section;
+      out << "  [" << section << "]\n";
+    }
+    const std::string value = s.show(defaults);
+    out << "    " << s.key << (value.empty() ? "" : " [" + value + "]") << "\n        " << s.help << "\n";
+  }
+  for (const auto& [key, option] : policy_keys()) {
+    out << "    " << key << " [" << option->default_value << "]\n        " << option->help << "\n";
+  }
+  return out.str();
+}
+
+std::string policy_help_text() {
+  std::ostringstream out;
+  for (const PolicyInfo* info : PolicyRegistry::global().all()) {
+    out << info->name << "\n    " << info->summary << "\n";
+    for (const PolicyOption& option : info->options) {
+      out << "    [" << PolicyRegistry::section_of(info->name) << "] " << option.key << " = " << option.default_value
+          << ": " << option.help << "\n";
+    }
+  }
+  return out.str();
+}
+
+const char* default_scenario_text() { return kDefaultScenarioText; }
+
+}  // namespace uavsim

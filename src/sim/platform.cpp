@@ -1,0 +1,65 @@
+#include "uavsim/sim/platform.hpp"
+
+#include <simgrid/s4u.hpp>
+
+#include <filesystem>
+#include <limits>
+
+#include "uavsim/common/errors.hpp"
+
+namespace sg4 = simgrid::s4u;
+
+namespace uavsim {
+
+FieldHosts build_field_platform(const Scenario& scenario) {
+  auto* zone = sg4::create_star_zone("field");
+  FieldHosts hosts;
+  // Host speed is irrelevant (nothing computes), but SimGrid needs one.
+  hosts.uav = zone->create_host("uav", 1e9);
+  for (std::size_t i = 0; i < scenario.nodes.size(); ++i) {
+    const std::string id = std::to_string(i + 1);
+    sg4::Host* host = zone->create_host("node-" + id, 1e9);
+    sg4::Link* radio = zone->create_link("radio-" + id, scenario.radio.rate_bps / 8.0)  // SimGrid: bytes/s
+                           ->set_latency(scenario.radio.latency_s)
+                           ->seal();
+    zone->add_route(host->get_netpoint(), nullptr, nullptr, nullptr, {sg4::LinkInRoute(radio)}, true);
+    hosts.nodes.push_back(host);
+  }
+  zone->seal();
+  return hosts;
+}
+
+FieldHosts load_field_platform(sg4::Engine& engine, const std::string& file, int node_count) {
+  if (!std::filesystem::is_regular_file(file)) {
+    throw SettingError("platform", file, "no such platform file");
+  }
+  try {
+    engine.load_platform(file);
+  } catch (const std::exception& e) {
+    throw SettingError("platform", file, std::string("cannot load: ") + e.what());
+  }
+  FieldHosts hosts;
+  auto find = [&](const std::string& name) {
+    sg4::Host* host = engine.host_by_name_or_null(name);
+    if (host == nullptr) throw SettingError("platform", file, "it has no host '" + name + "'");
+    return host;
+  };
+  hosts.uav = find("uav");
+  for (int i = 1; i <= node_count; ++i) hosts.nodes.push_back(find("node-" + std::to_string(i)));
+  return hosts;
+}
+
+std::vector<double> route_service_times_s(const FieldHosts& hosts, double data_bytes) {
+  std::vector<double> times;
+  for (const sg4::Host* node : hosts.nodes) {
+    std::vector<sg4::Link*> links;
+    double latency_s = 0.0;
+    node->route_to(hosts.uav, links, &latency_s);
+    double bandwidth_bytes_per_s = std::numeric_limits<double>::infinity();
+    for (const sg4::Link* link : links) bandwidth_bytes_per_s = std::min(bandwidth_bytes_per_s, link->get_bandwidth());
+    times.push_back(latency_s + (data_bytes > 0.0 ? data_bytes / bandwidth_bytes_per_s : 0.0));
+  }
+  return times;
+}
+
+}  // namespace uavsim

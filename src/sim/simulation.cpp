@@ -1,0 +1,74 @@
+#include "uavsim/sim/simulation.hpp"
+
+#include <simgrid/s4u.hpp>
+
+#include <exception>
+#include <stdexcept>
+
+#include "uavsim/model/radio.hpp"
+#include "uavsim/run/mission.hpp"
+#include "uavsim/sim/simulated_world.hpp"
+
+XBT_LOG_NEW_CATEGORY(uavsim, "uavsim: UAV base station simulator");
+
+namespace sg4 = simgrid::s4u;
+
+namespace uavsim {
+
+std::vector<std::string> Simulation::default_simgrid_args() {
+  return {"--log=xbt_cfg.thres:warning", "--cfg=network/model:CM02", "--cfg=network/crosstraffic:0",
+          "--cfg=network/TCP-gamma:0"};
+}
+
+Simulation::Simulation(const Scenario& scenario, const std::vector<std::string>& simgrid_args) : scenario_(scenario) {
+  std::vector<std::string> args{"uavsim"};
+  for (const std::string& a : default_simgrid_args()) args.push_back(a);
+  for (const std::string& a : simgrid_args) args.push_back(a);
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  int argc = static_cast<int>(args.size());
+  engine_ = std::make_unique<sg4::Engine>(&argc, argv.data());
+
+  const int n = static_cast<int>(scenario.nodes.size());
+  hosts_ = scenario.platform_file.empty() ? build_field_platform(scenario)
+                                          : load_field_platform(*engine_, scenario.platform_file, n);
+  const std::vector<double> service_times_s = route_service_times_s(hosts_, scenario.node_settings.data_bytes);
+  problem_ = std::make_unique<DecisionProblem>(problem_config(scenario, service_times_s));
+  for (int i = 0; i < n; ++i) {
+    nodes_.push_back(std::make_unique<SensorNode>(i, hosts_.nodes[i], scenario.node_settings.data_bytes,
+                                                  scenario.node_settings.energy));
+  }
+}
+
+Simulation::~Simulation() = default;
+
+Recorder Simulation::run() {
+  Recorder recorder;
+  std::vector<PolicyRun> runs = make_policy_runs(scenario_, *problem_, recorder);
+
+  std::vector<SensorNode*> nodes;
+  for (auto& node : nodes_) {
+    node->start();
+    nodes.push_back(node.get());
+  }
+  SimulatedWorld world(*problem_, nodes);
+
+  // An exception escaping an actor aborts the process: catch it in the actor, rethrow after the run.
+  std::exception_ptr failure;
+  bool finished = false;
+  sg4::Actor::create("uav", hosts_.uav, [&] {
+    try {
+      run_policies(scenario_, *problem_, runs, world);
+      finished = true;
+    } catch (...) {
+      failure = std::current_exception();
+    }
+  });
+  engine_->run();
+  if (failure) std::rethrow_exception(failure);
+  if (!finished) throw std::runtime_error("the simulation ended before the UAV finished its mission (deadlock)");
+  return recorder;
+}
+
+}  // namespace uavsim

@@ -1,0 +1,22 @@
+find_package(GTest 1.12 REQUIRED)
+include(GoogleTest)
+
+# Unit tests of the model and the policies: no SimGrid engine.
+add_executable(model_tests model_test.cpp policy_test.cpp)
+target_link_libraries(model_tests PRIVATE uavsim_model GTest::gtest_main uavsim_warnings)
+gtest_discover_tests(model_tests DISCOVERY_TIMEOUT 30)
+
+# Whole-simulation tests: one SimGrid engine per test process.
+add_executable(sim_tests sim_test.cpp)
+target_link_libraries(sim_tests PRIVATE uavsim_sim uavsim_io GTest::gtest_main uavsim_warnings)
+target_compile_definitions(sim_tests PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 30)
+
+# The scenario reader and the command line.
+add_executable(scenario_tests scenario_test.cpp)
+target_link_libraries(scenario_tests PRIVATE uavsim_io GTest::gtest_main uavsim_warnings)
+target_compile_definitions(scenario_tests PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(scenario_tests DISCOVERY_TIMEOUT 30)
+
+# The command end to end: outputs, reproducibility, exit statuses.
+add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})

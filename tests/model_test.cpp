@@ -1,0 +1,150 @@
+// Unit tests of the model: P(V), the revenue, the decision problem's states and legs, the battery and the
+// exploration schedule. No SimGrid.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "uavsim/common/errors.hpp"
+#include "uavsim/model/battery.hpp"
+#include "uavsim/model/decision_problem.hpp"
+#include "uavsim/model/radio.hpp"
+#include "uavsim/run/epsilon_schedule.hpp"
+
+using namespace uavsim;
+
+TEST(Propulsion, TableOneValues) {
+  const RotaryWingParams table1;
+  EXPECT_NEAR(propulsion_power_w(table1, 5.0), 215.836, 1e-3);
+  EXPECT_NEAR(propulsion_power_w(table1, 0.0), 235.9, 1e-3);
+}
+
+TEST(Propulsion, EveryParameterCounts) {
+  const RotaryWingParams base;
+  const double p5 = propulsion_power_w(base, 5.0);
+  double RotaryWingParams::*members[] = {
+      &RotaryWingParams::blade_profile_power_w, &RotaryWingParams::induced_power_w,
+      &RotaryWingParams::tip_speed_mps,         &RotaryWingParams::mean_induced_velocity_mps,
+      &RotaryWingParams::fuselage_drag_ratio,   &RotaryWingParams::air_density_kgpm3,
+      &RotaryWingParams::rotor_solidity,        &RotaryWingParams::rotor_disc_area_m2};
+  for (auto member : members) {
+    RotaryWingParams changed = base;
+    changed.*member *= 1.5;
+    EXPECT_NE(propulsion_power_w(changed, 5.0), p5);
+  }
+}
+
+TEST(Propulsion, HandComputedAtTenMetresPerSecond) {
+  // P0 (1 + 3*100/96^2) + Pi sqrt(sqrt(1 + 10^4/(4*7.5^4)) - 100/(2*7.5^2)) + 0.5*0.9*1.225*0.1*0.181*1000
+  const double blade = 29.4 * (1.0 + 300.0 / 9216.0);
+  const double induced = 206.5 * std::sqrt(std::sqrt(1.0 + 10000.0 / (4.0 * 3164.0625)) - 100.0 / 112.5);
+  const double parasite = 0.5 * 0.9 * 1.225 * 0.1 * 0.181 * 1000.0;
+  EXPECT_NEAR(propulsion_power_w(RotaryWingParams{}, 10.0), blade + induced + parasite, 1e-12);
+}
+
+TEST(Revenue, HandComputed) {
+  // 30 * 3 - 7.5 * 5 * 10 - 0.1 * 1000 = 90 - 375 - 100
+  EXPECT_DOUBLE_EQ(revenue(RevenueWeights{}, 3, 5, 10.0, 1000.0), -385.0);
+  EXPECT_DOUBLE_EQ(revenue(RevenueWeights{30000, 7.5, 0.1}, 4, 0, 2.0, 50.0), 120000.0 - 5.0);
+}
+
+namespace {
+DecisionProblem three_nodes(double service_time_s = 0.0) {
+  DecisionProblem::Config c;
+  c.nodes = {{{30.0, 40.0}, 3, service_time_s}, {{30.0, 0.0}, 1, service_time_s}, {{0.0, 80.0}, 4, service_time_s}};
+  return DecisionProblem(c);
+}
+}  // namespace
+
+TEST(DecisionProblem, InitialState) {
+  const DecisionProblem p = three_nodes();
+  const State s = p.initial_state();
+  EXPECT_EQ(s.location, 0);
+  EXPECT_EQ(s.waiting_mask, 0b111u);
+  EXPECT_EQ(s.priority_sum, 8);
+  EXPECT_EQ(s.key, 3u + 1u * 5 + 4u * 25);  // location 0, Omega = (3, 1, 4) in base 5
+  EXPECT_EQ(p.state_count(), 4u * 125u);
+  EXPECT_FALSE(DecisionProblem::is_terminal(s));
+}
+
+TEST(DecisionProblem, TransitionsMatchFreshStates) {
+  const DecisionProblem p = three_nodes();
+  const State s0 = p.initial_state();
+  const State s1 = p.next_state(s0, 2);
+  EXPECT_EQ(s1.location, 3);
+  EXPECT_EQ(s1.priority[2], 0);
+  EXPECT_EQ(s1.priority_sum, 4);
+  EXPECT_EQ(s1.waiting_mask, 0b011u);
+  const std::vector<int> omega{3, 1, 0};
+  EXPECT_EQ(s1.key, p.initial_state(omega, 3).key);
+  const State s2 = p.next_state(p.next_state(s1, 0), 1);
+  EXPECT_TRUE(DecisionProblem::is_terminal(s2));
+  EXPECT_EQ(s2.key, p.initial_state(std::vector<int>{0, 0, 0}, 2).key);
+  EXPECT_LT(s2.key, p.state_count());
+}
+
+TEST(DecisionProblem, LegsAndRevenueByHand) {
+  const DecisionProblem p = three_nodes();
+  const Leg& leg = p.leg(0, 0);  // start (0,0) to (30,40): 50 m
+  EXPECT_DOUBLE_EQ(leg.distance_m, 50.0);
+  EXPECT_DOUBLE_EQ(leg.flight_s, 10.0);
+  EXPECT_DOUBLE_EQ(leg.hover_s, 0.0);
+  EXPECT_NEAR(leg.energy_j, 2158.36, 1e-2);
+  EXPECT_DOUBLE_EQ(p.leg(1, 1).distance_m, 40.0);  // node-1 (30,40) to node-2 (30,0)
+
+  // Serving node-1 (sp 3) first: the others wait with 1 + 4 = 5 for 10 s.
+  const StepOutcome step = p.step(p.initial_state(), 0);
+  EXPECT_DOUBLE_EQ(step.revenue, 30.0 * 3 - 7.5 * 5 * 10.0 - 0.1 * leg.energy_j);
+}
+
+TEST(DecisionProblem, ServiceTimeHoversAtHoverPower) {
+  const double service_s = upload_time_s(10000.0, 250000.0, 0.01);  // 0.32 s + 0.01 s
+  EXPECT_DOUBLE_EQ(service_s, 0.33);
+  const DecisionProblem p = three_nodes(service_s);
+  const Leg& leg = p.leg(0, 0);
+  EXPECT_DOUBLE_EQ(leg.hover_s, service_s);
+  EXPECT_DOUBLE_EQ(leg.energy_j, p.flight_power_w() * 10.0 + p.hover_power_w() * service_s);
+  EXPECT_DOUBLE_EQ(p.step(p.initial_state(), 0).revenue, 90.0 - 7.5 * 5 * (10.0 + service_s) - 0.1 * leg.energy_j);
+}
+
+TEST(DecisionProblem, RejectsBadConfigurations) {
+  DecisionProblem::Config none;
+  EXPECT_THROW(DecisionProblem{none}, InputError);
+  DecisionProblem::Config bad_priority;
+  bad_priority.nodes = {{{0.0, 1.0}, 5, 0.0}};
+  EXPECT_THROW(DecisionProblem{bad_priority}, InputError);
+  DecisionProblem::Config bad_speed;
+  bad_speed.nodes = {{{0.0, 1.0}, 1, 0.0}};
+  bad_speed.speed_mps = 0.0;
+  EXPECT_THROW(DecisionProblem{bad_speed}, InputError);
+}
+
+TEST(DecisionProblem, LargeProblemsHaveNoKeys) {
+  DecisionProblem::Config c;
+  for (int i = 0; i < 30; ++i) c.nodes.push_back({{10.0 * i, 0.0}, 1, 0.0});
+  const DecisionProblem p(c);
+  EXPECT_FALSE(p.keyed());
+  EXPECT_EQ(p.initial_state().waiting_mask, (std::uint64_t{1} << 30) - 1);
+}
+
+TEST(NodeBattery, IntegratesPiecewiseConstantPowerExactly) {
+  NodeBattery battery(NodeEnergyParams{100.0, 0.5, 2.0}, 10.0);
+  EXPECT_DOUBLE_EQ(battery.residual_j(30.0), 100.0 - 0.5 * 20.0);
+  battery.set_power(40.0, 2.0);  // idle until 40 s, then transmitting
+  EXPECT_DOUBLE_EQ(battery.residual_j(44.0), 100.0 - 0.5 * 30.0 - 2.0 * 4.0);
+  battery.set_power(44.0, 0.5);
+  EXPECT_DOUBLE_EQ(battery.residual_j(1000.0), 0.0);  // empty, never negative
+}
+
+TEST(EpsilonSchedule, PaperSchedule) {
+  const EpsilonSchedule paper;
+  EXPECT_EQ(paper.at(1), 1.0);
+  EXPECT_EQ(paper.at(1000), 1.0);
+  EXPECT_DOUBLE_EQ(paper.at(1001), 5399.0 / 5400.0);
+  EXPECT_DOUBLE_EQ(paper.at(3700), 0.5);
+  EXPECT_EQ(paper.at(6400), 0.0);
+  EXPECT_EQ(paper.at(8000), 0.0);
+  const EpsilonSchedule step{10, 10};
+  EXPECT_EQ(step.at(10), 1.0);
+  EXPECT_EQ(step.at(11), 0.0);
+}

@@ -1,0 +1,299 @@
+// Unit tests of the policies in the engine-free model world: greedy by hand, the exact optimum against
+// brute force, the learners against the optimum under the paper's schedule, the registry.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <numeric>
+
+#include "test_support.hpp"
+#include "uavsim/common/errors.hpp"
+#include "uavsim/policy/double_q.hpp"
+#include "uavsim/policy/greedy.hpp"
+#include "uavsim/policy/optimal.hpp"
+#include "uavsim/policy/q_learning.hpp"
+#include "uavsim/policy/q_table.hpp"
+#include "uavsim/policy/random_policy.hpp"
+#include "uavsim/policy/registry.hpp"
+#include "uavsim/run/model_world.hpp"
+#include "uavsim/run/training.hpp"
+
+using namespace uavsim;
+
+namespace {
+
+std::vector<int> greedy_order(const DecisionProblem& problem) {
+  GreedyPolicy greedy(problem);
+  ModelWorld world(problem);
+  PolicyRecord record;
+  train_and_evaluate(problem, 0.95, TrainingSchedule{0, {}}, greedy, world, record);
+  return record.evaluation.order;
+}
+
+/// sum_k gamma^k R_k of serving the nodes in `order`, from the initial state.
+double discounted_return(const DecisionProblem& problem, const std::vector<int>& order, double gamma) {
+  State s = problem.initial_state();
+  double total = 0.0;
+  double discount = 1.0;
+  for (int node : order) {
+    total += discount * problem.step(s, node).revenue;
+    discount *= gamma;
+    s = problem.next_state(s, node);
+  }
+  return total;
+}
+
+double brute_force_optimum(const DecisionProblem& problem, double gamma) {
+  std::vector<int> order(problem.node_count());
+  std::iota(order.begin(), order.end(), 0);
+  double best = -INFINITY;
+  do {
+    best = std::max(best, discounted_return(problem, order, gamma));
+  } while (std::next_permutation(order.begin(), order.end()));
+  return best;
+}
+
+DecisionProblem::Config layout(std::vector<std::pair<double, double>> positions, std::vector<int> priorities) {
+  DecisionProblem::Config c;
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    c.nodes.push_back({{positions[i].first, positions[i].second}, priorities[i], 0.0});
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST(Greedy, NearestFirstIgnoringPriority) {
+  const DecisionProblem p(layout({{100, 0}, {10, 0}, {50, 0}, {0, 300}}, {4, 1, 1, 4}));
+  EXPECT_EQ(greedy_order(p), (std::vector<int>{1, 2, 0, 3}));
+}
+
+TEST(Greedy, TiesGoToTheLowestIndex) {
+  // node-2 and node-3 are both 50 m from the start; from node-2, node-4 and node-5 are both 50 m away.
+  const DecisionProblem p(layout({{100, 100}, {50, 0}, {0, 50}, {80, 40}, {50, -50}}, {1, 2, 3, 4, 1}));
+  EXPECT_EQ(greedy_order(p), (std::vector<int>{1, 3, 0, 2, 4}));
+  // Exact ties on a symmetric layout.
+  const DecisionProblem sym(layout({{0, 10}, {10, 0}}, {1, 1}));
+  EXPECT_EQ(greedy_order(sym), (std::vector<int>{0, 1}));
+}
+
+TEST(Optimal, EqualsBruteForceOnRandomSmallInstances) {
+  Rng rng(2024);
+  const RevenueWeights weight_sets[] = {{30, 7.5, 0.1}, {30000, 7.5, 0.1}, {30, 750, 0.1}, {30, 7.5, 100}};
+  for (int trial = 0; trial < 40; ++trial) {
+    const int n = 2 + trial % 6;  // 2..7 nodes
+    const double gamma = trial % 5 == 0 ? 1.0 : 0.95 - 0.2 * (trial % 3);
+    const DecisionProblem p(test::random_grid_problem(rng, n, 6, weight_sets[trial % 4]));
+    OptimalPolicy optimal(p, gamma);
+    const double exact = brute_force_optimum(p, gamma);
+    EXPECT_NEAR(optimal.value(p.initial_state()), exact, 1e-9 * std::abs(exact)) << "trial " << trial;
+
+    // Following its own choices achieves that value.
+    ModelWorld world(p);
+    PolicyRecord record;
+    train_and_evaluate(p, gamma, TrainingSchedule{0, {}}, optimal, world, record);
+    EXPECT_NEAR(record.evaluation.totals.discounted_return, exact, 1e-9 * std::abs(exact)) << "trial " << trial;
+  }
+}
+
+TEST(Optimal, RebuildsForNewPriorities) {
+  const DecisionProblem p(layout({{10, 0}, {200, 0}}, {1, 1}));
+  OptimalPolicy optimal(p, 0.95);
+  EXPECT_EQ(optimal.choose(p.initial_state()), 0);
+  // With node-2 at very high priority and a large w1-like incentive the choice may change; the value must
+  // equal brute force over the same priorities.
+  const State changed = p.initial_state(std::vector<int>{1, 4});
+  const double v = optimal.value(changed);
+  const double serve_1_first = p.step(changed, 0).revenue + 0.95 * p.step(p.next_state(changed, 0), 1).revenue;
+  const double serve_2_first = p.step(changed, 1).revenue + 0.95 * p.step(p.next_state(changed, 1), 0).revenue;
+  EXPECT_DOUBLE_EQ(v, std::max(serve_1_first, serve_2_first));
+}
+
+TEST(Optimal, RefusesTooManyNodes) {
+  DecisionProblem::Config c;
+  for (int i = 0; i < 23; ++i) c.nodes.push_back({{10.0 * i, 0.0}, 1, 0.0});
+  const DecisionProblem p(c);
+  EXPECT_THROW(OptimalPolicy(p, 0.95), InputError);
+}
+
+namespace {
+/// How many of `scenarios` generated 6-node problems `make` gets within 1% of the optimum's discounted
+/// return, trained under the paper's schedule (8000 episodes, epsilon 1 to 1000, 0 at 6400).
+template <class Make>
+int within_one_percent_of_optimal(int scenarios, std::uint64_t seed, Make make) {
+  Rng layouts(seed);
+  int hits = 0;
+  for (int i = 0; i < scenarios; ++i) {
+    const DecisionProblem p(test::random_grid_problem(layouts, 6));
+    const double optimum = OptimalPolicy(p, 0.95).value(p.initial_state());
+    Rng rng = Rng::for_stream(seed, "learner-" + std::to_string(i));
+    auto learner = make(p, rng);
+    ModelWorld world(p);
+    PolicyRecord record;
+    train_and_evaluate(p, 0.95, TrainingSchedule{}, *learner, world, record);
+    const double achieved = record.evaluation.totals.discounted_return;
+    if (std::abs(achieved - optimum) <= 0.01 * std::abs(optimum)) ++hits;
+  }
+  return hits;
+}
+}  // namespace
+
+TEST(DoubleQ, RandomSelectorReachesTheOptimumOnNineteenOfTwenty) {
+  const int hits = within_one_percent_of_optimal(20, 7, [](const DecisionProblem& p, Rng& rng) {
+    return std::make_unique<DoubleQPolicy>(p, LearningParams{}, DoubleQPolicy::Selector::random, rng);
+  });
+  EXPECT_GE(hits, 19);
+}
+
+TEST(DoubleQ, AlgorithmOneAsPrintedFallsShort) {
+  // The measured finding of docs/model.md: toggling the table after every step leaves each table blind to
+  // half the depths, and the printed variant reaches the optimum far less often than van Hasselt's.
+  auto count = [](DoubleQPolicy::Selector selector) {
+    return within_one_percent_of_optimal(20, 7, [selector](const DecisionProblem& p, Rng& rng) {
+      return std::make_unique<DoubleQPolicy>(p, LearningParams{}, selector, rng);
+    });
+  };
+  const int alternate = count(DoubleQPolicy::Selector::alternate);
+  const int random = count(DoubleQPolicy::Selector::random);
+  RecordProperty("alternate_within_1pct", alternate);
+  RecordProperty("random_within_1pct", random);
+  std::printf("within 1%% of the optimum: alternate %d/20, random %d/20\n", alternate, random);
+  EXPECT_LT(alternate, random);
+  EXPECT_LE(alternate, 15);
+}
+
+TEST(QLearning, ReachesTheOptimumOnMostScenarios) {
+  const int hits = within_one_percent_of_optimal(10, 11, [](const DecisionProblem& p, Rng& rng) {
+    return std::make_unique<QLearningPolicy>(p, LearningParams{}, rng);
+  });
+  EXPECT_GE(hits, 9);
+}
+
+TEST(Learners, SameSeedSameResult) {
+  Rng layouts(3);
+  const DecisionProblem p(test::random_grid_problem(layouts, 6));
+  auto run = [&](std::uint64_t seed) {
+    Rng rng(seed);
+    DoubleQPolicy policy(p, LearningParams{}, DoubleQPolicy::Selector::random, rng);
+    ModelWorld world(p);
+    PolicyRecord record;
+    train_and_evaluate(p, 0.95, TrainingSchedule{500, {100, 400}}, policy, world, record);
+    std::vector<double> revenues;
+    for (const EpisodeRow& row : record.episodes) revenues.push_back(row.totals.revenue);
+    return revenues;
+  };
+  EXPECT_EQ(run(5), run(5));
+  EXPECT_NE(run(5), run(6));
+}
+
+TEST(QTable, HashedTableLearnsWhatTheDenseOneLearns) {
+  QTable dense(1000, 4);
+  QTable hashed(1000, 4, 0);
+  EXPECT_TRUE(dense.dense());
+  EXPECT_FALSE(hashed.dense());
+  EXPECT_EQ(hashed.find(17), nullptr);
+  EXPECT_EQ(dense.find(17)[2], 0.0);
+  for (std::uint64_t key : {17u, 999u, 3u, 17u}) {
+    dense.values(key)[key % 4] += 1.5;
+    hashed.values(key)[key % 4] += 1.5;
+  }
+  for (std::uint64_t key : {17u, 999u, 3u}) {
+    for (int a = 0; a < 4; ++a) EXPECT_EQ(dense.find(key)[a], hashed.find(key)[a]);
+  }
+  EXPECT_EQ(hashed.stored_states(), 3u);
+  EXPECT_EQ(dense.find(17)[1], 3.0);
+}
+
+TEST(Random, ChoosesOnlyWaitingNodesAndAllOfThem) {
+  const DecisionProblem p(layout({{10, 0}, {20, 0}, {30, 0}, {40, 0}}, {1, 2, 3, 4}));
+  Rng rng(1);
+  RandomPolicy random(rng);
+  const State s = p.next_state(p.initial_state(), 1);
+  std::vector<int> seen(4, 0);
+  for (int i = 0; i < 3000; ++i) ++seen[random.choose(s)];
+  EXPECT_EQ(seen[1], 0);
+  for (int node : {0, 2, 3}) EXPECT_NEAR(seen[node], 1000, 120);
+}
+
+TEST(Registry, BuiltInsAreRegistered) {
+  for (const char* name : {"greedy", "double-q", "q-learning", "random", "optimal"}) {
+    EXPECT_NE(PolicyRegistry::global().find(name), nullptr) << name;
+  }
+  EXPECT_EQ(PolicyRegistry::section_of("double-q"), "double_q");
+}
+
+TEST(Registry, UnknownNameListsTheValidOnes) {
+  try {
+    PolicyRegistry::global().at("dqn");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("'dqn'"), std::string::npos);
+    EXPECT_NE(message.find("double-q, greedy, optimal, q-learning, random"), std::string::npos);
+  }
+}
+
+namespace {
+class FarthestFirst final : public Policy {
+ public:
+  explicit FarthestFirst(const DecisionProblem& p) : p_(p) {}
+  int choose(const State& s) override {
+    int best = -1;
+    for_each_node(s.waiting_mask, [&](int n) {
+      if (best < 0 || p_.leg(s.location, n).distance_m > p_.leg(s.location, best).distance_m) best = n;
+    });
+    return best;
+  }
+
+ private:
+  const DecisionProblem& p_;
+};
+}  // namespace
+
+TEST(Registry, AUserPolicyIsOneClassAndOneRegistration) {
+  PolicyRegistry registry;
+  registry.add({"farthest", "farthest node first", {},
+                [](const PolicyContext& c) { return std::make_unique<FarthestFirst>(c.problem); }});
+  EXPECT_THROW(registry.add({"farthest", "again", {}, [](const PolicyContext& c) {
+                               return std::make_unique<FarthestFirst>(c.problem);
+                             }}),
+               InputError);
+  EXPECT_THROW(registry.add({"Bad Name", "", {}, [](const PolicyContext& c) {
+                               return std::make_unique<FarthestFirst>(c.problem);
+                             }}),
+               InputError);
+  const DecisionProblem p(layout({{10, 0}, {100, 0}, {50, 0}}, {1, 1, 1}));
+  Rng rng(1);
+  const PolicyOptions options;
+  auto policy = registry.at("farthest").make(PolicyContext{p, LearningParams{}, options, rng});
+  ModelWorld world(p);
+  PolicyRecord record;
+  train_and_evaluate(p, 0.95, TrainingSchedule{0, {}}, *policy, world, record);
+  EXPECT_EQ(record.evaluation.order, (std::vector<int>{1, 0, 2}));
+}
+
+TEST(EpisodeRunner, RejectsAPolicyThatPicksAServedNode) {
+  class Stubborn final : public Policy {
+   public:
+    int choose(const State&) override { return 0; }
+  };
+  const DecisionProblem p(layout({{10, 0}, {20, 0}}, {1, 1}));
+  Stubborn stubborn;
+  ModelWorld world(p);
+  PolicyRecord record;
+  EXPECT_THROW(train_and_evaluate(p, 0.95, TrainingSchedule{0, {}}, stubborn, world, record), InputError);
+}
+
+TEST(Rng, StreamsAreStableAndIndependent) {
+  Rng a = Rng::for_stream(1, "double-q");
+  Rng b = Rng::for_stream(1, "double-q");
+  Rng c = Rng::for_stream(1, "greedy");
+  const auto x = a.uniform01();
+  EXPECT_EQ(x, b.uniform01());
+  EXPECT_NE(x, c.uniform01());
+  EXPECT_GE(x, 0.0);
+  EXPECT_LT(x, 1.0);
+  Rng d(9);
+  for (int i = 0; i < 1000; ++i) EXPECT_LT(d.below(7), 7u);
+}

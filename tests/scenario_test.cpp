@@ -1,0 +1,184 @@
+// The scenario reader: the shipped files, overrides, and one error per kind of bad input, each naming
+// where it is (file and line, or the command line), the key and the value.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "uavsim/common/errors.hpp"
+#include "uavsim/run/mission.hpp"
+#include "uavsim/scenario/scenario_reader.hpp"
+
+using namespace uavsim;
+
+namespace {
+
+Scenario read_text(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  std::istringstream in(text);
+  return read_scenario(in, "test.ini", overrides);
+}
+
+/// The InputError message that reading `text` with `overrides` raises ("" if none).
+std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    read_text(text, overrides);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const std::string kMinimal = "[nodes]\nnode = 25 25 1\nnode = 75 25 4\n";
+
+}  // namespace
+
+TEST(ScenarioReader, ShippedScenariosReadAsDocumented) {
+  for (const char* file : {"paper-scenario1.ini", "paper-scenario2.ini"}) {
+    std::ifstream in(std::string(UAVSIM_SOURCE_DIR "/scenarios/") + file);
+    const Scenario s = read_scenario(in, file);
+    EXPECT_EQ(s.nodes.size(), 6u) << file;
+    EXPECT_EQ(s.policies, (std::vector<std::string>{"greedy", "double-q"}));
+    EXPECT_EQ(s.training.schedule.episodes, 8000);
+    EXPECT_EQ(s.training.schedule.epsilon.hold_episodes, 1000);
+    EXPECT_EQ(s.training.schedule.epsilon.zero_episode, 6400);
+    EXPECT_EQ(s.revenue.w1, 30.0);
+    EXPECT_EQ(s.revenue.w2, 7.5);
+    EXPECT_EQ(s.revenue.w3, 0.1);
+    // Distinct cell centres of a 6 x 6 grid of 50 m cells, priorities 1..4.
+    std::set<std::pair<double, double>> cells;
+    for (const NodeSpec& n : s.nodes) {
+      EXPECT_EQ(std::fmod(n.position_m.x() - 25.0, 50.0), 0.0);
+      EXPECT_EQ(std::fmod(n.position_m.y() - 25.0, 50.0), 0.0);
+      EXPECT_LT(n.position_m.x(), 300.0);
+      EXPECT_LT(n.position_m.y(), 300.0);
+      EXPECT_GE(n.priority, 1);
+      EXPECT_LE(n.priority, 4);
+      cells.insert({n.position_m.x(), n.position_m.y()});
+    }
+    EXPECT_EQ(cells.size(), 6u) << file;
+  }
+}
+
+TEST(ScenarioReader, DefaultsAreThePapers) {
+  const Scenario s = read_text(kMinimal);
+  EXPECT_EQ(s.uav.speed_mps, 5.0);
+  EXPECT_EQ(s.uav.rotor.blade_profile_power_w, 29.4);
+  EXPECT_EQ(s.uav.rotor.induced_power_w, 206.5);
+  EXPECT_EQ(s.training.learning.alpha, 0.5);
+  EXPECT_EQ(s.training.learning.gamma, 0.95);
+  EXPECT_EQ(s.node_settings.data_bytes, 0.0);
+  EXPECT_EQ(s.policy_options.at("double_q").text("selector"), "random");
+}
+
+TEST(ScenarioReader, EmbeddedDefaultIsPaperScenarioOne) {
+  std::ifstream in(UAVSIM_SOURCE_DIR "/scenarios/paper-scenario1.ini");
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(text.str(), default_scenario_text());
+  const Invocation invocation = parse_command_line({});
+  EXPECT_EQ(invocation.scenario.name, "paper-scenario-1");
+  EXPECT_EQ(invocation.scenario.policies, (std::vector<std::string>{"greedy", "double-q"}));
+}
+
+TEST(ScenarioReader, CommandLineWins) {
+  const Scenario s = read_text("seed = 4\n[revenue]\nw1 = 30\n" + kMinimal,
+                               {"revenue.w1=30000", "nodes.node=1 2 3", "double_q.selector=alternate"});
+  EXPECT_EQ(s.revenue.w1, 30000.0);
+  EXPECT_EQ(s.seed, 4u);
+  ASSERT_EQ(s.nodes.size(), 1u);  // the command line's node list replaces the file's
+  EXPECT_EQ(s.nodes[0].priority, 3);
+  EXPECT_EQ(s.policy_options.at("double_q").text("selector"), "alternate");
+}
+
+TEST(ScenarioReader, CommentsSectionsAndPositions) {
+  const Scenario s = read_text("name = x # trailing comment\n# a comment\n\n[uav]\nstart_m = 10 -5\n" + kMinimal);
+  EXPECT_EQ(s.name, "x");
+  EXPECT_EQ(s.uav.start_m.x(), 10.0);
+  EXPECT_EQ(s.uav.start_m.y(), -5.0);
+  EXPECT_EQ(s.nodes[1].position_m.x(), 75.0);
+}
+
+TEST(ScenarioReader, ErrorsNameTheLineTheKeyAndTheValue) {
+  struct Case {
+    std::string text;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {"[uav]\nspeed_mps = 0\n" + kMinimal, "test.ini:2: uav.speed_mps = '0': must be > 0"},
+      {"[uav]\nspeed_mps = fast\n" + kMinimal, "test.ini:2: uav.speed_mps = 'fast': not a number"},
+      {"[uav]\nwings = 4\n" + kMinimal, "test.ini:2: unknown key 'uav.wings'"},
+      {"[uav]\nspeed_mps 5\n" + kMinimal, "test.ini:2: malformed line 'speed_mps 5'"},
+      {"[uav\nspeed_mps = 5\n" + kMinimal, "test.ini:1: malformed line '[uav'"},
+      {"seed = 1\nseed = 2\n" + kMinimal, "test.ini:2: seed is given more than once (first at line 1)"},
+      {"[nodes]\nnode = 25 25 5\n", "test.ini:2: nodes.node = '25 25 5': priority must be 1..4"},
+      {"[nodes]\nnode = 25 25\n", "test.ini:2: nodes.node = '25 25': expected 'x_m y_m priority'"},
+      {"[nodes]\nnode = 25 25 0\n", "priority must be 1..4"},
+      {"[uav]\nspeed_mps = 5\n", "nodes.node = '': the scenario needs at least one node"},
+      {"[training]\nalpha = 0\n" + kMinimal, "test.ini:2: training.alpha = '0': must be in (0, 1]"},
+      {"[training]\nalpha = 1.5\n" + kMinimal, "training.alpha = '1.5': must be in (0, 1]"},
+      {"[training]\ngamma = -0.1\n" + kMinimal, "training.gamma = '-0.1': must be in [0, 1]"},
+      {"[training]\ngamma = 1.01\n" + kMinimal, "training.gamma = '1.01': must be in [0, 1]"},
+      {"[training]\nepisodes = -1\n" + kMinimal, "training.episodes = '-1': must be in 0..100000000"},
+      {"[training]\nepisodes = 2.5\n" + kMinimal, "training.episodes = '2.5': not an integer"},
+      {"[training]\nepsilon_hold = 5000\nepsilon_zero = 4000\n" + kMinimal,
+       "test.ini:2: training.epsilon_hold = '5000': must be <= training.epsilon_zero (4000)"},
+      {"[revenue]\nw2 = inf\n" + kMinimal, "test.ini:2: revenue.w2 = 'inf': must be finite"},
+      {"[revenue]\nw3 = nan\n" + kMinimal, "revenue.w3 = 'nan': must be finite"},
+      {"policy = greedy,dqn\n" + kMinimal, "test.ini:1: policy = 'greedy,dqn': unknown policy 'dqn': valid policies are"},
+      {"[radio]\nrate_bps = 0\n" + kMinimal, "radio.rate_bps = '0': must be > 0"},
+      {"[nodes]\ndata_bytes = -1\nnode = 1 1 1\n", "nodes.data_bytes = '-1': must be >= 0"},
+      {"[uav]\nstart_m = 0\n" + kMinimal, "uav.start_m = '0': expected 'x y' in metres"},
+      {"seed = -3\n" + kMinimal, "seed = '-3': must be in 0.."},
+  };
+  for (const Case& c : cases) {
+    const std::string message = error_of(c.text);
+    EXPECT_NE(message.find(c.expected), std::string::npos) << "got: " << message << "\nexpected: " << c.expected;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << "one line: " << message;
+  }
+}
+
+TEST(ScenarioReader, CommandLineErrorsSaySo) {
+  EXPECT_EQ(error_of(kMinimal, {"uav.speed_mps=-2"}), "command line: uav.speed_mps = '-2': must be > 0");
+  EXPECT_NE(error_of(kMinimal, {"uav.wings=2"}).find("command line: unrecognised option '--uav.wings=2'"),
+            std::string::npos);
+  EXPECT_NE(error_of(kMinimal, {"rev=2"}).find("unrecognised option"), std::string::npos);  // no abbreviations
+}
+
+TEST(ScenarioReader, PolicyOptionsAreCheckedWhenThePolicyIsBuilt) {
+  SettingSources sources;
+  std::istringstream in("[double_q]\nselector = sometimes\n" + kMinimal);
+  const Scenario s = read_scenario(in, "test.ini", {}, &sources);
+  const DecisionProblem problem(problem_config(s, radio_service_times_s(s)));
+  Recorder recorder;
+  try {
+    make_policy_runs(s, problem, recorder);
+    FAIL() << "no error";
+  } catch (const SettingError& e) {
+    EXPECT_EQ(sources.describe(e), "test.ini:2: double_q.selector = 'sometimes': must be one of random, alternate");
+  }
+}
+
+TEST(CommandLine, RunOptionsAndSimGridArguments) {
+  const Invocation i = parse_command_line({"--output=out/x", "--cfg=network/model:LV08", "--log=uavsim.thres:verbose",
+                                           "--revenue.w2=750", "--quiet"});
+  EXPECT_EQ(i.options.output_dir, "out/x");
+  EXPECT_TRUE(i.options.quiet);
+  EXPECT_EQ(i.options.simgrid_args, (std::vector<std::string>{"--cfg=network/model:LV08", "--log=uavsim.thres:verbose"}));
+  EXPECT_EQ(i.scenario.revenue.w2, 750.0);
+  EXPECT_TRUE(parse_command_line({"--policy=help"}).options.list_policies);
+  EXPECT_TRUE(parse_command_line({"--help"}).options.help);
+  EXPECT_THROW(parse_command_line({"a.ini", "b.ini"}), InputError);
+  EXPECT_THROW(parse_command_line({"/no/such/file.ini"}), InputError);
+}
+
+TEST(CommandLine, PlatformPathsAreRelativeToTheScenarioFile) {
+  const std::string dir = ::testing::TempDir() + "uavsim-platform-test";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/s.ini") << "platform = field.xml\n" << kMinimal;
+  EXPECT_EQ(parse_command_line({dir + "/s.ini"}).scenario.platform_file, dir + "/field.xml");
+  EXPECT_EQ(parse_command_line({dir + "/s.ini", "--platform=other.xml"}).scenario.platform_file, "other.xml");
+}
