@@ -297,3 +297,33 @@ TEST(Rng, StreamsAreStableAndIndependent) {
   Rng d(9);
   for (int i = 0; i < 1000; ++i) EXPECT_LT(d.below(7), 7u);
 }
+
+TEST(TrainingMonitor, SeesEveryEpisodeAndCanStopTraining) {
+  class StopAt final : public TrainingMonitor {
+   public:
+    explicit StopAt(int stop) : stop_(stop) {}
+    void on_episode(const std::string& policy, int done, int total) override {
+      EXPECT_EQ(policy, "double-q");
+      EXPECT_EQ(total, 500);
+      EXPECT_EQ(done, seen_ + 1);
+      seen_ = done;
+    }
+    bool stop_requested() const override { return seen_ >= stop_; }
+    int seen_ = 0;
+
+   private:
+    int stop_;
+  };
+  const DecisionProblem p(layout({{10, 0}, {20, 0}, {30, 5}}, {1, 2, 3}));
+  Rng rng(1);
+  DoubleQPolicy policy(p, LearningParams{}, DoubleQPolicy::Selector::random, rng);
+  ModelWorld world(p);
+  PolicyRecord record;
+  record.policy = "double-q";
+  StopAt monitor(120);
+  train_and_evaluate(p, 0.95, TrainingSchedule{500, {100, 400}}, policy, world, record, &monitor);
+  EXPECT_EQ(monitor.seen_, 120);
+  EXPECT_EQ(record.episodes.size(), 120u);
+  EXPECT_TRUE(record.interrupted);
+  EXPECT_TRUE(record.evaluation.order.empty());
+}

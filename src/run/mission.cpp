@@ -21,10 +21,12 @@ std::vector<PolicyRun> make_policy_runs(const Scenario& scenario, const Decision
   return runs;
 }
 
-void run_policies(const Scenario& scenario, const DecisionProblem& problem, std::vector<PolicyRun>& runs, World& world) {
+void run_policies(const Scenario& scenario, const DecisionProblem& problem, std::vector<PolicyRun>& runs, World& world,
+                  TrainingMonitor* monitor) {
   for (PolicyRun& run : runs) {
     train_and_evaluate(problem, scenario.training.learning.gamma, scenario.training.schedule, *run.policy, world,
-                       *run.record);
+                       *run.record, monitor);
+    if (run.record->interrupted) break;
   }
 }
 

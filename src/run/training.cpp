@@ -6,7 +6,7 @@
 namespace uavsim {
 
 void train_and_evaluate(const DecisionProblem& problem, double gamma, const TrainingSchedule& schedule, Policy& policy,
-                        World& world, PolicyRecord& record) {
+                        World& world, PolicyRecord& record, TrainingMonitor* monitor) {
   const EpisodeRunner runner(problem, gamma);
   EpisodeResult result;
 
@@ -25,8 +25,16 @@ void train_and_evaluate(const DecisionProblem& problem, double gamma, const Trai
     row.order_size = static_cast<std::uint32_t>(result.order.size());
     record.orders.insert(record.orders.end(), result.order.begin(), result.order.end());
     record.training_decisions += result.totals.decisions;
+    if (monitor != nullptr) {
+      monitor->on_episode(record.policy, episode, episodes);
+      if (monitor->stop_requested()) {
+        record.interrupted = true;
+        break;
+      }
+    }
   }
   record.training_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  if (record.interrupted) return;
 
   runner.run(policy, world, EpisodeContext{0, 0.0, false}, true, result);
   Evaluation& evaluation = record.evaluation;

@@ -43,7 +43,7 @@ Simulation::Simulation(const Scenario& scenario, const std::vector<std::string>&
 
 Simulation::~Simulation() = default;
 
-Recorder Simulation::run() {
+Recorder Simulation::run(TrainingMonitor* monitor) {
   Recorder recorder;
   std::vector<PolicyRun> runs = make_policy_runs(scenario_, *problem_, recorder);
 
@@ -59,7 +59,7 @@ Recorder Simulation::run() {
   bool finished = false;
   sg4::Actor::create("uav", hosts_.uav, [&] {
     try {
-      run_policies(scenario_, *problem_, runs, world);
+      run_policies(scenario_, *problem_, runs, world, monitor);
       finished = true;
     } catch (...) {
       failure = std::current_exception();

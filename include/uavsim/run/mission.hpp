@@ -8,6 +8,7 @@
 
 #include "uavsim/common/rng.hpp"
 #include "uavsim/run/recorder.hpp"
+#include "uavsim/run/training.hpp"
 #include "uavsim/run/world.hpp"
 #include "uavsim/scenario/scenario.hpp"
 
@@ -23,7 +24,8 @@ struct PolicyRun {
 /// each recording into `recorder`.
 std::vector<PolicyRun> make_policy_runs(const Scenario& scenario, const DecisionProblem& problem, Recorder& recorder);
 
-/// Trains and evaluates each run in `world`, in order.
-void run_policies(const Scenario& scenario, const DecisionProblem& problem, std::vector<PolicyRun>& runs, World& world);
+/// Trains and evaluates each run in `world`, in order; stops at the first run the monitor interrupts.
+void run_policies(const Scenario& scenario, const DecisionProblem& problem, std::vector<PolicyRun>& runs, World& world,
+                  TrainingMonitor* monitor = nullptr);
 
 }  // namespace uavsim

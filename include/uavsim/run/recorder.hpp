@@ -60,6 +60,7 @@ struct PolicyRecord {
   std::vector<std::uint8_t> orders;  ///< the training episodes' service orders, back to back
   double training_wall_s = 0.0;
   std::uint64_t training_decisions = 0;
+  bool interrupted = false;  ///< training was stopped before its last episode; no evaluation
   Evaluation evaluation;
 
   std::span<const std::uint8_t> order_of(const EpisodeRow& row) const {

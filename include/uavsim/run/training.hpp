@@ -2,18 +2,36 @@
 // A policy's whole run: training episodes (learners only) under the epsilon schedule, then one
 // evaluation round with exploration off and learning frozen.
 
+#include <string>
+
 #include "uavsim/run/episode.hpp"
 #include "uavsim/run/epsilon_schedule.hpp"
 
 namespace uavsim {
+
+/// Watches training from outside the loop: a progress display, a request to stop (Ctrl-C). Called once
+/// per episode, never per step.
+class TrainingMonitor {
+ public:
+  virtual ~TrainingMonitor() = default;
+  /// After each training episode of `policy`: `done` of `total` episodes.
+  virtual void on_episode(const std::string& policy, int done, int total) {
+    (void)policy;
+    (void)done;
+    (void)total;
+  }
+  /// Checked after each episode; true ends training there (PolicyRecord::interrupted is then set).
+  virtual bool stop_requested() const { return false; }
+};
 
 struct TrainingSchedule {
   int episodes = 8000;      ///< training episodes (0: evaluate only)
   EpsilonSchedule epsilon;  ///< exploration over those episodes
 };
 
-/// Trains `policy` in `world` (if it learns) and evaluates it; fills `record`.
+/// Trains `policy` in `world` (if it learns) and evaluates it; fills `record`. A monitor that requests a
+/// stop ends training after the current episode and skips the evaluation.
 void train_and_evaluate(const DecisionProblem& problem, double gamma, const TrainingSchedule& schedule, Policy& policy,
-                        World& world, PolicyRecord& record);
+                        World& world, PolicyRecord& record, TrainingMonitor* monitor = nullptr);
 
 }  // namespace uavsim

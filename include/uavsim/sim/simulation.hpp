@@ -11,6 +11,7 @@
 
 #include "uavsim/model/decision_problem.hpp"
 #include "uavsim/run/recorder.hpp"
+#include "uavsim/run/training.hpp"
 #include "uavsim/scenario/scenario.hpp"
 #include "uavsim/sim/platform.hpp"
 #include "uavsim/sim/sensor_node.hpp"
@@ -32,7 +33,7 @@ class Simulation {
 
   /// Runs every policy of the scenario in the simulation and returns what was recorded. Throws what a
   /// policy threw (InputError, SettingError), or std::runtime_error if the simulation deadlocked.
-  Recorder run();
+  Recorder run(TrainingMonitor* monitor = nullptr);
 
  private:
   const Scenario& scenario_;
