@@ -85,8 +85,11 @@ grep -q "not a writable directory" <<<"$err" || fail "unwritable output: $err"
 # Listings.
 help=$("$uavsim" --policy=help) || fail "--policy=help exited $?"
 for p in greedy double-q q-learning random optimal; do grep -q "^$p\$" <<<"$help" || fail "--policy=help lacks $p"; done
-"$uavsim" --help | grep -q "revenue.w1 \[30\]" || fail "--help lacks revenue.w1 and its default"
-"$uavsim" --version | grep -Eq '^uavsim [0-9]+\.[0-9]+\.[0-9]+$' || fail "--version"
+# (captured first: grep -q closing the pipe early would make a long --help fail with SIGPIPE)
+help_text=$("$uavsim" --help) || fail "--help exited $?"
+grep -q "revenue.w1 \[30\]" <<<"$help_text" || fail "--help lacks revenue.w1 and its default"
+version=$("$uavsim" --version) || fail "--version exited $?"
+grep -Eq '^uavsim [0-9]+\.[0-9]+\.[0-9]+$' <<<"$version" || fail "--version: $version"
 
 if ((failures)); then
   echo "$failures failure(s)"
