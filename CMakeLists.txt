@@ -47,7 +47,8 @@ target_include_directories(uavsim_io PRIVATE ${UAVSIM_GENERATED})
 target_link_libraries(uavsim_io PUBLIC uavsim_model PRIVATE Boost::program_options nlohmann_json::nlohmann_json uavsim_warnings)
 
 # The SimGrid layer: platform, sensor-node actors, the UAV's simulated world.
-add_library(uavsim_sim SHARED src/sim/platform.cpp src/sim/sensor_node.cpp src/sim/simulated_world.cpp src/sim/simulation.cpp)
+add_library(uavsim_sim SHARED src/sim/platform.cpp src/sim/sensor_node.cpp src/sim/simulated_world.cpp src/sim/uav.cpp
+  src/sim/simulation.cpp)
 target_link_libraries(uavsim_sim PUBLIC uavsim_model PkgConfig::SimGrid PRIVATE uavsim_warnings)
 target_precompile_headers(uavsim_sim PRIVATE <simgrid/s4u.hpp>)
 

@@ -31,6 +31,7 @@ Visit SimulatedWorld::visit(int from_location, int node) {
   v.hover_s = end_s - arrive_s;
   v.energy_j = problem_.flight_power_w() * v.flight_s + problem_.hover_power_w() * v.hover_s;
   v.reported_residual_j = report->residual_j;
+  v.uploaded_bytes = report->bytes;
   XBT_VERB("node-%d: flew %.3f m in %.6f s, hovered %.6f s, node battery %.3f J", node + 1, v.distance_m, v.flight_s,
            v.hover_s, report->residual_j);
   return v;

@@ -2,12 +2,9 @@
 
 #include <simgrid/s4u.hpp>
 
-#include <exception>
-#include <stdexcept>
-
 #include "uavsim/model/radio.hpp"
 #include "uavsim/run/mission.hpp"
-#include "uavsim/sim/simulated_world.hpp"
+#include "uavsim/sim/uav.hpp"
 
 XBT_LOG_NEW_CATEGORY(uavsim, "uavsim: UAV base station simulator");
 
@@ -52,22 +49,10 @@ Recorder Simulation::run(TrainingMonitor* monitor) {
     node->start();
     nodes.push_back(node.get());
   }
-  SimulatedWorld world(*problem_, nodes);
-
-  // An exception escaping an actor aborts the process: catch it in the actor, rethrow after the run.
-  std::exception_ptr failure;
-  bool finished = false;
-  sg4::Actor::create("uav", hosts_.uav, [&] {
-    try {
-      run_policies(scenario_, *problem_, runs, world, monitor);
-      finished = true;
-    } catch (...) {
-      failure = std::current_exception();
-    }
-  });
+  Uav uav(hosts_.uav, *problem_, nodes);
+  uav.start([&](World& world) { run_policies(scenario_, *problem_, runs, world, monitor); });
   engine_->run();
-  if (failure) std::rethrow_exception(failure);
-  if (!finished) throw std::runtime_error("the simulation ended before the UAV finished its mission (deadlock)");
+  uav.check_finished();
   return recorder;
 }
 

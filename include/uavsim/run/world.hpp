@@ -15,6 +15,7 @@ struct Visit {
   double hover_s = 0.0;     ///< from arrival to the end of the node's upload
   double energy_j = 0.0;    ///< the UAV's energy over flight and hover
   double reported_residual_j = std::numeric_limits<double>::quiet_NaN();  ///< the node's report (NaN: none)
+  double uploaded_bytes = 0.0;  ///< data the node uploaded in the hover (the model world carries none)
 };
 
 class World {
