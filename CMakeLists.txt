@@ -34,12 +34,12 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS scenarios/paper-s
 add_library(uavsim_model SHARED
   src/model/propulsion.cpp src/model/revenue.cpp src/model/decision_problem.cpp
   src/policy/registry.cpp src/policy/q_table.cpp src/policy/greedy.cpp src/policy/random_policy.cpp
-  src/policy/q_learning.cpp src/policy/double_q.cpp src/policy/optimal.cpp
+  src/policy/q_learning.cpp src/policy/double_q.cpp src/policy/optimal.cpp src/policy/plugin.cpp
   src/run/episode.cpp src/run/training.cpp src/run/mission.cpp
   src/scenario/scenario.cpp)
 target_include_directories(uavsim_model PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${UAVSIM_GENERATED}>)
-target_link_libraries(uavsim_model PUBLIC Eigen3::Eigen PRIVATE uavsim_warnings)
+target_link_libraries(uavsim_model PUBLIC Eigen3::Eigen PRIVATE ${CMAKE_DL_LIBS} uavsim_warnings)
 
 # Input and output: the scenario reader (Boost.Program_options) and the output writers (nlohmann-json).
 add_library(uavsim_io SHARED src/scenario/scenario_reader.cpp src/output/outputs.cpp src/output/atomic_file.cpp)
@@ -52,7 +52,7 @@ add_library(uavsim_sim SHARED src/sim/platform.cpp src/sim/sensor_node.cpp src/s
 target_link_libraries(uavsim_sim PUBLIC uavsim_model PkgConfig::SimGrid PRIVATE uavsim_warnings)
 target_precompile_headers(uavsim_sim PRIVATE <simgrid/s4u.hpp>)
 
-add_executable(uavsim src/cli/main.cpp)
+add_executable(uavsim src/cli/main.cpp src/cli/plugins.cpp)
 target_link_libraries(uavsim PRIVATE uavsim_sim uavsim_io uavsim_warnings)
 
 if(UAVSIM_BUILD_TESTS)

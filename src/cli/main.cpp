@@ -12,6 +12,7 @@
 #include "uavsim/scenario/scenario_reader.hpp"
 #include "uavsim/sim/simulation.hpp"
 #include "uavsim/version.hpp"
+#include "plugins.hpp"
 
 namespace {
 
@@ -29,7 +30,9 @@ void check_output_dir(const std::filesystem::path& dir) {
 int main(int argc, char** argv) {
   uavsim::Invocation invocation;
   try {
-    invocation = uavsim::parse_command_line(std::vector<std::string>(argv + 1, argv + argc));
+    std::vector<std::string> args(argv + 1, argv + argc);
+    uavsim::cli::load_plugins(args);  // first: a plugin's policies and their option keys must be known
+    invocation = uavsim::parse_command_line(args);
     const uavsim::RunOptions& options = invocation.options;
     if (options.help) {
       std::cout << uavsim::help_text();

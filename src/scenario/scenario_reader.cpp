@@ -468,6 +468,7 @@ std::string help_text() {
          "Run options:\n"
          "  --output=DIR      write summary.json, episodes.csv and trajectory.csv into DIR\n"
          "  --quiet           no progress or informational messages\n"
+         "  --plugin=PATH.so  load the policies of a plugin (repeatable; docs/module.md)\n"
          "  --cfg=NAME:VALUE  a SimGrid configuration (for example --cfg=network/model:LV08)\n"
          "  --log=SPEC        a SimGrid log setting (for example --log=uavsim.thres:verbose)\n"
          "  --help, --version\n\n"
