@@ -55,6 +55,9 @@ target_precompile_headers(uavsim_sim PRIVATE <simgrid/s4u.hpp>)
 add_executable(uavsim src/cli/main.cpp src/cli/plugins.cpp)
 target_link_libraries(uavsim PRIVATE uavsim_sim uavsim_io uavsim_warnings)
 
+# Installation: headers, libraries, the command, the CMake package, pkg-config files.
+include(cmake/install.cmake)
+
 if(UAVSIM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

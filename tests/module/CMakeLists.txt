@@ -27,3 +27,10 @@ gtest_discover_tests(plugin_loader_tests DISCOVERY_TIMEOUT 30)
 
 add_test(NAME plugins COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plugin_test.sh $<TARGET_FILE:uavsim> ${UAVSIM_FIXTURE_DIR}
          ${PROJECT_SOURCE_DIR})
+
+# Install into a temporary prefix, then use it as a consumer would: the CMake package, pkg-config, the
+# installed command with a plugin built out of tree (examples/custom-policy), and a SimGrid program of
+# its own (examples/embed).
+add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+         ${CMAKE_COMMAND} ${CMAKE_CXX_COMPILER} ${PROJECT_VERSION})
+set_tests_properties(install PROPERTIES TIMEOUT 600)
