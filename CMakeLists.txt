@@ -55,8 +55,9 @@ target_precompile_headers(uavsim_sim PRIVATE <simgrid/s4u.hpp>)
 add_executable(uavsim src/cli/main.cpp src/cli/plugins.cpp)
 target_link_libraries(uavsim PRIVATE uavsim_sim uavsim_io uavsim_warnings)
 
-# Installation: headers, libraries, the command, the CMake package, pkg-config files.
+# Installation (headers, libraries, the command, the CMake package, pkg-config files) and the API reference.
 include(cmake/install.cmake)
+include(cmake/docs.cmake)
 
 if(UAVSIM_BUILD_TESTS)
   enable_testing()

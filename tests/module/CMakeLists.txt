@@ -28,6 +28,14 @@ gtest_discover_tests(plugin_loader_tests DISCOVERY_TIMEOUT 30)
 add_test(NAME plugins COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plugin_test.sh $<TARGET_FILE:uavsim> ${UAVSIM_FIXTURE_DIR}
          ${PROJECT_SOURCE_DIR})
 
+# The API reference builds without a warning (an undocumented public member is one).
+if(UAVSIM_DOXYGEN)
+  add_test(NAME doxygen COMMAND ${UAVSIM_DOXYGEN_COMMAND} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+else()
+  add_test(NAME doxygen COMMAND ${CMAKE_COMMAND} -E echo "doxygen is not installed (Debian: doxygen; scripts/setup installs it)")
+  set_tests_properties(doxygen PROPERTIES WILL_FAIL TRUE)
+endif()
+
 # Install into a temporary prefix, then use it as a consumer would: the CMake package, pkg-config, the
 # installed command with a plugin built out of tree (examples/custom-policy), and a SimGrid program of
 # its own (examples/embed).

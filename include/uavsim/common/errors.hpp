@@ -17,12 +17,13 @@ class InputError : public std::runtime_error {
 /// add where the value came from (file and line, or the command line).
 class SettingError : public InputError {
  public:
+  /// `key` = 'value': problem, as the message.
   SettingError(std::string key, std::string value, const std::string& problem)
       : InputError(key + " = '" + value + "': " + problem), key_(std::move(key)), value_(std::move(value)),
         problem_(problem) {}
-  const std::string& key() const { return key_; }
-  const std::string& value() const { return value_; }
-  const std::string& problem() const { return problem_; }
+  const std::string& key() const { return key_; }  ///< the dotted key
+  const std::string& value() const { return value_; }  ///< the value as given
+  const std::string& problem() const { return problem_; }  ///< what is wrong with it
 
  private:
   std::string key_;

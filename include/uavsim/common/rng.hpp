@@ -9,8 +9,10 @@
 
 namespace uavsim {
 
+/// A seeded random generator (std::mt19937_64) with transforms of its own, reproducible everywhere.
 class Rng {
  public:
+  /// A generator seeded with `seed`.
   explicit Rng(std::uint64_t seed) : engine_(seed) {}
 
   /// A generator for one part of a run (one policy's run, say), independent of the other parts and of

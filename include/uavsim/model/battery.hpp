@@ -13,8 +13,10 @@ struct NodeEnergyParams {
   double tx_power_w = 0.0522;     ///< CC2420-class radio transmitting at 0 dBm: 17.4 mA at 3 V
 };
 
+/// A node's battery: residual energy, drained at a piecewise-constant power (lazy integration).
 class NodeBattery {
  public:
+  /// Full, drawing the idle power from `now_s` on.
   explicit NodeBattery(const NodeEnergyParams& params, double now_s = 0.0)
       : capacity_j_(params.capacity_j), residual_j_(params.capacity_j), power_w_(params.idle_power_w),
         last_update_s_(now_s) {}
@@ -31,7 +33,7 @@ class NodeBattery {
     return residual_j_;
   }
 
-  double capacity_j() const { return capacity_j_; }
+  double capacity_j() const { return capacity_j_; }  ///< energy when full
 
  private:
   void update(double now_s) {

@@ -47,13 +47,13 @@ struct Leg {
   double flight_s = 0.0;    ///< distance / speed
   double hover_s = 0.0;     ///< the node's service time
   double energy_j = 0.0;    ///< P(V) * flight_s + P(0) * hover_s
-  double duration_s() const { return flight_s + hover_s; }
+  double duration_s() const { return flight_s + hover_s; }  ///< t_s: flight plus hover
 };
 
 /// What the model predicts for one step: the leg and its revenue.
 struct StepOutcome {
-  Leg leg;
-  double revenue = 0.0;
+  Leg leg;  ///< its duration and energy
+  double revenue = 0.0;  ///< eq. 5 over the leg
 };
 
 /// Calls `f(node)` for every node whose bit is set in `mask`, lowest index first.
@@ -65,8 +65,11 @@ inline void for_each_node(std::uint64_t mask, F&& f) {
   }
 }
 
+/// The decision problem of a scenario: nodes, speed, P(V) and the weights of eq. 5, with every leg
+/// precomputed. Immutable once built; shared by every engine and policy of a run.
 class DecisionProblem {
  public:
+  /// What defines a problem; checked by the constructor.
   struct Config {
     Position start_m{0.0, 0.0};   ///< the UAV's start (and base)
     std::vector<NodeSite> nodes;  ///< node-1 .. node-n
@@ -79,11 +82,11 @@ class DecisionProblem {
   /// precomputes every leg. Throws InputError naming the bad value.
   explicit DecisionProblem(Config config);
 
-  int node_count() const { return static_cast<int>(config_.nodes.size()); }
-  const NodeSite& node(int index) const { return config_.nodes[index]; }
-  const Config& config() const { return config_; }
-  const RevenueWeights& weights() const { return config_.weights; }
-  double speed_mps() const { return config_.speed_mps; }
+  int node_count() const { return static_cast<int>(config_.nodes.size()); }  ///< n
+  const NodeSite& node(int index) const { return config_.nodes[index]; }  ///< node `index`, 0-based
+  const Config& config() const { return config_; }  ///< as given to the constructor
+  const RevenueWeights& weights() const { return config_.weights; }  ///< w1, w2, w3 of eq. 5
+  double speed_mps() const { return config_.speed_mps; }  ///< V
   double flight_power_w() const { return flight_power_w_; }  ///< P(V) at the cruise speed
   double hover_power_w() const { return hover_power_w_; }    ///< P(0)
 
@@ -97,7 +100,9 @@ class DecisionProblem {
   /// The UAV at `location`, node i waiting with `priorities[i]` (1..4) or already served (0).
   State initial_state(std::span<const int> priorities, int location = 0) const;
 
+  /// Whether no node waits: the end of an episode.
   static bool is_terminal(const State& state) { return state.waiting_mask == 0; }
+  /// Whether `node` still waits in `state`.
   static bool is_waiting(const State& state, int node) { return (state.waiting_mask >> node) & 1u; }
 
   /// The state after serving `node` (which must be waiting): the UAV over it, its sp set to 0.

@@ -19,10 +19,13 @@
 
 namespace uavsim {
 
+/// Double Q-learning, eqs. 1-4 of the paper; registered as "double-q", options in [double_q].
 class DoubleQPolicy final : public Policy {
  public:
+  /// Which table a step updates: a fair coin (van Hasselt), or A/B alternating (Algorithm 1 as printed).
   enum class Selector { random, alternate };
 
+  /// Both tables at zero; all randomness from `rng`, which must outlive the policy.
   DoubleQPolicy(const DecisionProblem& problem, const LearningParams& learning, Selector selector, Rng& rng);
 
   bool learns() const override { return true; }
@@ -30,9 +33,9 @@ class DoubleQPolicy final : public Policy {
   int choose(const State& state) override;
   void learn(const Transition& transition) override;
 
-  const QTable& table_a() const { return table_a_; }
-  const QTable& table_b() const { return table_b_; }
-  Selector selector() const { return selector_; }
+  const QTable& table_a() const { return table_a_; }  ///< Q_A
+  const QTable& table_b() const { return table_b_; }  ///< Q_B
+  Selector selector() const { return selector_; }  ///< as constructed
 
  private:
   LearningParams learning_;

@@ -5,8 +5,10 @@
 
 namespace uavsim {
 
+/// Algorithm 2 of the paper; registered as "greedy".
 class GreedyPolicy final : public Policy {
  public:
+  /// Greedy over `problem`'s legs.
   explicit GreedyPolicy(const DecisionProblem& problem) : problem_(problem) {}
   /// The waiting node nearest the UAV; ties go to the lowest index.
   int choose(const State& state) override;

@@ -15,9 +15,10 @@
 
 namespace uavsim {
 
+/// The exact optimum by dynamic programming; registered as "optimal".
 class OptimalPolicy final : public Policy {
  public:
-  static constexpr int kMaxNodes = 22;
+  static constexpr int kMaxNodes = 22;  ///< largest problem it accepts: (n + 1) 2^n values
 
   /// Throws InputError if the problem has more than kMaxNodes nodes.
   OptimalPolicy(const DecisionProblem& problem, double gamma);

@@ -16,12 +16,13 @@ struct EpisodeContext {
 
 /// One step of experience: in `from`, serving node `action` earned `revenue` and led to `to`.
 struct Transition {
-  const State& from;
-  int action;
-  double revenue;
-  const State& to;
+  const State& from;  ///< the state before the step
+  int action;  ///< the node served, 0-based
+  double revenue;  ///< R of the step (eq. 5), from what the world measured
+  const State& to;  ///< the state after it
 };
 
+/// A decision policy: picks the next node to serve, and may learn from each step.
 class Policy {
  public:
   virtual ~Policy() = default;

@@ -10,8 +10,10 @@
 
 namespace uavsim {
 
+/// Single-table Q-learning; registered as "q-learning".
 class QLearningPolicy final : public Policy {
  public:
+  /// The table at zero; all randomness from `rng`, which must outlive the policy.
   QLearningPolicy(const DecisionProblem& problem, const LearningParams& learning, Rng& rng);
 
   bool learns() const override { return true; }
@@ -19,7 +21,7 @@ class QLearningPolicy final : public Policy {
   int choose(const State& state) override;
   void learn(const Transition& transition) override;
 
-  const QTable& table() const { return table_; }
+  const QTable& table() const { return table_; }  ///< Q
 
  private:
   LearningParams learning_;

@@ -9,10 +9,12 @@
 
 namespace uavsim {
 
+/// The action values of a tabular learner, dense or hashed by state key.
 class QTable {
  public:
-  static constexpr std::size_t kDefaultDenseLimitBytes = std::size_t{64} << 20;
+  static constexpr std::size_t kDefaultDenseLimitBytes = std::size_t{64} << 20;  ///< 64 MiB
 
+  /// A table for keys in [0, state_count) with `action_count` values each, dense if it fits in `dense_limit_bytes`.
   QTable(std::uint64_t state_count, int action_count, std::size_t dense_limit_bytes = kDefaultDenseLimitBytes);
 
   /// The values of every action at `key`; a state seen for the first time starts at zeros.
@@ -30,8 +32,8 @@ class QTable {
     return slot == rows_.end() ? nullptr : &values_[slot->second];
   }
 
-  int action_count() const { return action_count_; }
-  bool dense() const { return dense_; }
+  int action_count() const { return action_count_; }  ///< values per row: the node count
+  bool dense() const { return dense_; }  ///< whether every key has a row in one flat array
   /// States that have a row: all of them when dense, the visited ones when hashed.
   std::size_t stored_states() const { return dense_ ? values_.size() / action_count_ : rows_.size(); }
   /// Approximate memory held, in bytes.

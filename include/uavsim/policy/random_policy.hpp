@@ -6,8 +6,10 @@
 
 namespace uavsim {
 
+/// A uniformly random waiting node; registered as "random".
 class RandomPolicy final : public Policy {
  public:
+  /// Draws from `rng`, which must outlive the policy.
   explicit RandomPolicy(Rng& rng) : rng_(rng) {}
   int choose(const State& state) override;
 

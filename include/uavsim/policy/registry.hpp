@@ -30,12 +30,16 @@ struct LearningParams {
 class PolicyOptions {
  public:
   PolicyOptions() = default;
+  /// The keys of `section` with their values as text.
   PolicyOptions(std::string section, std::map<std::string, std::string> values)
       : section_(std::move(section)), values_(std::move(values)) {}
 
-  const std::string& section() const { return section_; }
+  const std::string& section() const { return section_; }  ///< "double_q"
+  /// The value of `key` as text; throws InputError if the section has no such key.
   const std::string& text(const std::string& key) const;
+  /// The value of `key` as a finite number in [min, max]; throws SettingError otherwise.
   double real(const std::string& key, double min, double max) const;
+  /// The value of `key` as an integer in [min, max]; throws SettingError otherwise.
   long integer(const std::string& key, long min, long max) const;
   /// The value, which must be one of `allowed`.
   const std::string& choice(const std::string& key, const std::vector<std::string>& allowed) const;
@@ -47,9 +51,9 @@ class PolicyOptions {
 
 /// Everything a factory may use to build a policy for one run.
 struct PolicyContext {
-  const DecisionProblem& problem;
-  const LearningParams& learning;
-  const PolicyOptions& options;
+  const DecisionProblem& problem;  ///< the problem the policy decides in
+  const LearningParams& learning;  ///< [training] alpha and gamma
+  const PolicyOptions& options;  ///< the policy's own section, defaults filled in
   Rng& rng;  ///< the run's one generator: all of the policy's randomness comes from it
 };
 
@@ -60,13 +64,15 @@ struct PolicyOption {
   std::string help;           ///< one line
 };
 
+/// A registered policy: what --policy=help says of it and how to build it.
 struct PolicyInfo {
   std::string name;                   ///< what --policy names it by: lower case, digits and '-'
   std::string summary;                ///< one line for --policy=help
   std::vector<PolicyOption> options;  ///< keys of the section named section_of(name)
-  std::function<std::unique_ptr<Policy>(const PolicyContext&)> make;
+  std::function<std::unique_ptr<Policy>(const PolicyContext&)> make;  ///< builds one for a run
 };
 
+/// Policies by name. The global() one holds the built-in policies and those of loaded plugins.
 class PolicyRegistry {
  public:
   /// The registry that the command line, the scenario reader and plugins use.
@@ -92,6 +98,7 @@ class PolicyRegistry {
 
 /// Registers a policy in the global registry when constructed (a static object per policy).
 struct PolicyRegistrar {
+  /// Adds `info` to the global registry.
   explicit PolicyRegistrar(PolicyInfo info) { PolicyRegistry::global().add(std::move(info)); }
 };
 

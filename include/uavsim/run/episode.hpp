@@ -14,13 +14,15 @@ namespace uavsim {
 
 /// What one episode produced. Reused from episode to episode, so its vectors stop allocating.
 struct EpisodeResult {
-  EpisodeTotals totals;
+  EpisodeTotals totals;  ///< revenue, return, energy, distance, duration
   std::vector<int> order;       ///< 0-based nodes in service order
   std::vector<LegRecord> legs;  ///< filled only when asked for
 };
 
+/// The episode loop, shared by training, evaluation and every world.
 class EpisodeRunner {
  public:
+  /// Episodes of `problem`, discounting the return by `gamma`.
   EpisodeRunner(const DecisionProblem& problem, double gamma) : problem_(problem), gamma_(gamma) {}
 
   /// Runs one episode of `policy` in `world` from the scenario's initial state. Throws InputError if the

@@ -5,6 +5,7 @@
 
 namespace uavsim {
 
+/// Epsilon over the training episodes: held at 1, then linearly down to 0.
 struct EpsilonSchedule {
   int hold_episodes = 1000;  ///< episodes at epsilon = 1
   int zero_episode = 6400;   ///< the episode at which epsilon reaches 0

@@ -14,10 +14,11 @@
 
 namespace uavsim {
 
+/// One policy's run: the policy, its own generator and its record.
 struct PolicyRun {
-  std::unique_ptr<Rng> rng;  // the policy keeps a reference: it lives on the heap, where moves leave it
-  std::unique_ptr<Policy> policy;
-  PolicyRecord* record = nullptr;
+  std::unique_ptr<Rng> rng;  ///< the policy keeps a reference: it lives on the heap, where moves leave it
+  std::unique_ptr<Policy> policy;  ///< built by its factory
+  PolicyRecord* record = nullptr;  ///< in the Recorder given to make_policy_runs
 };
 
 /// Builds every policy of `scenario` (InputError for an unknown one, SettingError for a bad option),

@@ -7,8 +7,10 @@
 
 namespace uavsim {
 
+/// The analytic world: each visit is DecisionProblem::leg; the clock advances by its duration.
 class ModelWorld final : public World {
  public:
+  /// The world of `problem`, its clock at 0.
   explicit ModelWorld(const DecisionProblem& problem) : problem_(problem) {}
   void reset() override {}
   double now_s() const override { return clock_s_; }

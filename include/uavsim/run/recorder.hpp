@@ -17,13 +17,13 @@ struct LegRecord {
   int leg = 0;            ///< 1-based
   int from_location = 0;  ///< 0: start, i + 1: node i
   int node = 0;           ///< 0-based node served
-  Position to_m{0.0, 0.0};
-  double depart_s = 0.0;
-  double arrive_s = 0.0;
+  Position to_m{0.0, 0.0};  ///< where the leg ends, metres
+  double depart_s = 0.0;  ///< departure from the previous location
+  double arrive_s = 0.0;  ///< arrival over the node
   double service_end_s = 0.0;  ///< end of the node's upload
-  double distance_m = 0.0;
-  double energy_j = 0.0;
-  double revenue = 0.0;
+  double distance_m = 0.0;  ///< flown
+  double energy_j = 0.0;  ///< the UAV's, over flight and hover
+  double revenue = 0.0;  ///< R of the step, eq. 5
   double reported_residual_j = 0.0;  ///< the node's residual energy in its report (NaN: none)
 };
 
@@ -31,43 +31,46 @@ struct LegRecord {
 struct EpisodeTotals {
   double revenue = 0.0;            ///< sum of R
   double discounted_return = 0.0;  ///< sum of gamma^k R_k
-  double energy_j = 0.0;
-  double distance_m = 0.0;
-  double duration_s = 0.0;
-  int decisions = 0;
+  double energy_j = 0.0;  ///< the UAV's energy
+  double distance_m = 0.0;  ///< flown
+  double duration_s = 0.0;  ///< flight plus hover over the episode
+  int decisions = 0;  ///< nodes served
 };
 
 /// One training episode: a row of episodes.csv.
 struct EpisodeRow {
   int episode = 0;  ///< 1-based
-  double epsilon = 0.0;
-  EpisodeTotals totals;
+  double epsilon = 0.0;  ///< exploration rate of the episode
+  EpisodeTotals totals;  ///< what the episode earned and cost
   std::uint32_t order_begin = 0;  ///< where its service order starts in PolicyRecord::orders
-  std::uint32_t order_size = 0;
+  std::uint32_t order_size = 0;  ///< nodes in it
 };
 
 /// The evaluation round: exploration off, learning frozen, from the scenario's initial state.
 struct Evaluation {
-  EpisodeTotals totals;
+  EpisodeTotals totals;  ///< what the round earned and cost
   std::vector<int> order;             ///< 0-based node indices in service order
-  std::vector<LegRecord> legs;
+  std::vector<LegRecord> legs;  ///< one per node served, in order
   std::vector<double> service_delay_s;  ///< per node: departure to end of its upload (NaN: not served)
 };
 
+/// Everything recorded of one policy's run.
 struct PolicyRecord {
-  std::string policy;
-  std::vector<EpisodeRow> episodes;
+  std::string policy;  ///< its name
+  std::vector<EpisodeRow> episodes;  ///< one per training episode
   std::vector<std::uint8_t> orders;  ///< the training episodes' service orders, back to back
-  double training_wall_s = 0.0;
-  std::uint64_t training_decisions = 0;
+  double training_wall_s = 0.0;  ///< wall-clock time of training (the only field that is not reproducible)
+  std::uint64_t training_decisions = 0;  ///< decisions over all training episodes
   bool interrupted = false;  ///< training was stopped before its last episode; no evaluation
-  Evaluation evaluation;
+  Evaluation evaluation;  ///< the evaluation round (empty if interrupted)
 
+  /// The service order of a training episode, 0-based nodes.
   std::span<const std::uint8_t> order_of(const EpisodeRow& row) const {
     return {orders.data() + row.order_begin, row.order_size};
   }
 };
 
+/// The records of a run's policies, in the order they ran.
 class Recorder {
  public:
   /// Starts the record of a policy's run (runs keep the order in which they started). The reference
@@ -77,7 +80,7 @@ class Recorder {
     records_.back().policy = std::move(policy);
     return records_.back();
   }
-  const std::deque<PolicyRecord>& policies() const { return records_; }
+  const std::deque<PolicyRecord>& policies() const { return records_; }  ///< every record, in order
 
  private:
   std::deque<PolicyRecord> records_;

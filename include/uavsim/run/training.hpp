@@ -24,6 +24,7 @@ class TrainingMonitor {
   virtual bool stop_requested() const { return false; }
 };
 
+/// How many training episodes, and the exploration over them.
 struct TrainingSchedule {
   int episodes = 8000;      ///< training episodes (0: evaluate only)
   EpsilonSchedule epsilon;  ///< exploration over those episodes

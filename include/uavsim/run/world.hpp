@@ -18,6 +18,7 @@ struct Visit {
   double uploaded_bytes = 0.0;  ///< data the node uploaded in the hover (the model world carries none)
 };
 
+/// Where decisions are carried out and measured: the simulation or the analytic model.
 class World {
  public:
   virtual ~World() = default;

@@ -20,40 +20,45 @@ namespace uavsim {
 
 /// A node line of the scenario: where it stands and its service priority.
 struct NodeSpec {
-  Position position_m{0.0, 0.0};
+  Position position_m{0.0, 0.0};  ///< x, y in metres
   int priority = 1;  ///< 1 low .. 4 very high
 };
 
+/// Everything a run needs; every default is the paper's (Table I, Sec. IV-A) or documented.
 struct Scenario {
-  std::string name = "unnamed";
+  std::string name = "unnamed";  ///< copied into the outputs
   std::vector<std::string> policies{"greedy", "double-q"};  ///< run in this order, each from the same start
-  std::uint64_t seed = 1;
+  std::uint64_t seed = 1;  ///< each policy's generator is seeded from it and the policy's name
   std::string platform_file;  ///< SimGrid XML platform; empty: built in code from [radio]
 
+  /// [uav]: the UAV's start, speed and propulsion.
   struct Uav {
     Position start_m{0.0, 0.0};  ///< start and base: the grid's bottom-left corner
     double speed_mps = 5.0;      ///< V, Table I
     RotaryWingParams rotor;      ///< P(V), Table I
-  } uav;
+  } uav;  ///< [uav]
 
   std::vector<NodeSpec> nodes;  ///< node-1 .. node-n in file order
 
+  /// [nodes]: what every node holds, apart from its position and priority.
   struct Nodes {
     double data_bytes = 0.0;  ///< buffered data per node at the start of an episode (0: the paper's negligible service)
     NodeEnergyParams energy;  ///< every node's battery
-  } node_settings;
+  } node_settings;  ///< [nodes] data_bytes, battery_j, idle_power_w, tx_power_w
 
+  /// [radio]: each node's dedicated link when the platform is built in code.
   struct Radio {
     double rate_bps = 250000.0;  ///< IEEE 802.15.4 at 2.4 GHz: 250 kbit/s
     double latency_s = 0.0;      ///< per upload; 0 keeps the paper's negligible service time
-  } radio;
+  } radio;  ///< [radio]
 
-  RevenueWeights revenue;
+  RevenueWeights revenue;  ///< [revenue] w1, w2, w3 (eq. 5)
 
+  /// [training]: the schedule and the learning parameters.
   struct Training {
     TrainingSchedule schedule;  ///< 8000 episodes, epsilon 1 until 1000, 0 at 6400
     LearningParams learning;    ///< alpha 0.5, gamma 0.95
-  } training;
+  } training;  ///< [training]
 
   /// Each registered policy's own section, by section name ("double_q"), defaults filled in.
   std::map<std::string, PolicyOptions> policy_options;

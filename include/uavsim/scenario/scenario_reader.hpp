@@ -21,9 +21,11 @@ namespace uavsim {
 /// checked when the policy is built).
 class SettingSources {
  public:
+  /// Records that `key` came from `where`.
   void set(const std::string& key, std::string where) { where_[key] = std::move(where); }
   /// "scenarios/a.ini:12" or "command line"; for a key set nowhere, the scenario's source.
   std::string where(const std::string& key) const;
+  /// Where keys set nowhere are said to come from: the scenario's source.
   void set_default(std::string where) { default_ = std::move(where); }
   /// "where: key = 'value': problem"
   std::string describe(const SettingError& error) const { return where(error.key()) + ": " + error.what(); }
@@ -43,10 +45,11 @@ struct RunOptions {
   std::vector<std::string> simgrid_args;  ///< --cfg=... and --log=..., for SimGrid's engine
 };
 
+/// What the command line asks for: the scenario, the run options, where each setting came from.
 struct Invocation {
-  Scenario scenario;
-  RunOptions options;
-  SettingSources sources;
+  Scenario scenario;  ///< read from the file (or the embedded default) and the command line
+  RunOptions options;  ///< the options that are not scenario keys
+  SettingSources sources;  ///< for errors raised after reading
 };
 
 /// Parses the uavsim command line: [SCENARIO.ini] [--key=value ...] [--output=DIR] [--cfg=...].

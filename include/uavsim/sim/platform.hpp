@@ -12,8 +12,9 @@
 
 namespace uavsim {
 
+/// The hosts of the field: the UAV's and the nodes'.
 struct FieldHosts {
-  simgrid::s4u::Host* uav = nullptr;
+  simgrid::s4u::Host* uav = nullptr;  ///< host "uav"
   std::vector<simgrid::s4u::Host*> nodes;  ///< node-1 .. node-n
 };
 

@@ -18,6 +18,7 @@ struct UploadReport {
   double bytes = 0.0;       ///< data in the upload
 };
 
+/// A sensor node's actor: its buffer and battery, and an upload each time the UAV polls it.
 class SensorNode {
  public:
   /// Node `index` (0-based) on `host`; it uploads `data_bytes` per visit.
@@ -32,8 +33,8 @@ class SensorNode {
   /// Where the node's upload arrives; the payload is an UploadReport*.
   simgrid::s4u::Mailbox* uplink() const { return uplink_; }
 
-  int index() const { return index_; }
-  simgrid::s4u::Host* host() const { return host_; }
+  int index() const { return index_; }  ///< 0-based
+  simgrid::s4u::Host* host() const { return host_; }  ///< where its actor runs
 
  private:
   void run();

@@ -11,8 +11,10 @@
 
 namespace uavsim {
 
+/// The World of the UAV's actor: flights as simulated time, uploads through SimGrid's network.
 class SimulatedWorld final : public World {
  public:
+  /// Visits of `problem`'s nodes, node i being `nodes[i]`.
   SimulatedWorld(const DecisionProblem& problem, std::vector<SensorNode*> nodes) : problem_(problem), nodes_(std::move(nodes)) {}
 
   void reset() override;

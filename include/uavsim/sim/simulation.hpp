@@ -18,6 +18,7 @@
 
 namespace uavsim {
 
+/// A scenario in SimGrid: engine, platform, node actors and the UAV (a Uav), ready to run.
 class Simulation {
  public:
   /// The --cfg= options that uavsim sets before the user's.
