@@ -12,6 +12,7 @@ version=$5
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 prefix=$work/prefix
+libdir=$(sed -n 's/^CMAKE_INSTALL_LIBDIR:[A-Z]*=//p' "$build/CMakeCache.txt")  # lib, or lib/<triplet> for /usr
 failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 step() { echo "--- $* ($SECONDS s)"; }
@@ -21,13 +22,13 @@ step "install"
 "$cmake" --install "$build" --prefix "$prefix" > "$work/install.log" || { cat "$work/install.log"; fail "install"; exit 1; }
 
 # What the prefix holds: every public header (and the generated version.hpp), no private one.
-for f in bin/uavsim include/uavsim/version.hpp lib/cmake/uavsim/uavsimConfig.cmake \
-         lib/cmake/uavsim/uavsimConfigVersion.cmake lib/pkgconfig/uavsim.pc; do
+for f in bin/uavsim include/uavsim/version.hpp "$libdir/cmake/uavsim/uavsimConfig.cmake" \
+         "$libdir/cmake/uavsim/uavsimConfigVersion.cmake" "$libdir/pkgconfig/uavsim.pc"; do
   [[ -e "$prefix/$f" ]] || fail "the prefix lacks $f"
 done
 for c in model io sim; do
-  [[ -e "$prefix/lib/libuavsim_$c.so" ]] || fail "the prefix lacks lib/libuavsim_$c.so"
-  [[ -e "$prefix/lib/pkgconfig/uavsim-$c.pc" ]] || fail "the prefix lacks lib/pkgconfig/uavsim-$c.pc"
+  [[ -e "$prefix/$libdir/libuavsim_$c.so" ]] || fail "the prefix lacks $libdir/libuavsim_$c.so"
+  [[ -e "$prefix/$libdir/pkgconfig/uavsim-$c.pc" ]] || fail "the prefix lacks $libdir/pkgconfig/uavsim-$c.pc"
 done
 (cd "$source_dir/include" && find uavsim -name '*.hpp') | sort > "$work/source-headers"
 (cd "$prefix/include" && find uavsim -name '*.hpp' ! -path uavsim/version.hpp) | sort > "$work/installed-headers"
@@ -40,15 +41,16 @@ step "the installed command runs from the prefix alone"
 ldd "$prefix/bin/uavsim" | grep libuavsim_ > "$work/ldd"
 [[ $(wc -l < "$work/ldd") -eq 3 ]] || fail "installed uavsim does not load the three libraries: $(cat "$work/ldd")"
 while read -r _ _ path _; do
-  [[ $(realpath "$path") == "$(realpath "$prefix/lib")"/* ]] || fail "installed uavsim loads $path, outside the prefix"
+  [[ $(realpath "$path") == "$(realpath "$prefix/$libdir")"/* ]] || fail "installed uavsim loads $path, outside the prefix"
 done < "$work/ldd"
 
 step "the model needs no SimGrid"
-readelf -d "$prefix/lib/libuavsim_model.so" | grep -i 'NEEDED.*simgrid' && fail "libuavsim_model.so needs SimGrid"
-readelf -d "$prefix/lib/libuavsim_model.so" | grep -q 'SONAME.*libuavsim_model\.so\.[0-9]*\.[0-9]*\]' ||
+readelf -d "$prefix/$libdir/libuavsim_model.so" | grep -i 'NEEDED.*simgrid' && fail "libuavsim_model.so needs SimGrid"
+readelf -d "$prefix/$libdir/libuavsim_model.so" | grep -q 'SONAME.*libuavsim_model\.so\.[0-9]*\.[0-9]*\]' ||
   fail "libuavsim_model.so has no SONAME .so.MAJOR.MINOR"
 (cd "$prefix/include" && find uavsim -name '*.hpp' ! -path 'uavsim/sim/*' | sort | sed 's/.*/#include "&"/') > "$work/model.cpp"
-"$cxx" -std=c++20 -M -I"$prefix/include" -I/usr/include/eigen3 "$work/model.cpp" > "$work/model.deps" ||
+# shellcheck disable=SC2046
+"$cxx" -std=c++20 -M -I"$prefix/include" $(pkg-config --cflags eigen3) "$work/model.cpp" > "$work/model.deps" ||
   fail "the model headers do not preprocess"
 grep -qi simgrid "$work/model.deps" && fail "a header outside uavsim/sim includes SimGrid: $(grep -i simgrid "$work/model.deps" | head -3)"
 
@@ -58,7 +60,7 @@ step "the CMake package"
   > "$work/consumer.log" 2>&1 || { cat "$work/consumer.log"; fail "the CMake package checks"; }
 
 step "pkg-config"
-export PKG_CONFIG_PATH=$prefix/lib/pkgconfig
+export PKG_CONFIG_PATH=$prefix/$libdir/pkgconfig
 [[ $(pkg-config --modversion uavsim) == "$version" ]] || fail "pkg-config --modversion uavsim"
 pkg-config --cflags --libs uavsim-model | grep -qi simgrid && fail "uavsim-model.pc brings SimGrid"
 pkg-config --libs uavsim | grep -q -- -lsimgrid || fail "uavsim.pc lacks SimGrid"
@@ -66,7 +68,7 @@ printf '%s\n' '#include <cstdio>' '#include "uavsim/model/propulsion.hpp"' '#inc
   'int main() { std::printf("%s %.3f\n", uavsim::kVersion, uavsim::propulsion_power_w({}, 5.0)); }' > "$work/pc.cpp"
 # shellcheck disable=SC2046
 "$cxx" -std=c++20 $(pkg-config --cflags uavsim-model) "$work/pc.cpp" -o "$work/pc" $(pkg-config --libs uavsim-model) \
-  -Wl,-rpath,"$prefix/lib" || fail "a program built with pkg-config uavsim-model"
+  -Wl,-rpath,"$prefix/$libdir" || fail "a program built with pkg-config uavsim-model"
 [[ $("$work/pc") == "$version 215.836" ]] || fail "the pkg-config program printed '$("$work/pc")'"
 unset PKG_CONFIG_PATH
 
@@ -76,7 +78,7 @@ build_example() {
   "$cmake" -S "$source_dir/examples/$name" -B "$work/$name" -DCMAKE_PREFIX_PATH="$prefix" \
     -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DCMAKE_CXX_COMPILER="$cxx" > "$work/$name.log" 2>&1 &&
     "$cmake" --build "$work/$name" >> "$work/$name.log" 2>&1 || { cat "$work/$name.log"; fail "building examples/$name"; return 1; }
-  grep -q "^uavsim_DIR:PATH=$prefix/lib/cmake/uavsim\$" "$work/$name/CMakeCache.txt" ||
+  grep -q "^uavsim_DIR:PATH=$prefix/$libdir/cmake/uavsim\$" "$work/$name/CMakeCache.txt" ||
     fail "examples/$name found uavsim elsewhere: $(grep '^uavsim_DIR' "$work/$name/CMakeCache.txt")"
 }
 
@@ -146,6 +148,12 @@ assert re.search(r"uav: energy [\d.]+ kJ", out)
 PY
   done
 fi
+
+step "the prefix moved elsewhere still works"
+mv "$prefix" "$work/moved"
+[[ $("$work/moved/bin/uavsim" --version) == "uavsim $version" ]] || fail "the moved uavsim: $("$work/moved/bin/uavsim" --version 2>&1)"
+PKG_CONFIG_PATH=$work/moved/$libdir/pkgconfig pkg-config --cflags uavsim-sim | grep -q -- "-I$work/moved/$libdir/pkgconfig/.*include" ||
+  fail "the moved .pc files do not follow: $(PKG_CONFIG_PATH=$work/moved/$libdir/pkgconfig pkg-config --cflags uavsim-sim)"
 
 step "done"
 if ((failures)); then
