@@ -45,8 +45,10 @@ while read -r _ _ path _; do
 done < "$work/ldd"
 
 step "the model needs no SimGrid"
-readelf -d "$prefix/$libdir/libuavsim_model.so" | grep -i 'NEEDED.*simgrid' && fail "libuavsim_model.so needs SimGrid"
-readelf -d "$prefix/$libdir/libuavsim_model.so" | grep -q 'SONAME.*libuavsim_model\.so\.[0-9]*\.[0-9]*\]' ||
+# (outputs captured before grep -q: a pipe closed early fails the writer with SIGPIPE under pipefail)
+dynamic=$(readelf -d "$prefix/$libdir/libuavsim_model.so") || fail "readelf libuavsim_model.so"
+grep -i 'NEEDED.*simgrid' <<<"$dynamic" && fail "libuavsim_model.so needs SimGrid"
+grep -q 'SONAME.*libuavsim_model\.so\.[0-9]*\.[0-9]*\]' <<<"$dynamic" ||
   fail "libuavsim_model.so has no SONAME .so.MAJOR.MINOR"
 (cd "$prefix/include" && find uavsim -name '*.hpp' ! -path 'uavsim/sim/*' | sort | sed 's/.*/#include "&"/') > "$work/model.cpp"
 # shellcheck disable=SC2046
@@ -62,8 +64,10 @@ step "the CMake package"
 step "pkg-config"
 export PKG_CONFIG_PATH=$prefix/$libdir/pkgconfig
 [[ $(pkg-config --modversion uavsim) == "$version" ]] || fail "pkg-config --modversion uavsim"
-pkg-config --cflags --libs uavsim-model | grep -qi simgrid && fail "uavsim-model.pc brings SimGrid"
-pkg-config --libs uavsim | grep -q -- -lsimgrid || fail "uavsim.pc lacks SimGrid"
+flags=$(pkg-config --cflags --libs uavsim-model) || fail "pkg-config uavsim-model"
+grep -qi simgrid <<<"$flags" && fail "uavsim-model.pc brings SimGrid: $flags"
+flags=$(pkg-config --libs uavsim) || fail "pkg-config uavsim"
+grep -q -- -lsimgrid <<<"$flags" || fail "uavsim.pc lacks SimGrid: $flags"
 printf '%s\n' '#include <cstdio>' '#include "uavsim/model/propulsion.hpp"' '#include "uavsim/version.hpp"' \
   'int main() { std::printf("%s %.3f\n", uavsim::kVersion, uavsim::propulsion_power_w({}, 5.0)); }' > "$work/pc.cpp"
 # shellcheck disable=SC2046
@@ -85,7 +89,8 @@ build_example() {
 step "examples/custom-policy: a plugin built out of tree, run by the installed command"
 if build_example custom-policy; then
   plugin=$work/custom-policy/priority_policies.so
-  readelf -d "$plugin" | grep -i 'NEEDED.*simgrid' && fail "the plugin needs SimGrid"
+  dynamic=$(readelf -d "$plugin") || fail "readelf the plugin"
+  grep -i 'NEEDED.*simgrid' <<<"$dynamic" && fail "the plugin needs SimGrid"
   help=$("$prefix/bin/uavsim" --plugin="$plugin" --policy=help) || fail "--policy=help with the plugin"
   for p in highest-priority-nearest priority-distance greedy; do grep -qx "$p" <<<"$help" || fail "--policy=help lacks $p"; done
   "$prefix/bin/uavsim" --plugin="$plugin" --policy=greedy,highest-priority-nearest,priority-distance \
@@ -152,8 +157,8 @@ fi
 step "the prefix moved elsewhere still works"
 mv "$prefix" "$work/moved"
 [[ $("$work/moved/bin/uavsim" --version) == "uavsim $version" ]] || fail "the moved uavsim: $("$work/moved/bin/uavsim" --version 2>&1)"
-PKG_CONFIG_PATH=$work/moved/$libdir/pkgconfig pkg-config --cflags uavsim-sim | grep -q -- "-I$work/moved/$libdir/pkgconfig/.*include" ||
-  fail "the moved .pc files do not follow: $(PKG_CONFIG_PATH=$work/moved/$libdir/pkgconfig pkg-config --cflags uavsim-sim)"
+flags=$(PKG_CONFIG_PATH=$work/moved/$libdir/pkgconfig pkg-config --cflags uavsim-sim) || fail "pkg-config after the move"
+grep -q -- "-I$work/moved/$libdir/pkgconfig/.*include" <<<"$flags" || fail "the moved .pc files do not follow: $flags"
 
 step "done"
 if ((failures)); then

@@ -24,7 +24,8 @@ help=$("$uavsim" --plugin="$good" --policy=help) || fail "--policy=help with the
 grep -qx 'fixture-index' <<<"$help" || fail "--policy=help lacks fixture-index: $help"
 grep -q '\[fixture_index\] order = descending' <<<"$help" || fail "--policy=help lacks the plugin's option"
 grep -qx 'greedy' <<<"$help" || fail "--policy=help lost the built-in policies"
-"$uavsim" --plugin="$good" --help | grep -q 'fixture_index.order \[descending\]' || fail "--help lacks fixture_index.order"
+help_text=$("$uavsim" --plugin="$good" --help) || fail "--help with the plugin exited $?"  # captured: no SIGPIPE
+grep -q 'fixture_index.order \[descending\]' <<<"$help_text" || fail "--help lacks fixture_index.order"
 err=$("$uavsim" --policy=fixture-index 2>&1 >/dev/null)
 [[ $? -eq 2 ]] && grep -q "unknown policy 'fixture-index'" <<<"$err" || fail "without the plugin: $err"
 
