@@ -23,3 +23,12 @@ add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_
 
 # uavsim as a module: plugins, the API reference, the installed package (tests/module).
 add_subdirectory(module)
+
+# The study tools without running anything: statistics, the sweep's plan, the generator, progress, monitors.
+add_executable(study_tests study_test.cpp)
+target_link_libraries(study_tests PRIVATE uavsim_cli uavsim_study uavsim_io GTest::gtest_main uavsim_warnings)
+target_compile_definitions(study_tests PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(study_tests DISCOVERY_TIMEOUT 30)
+
+# uavsim sweep through GNU parallel, and uavsim generate, end to end.
+add_test(NAME sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})

@@ -2,32 +2,20 @@
 // Exit status: 0 success, 2 bad input (one line on stderr), 1 any other failure. Nothing is written
 // unless the whole run succeeded.
 
-#include <unistd.h>
-
-#include <filesystem>
 #include <iostream>
 
+#include "commands.hpp"
+#include "progress.hpp"
 #include "uavsim/common/errors.hpp"
 #include "uavsim/output/outputs.hpp"
+#include "uavsim/run/monitor_chain.hpp"
 #include "uavsim/scenario/scenario_reader.hpp"
 #include "uavsim/sim/simulation.hpp"
 #include "uavsim/version.hpp"
 #include "plugins.hpp"
 
-namespace {
-
-/// Fails early, before a long run, if the results could not be written to `dir` at the end.
-void check_output_dir(const std::filesystem::path& dir) {
-  std::filesystem::path existing = std::filesystem::absolute(dir);
-  while (!std::filesystem::exists(existing)) existing = existing.parent_path();
-  if (!std::filesystem::is_directory(existing) || ::access(existing.c_str(), W_OK | X_OK) != 0) {
-    throw uavsim::InputError("--output=" + dir.string() + ": " + existing.string() + " is not a writable directory");
-  }
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
+  if (const std::optional<int> status = uavsim::run_subcommand(argc, argv)) return *status;  // uavsim sweep, generate
   uavsim::Invocation invocation;
   try {
     std::vector<std::string> args(argv + 1, argv + argc);
@@ -46,10 +34,13 @@ int main(int argc, char** argv) {
       std::cout << uavsim::policy_help_text();
       return 0;
     }
-    if (!options.output_dir.empty()) check_output_dir(options.output_dir);
+    if (!options.output_dir.empty()) uavsim::check_output_dir(options.output_dir, "--output=" + options.output_dir);
 
     uavsim::Simulation simulation(invocation.scenario, options.simgrid_args);
-    const uavsim::Recorder recorder = simulation.run();
+    uavsim::MonitorChain monitors;
+    uavsim::TrainingProgress progress(std::cerr);
+    if (uavsim::progress_wanted(options.quiet)) monitors.add(progress);
+    const uavsim::Recorder recorder = simulation.run(&monitors);
     if (options.output_dir.empty()) {
       std::cout << uavsim::comparison_table(invocation.scenario, recorder);
     } else {

@@ -1,0 +1,28 @@
+#pragma once
+// Random scenario files: n nodes on distinct cells of a grid (at the cell centres), random priorities,
+// the UAV at the grid's corner (0, 0) unless told otherwise, and any other scenario key passed through.
+// The same spec and seed give the same file, byte for byte, with any standard library.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace uavsim {
+
+struct GeneratorSpec {
+  int nodes = 6;                 ///< distinct cells, at most cells_x * cells_y
+  int cells_x = 6;               ///< the paper's 6 x 6 grid
+  int cells_y = 6;
+  double cell_size_m = 50.0;     ///< Table I
+  int min_priority = 1;          ///< priorities drawn uniformly in [min, max], within 1..4
+  int max_priority = 4;
+  std::uint64_t seed = 1;        ///< the layout's seed, also written as the scenario's seed
+  std::string name;              ///< empty: "random-<nodes>-seed-<seed>"
+  std::vector<std::string> keys; ///< other scenario keys, "section.key=value" as on the uavsim command line
+};
+
+/// The scenario file's text. Throws InputError for a bad spec or a bad key (naming it and its value);
+/// the text read back as a scenario is checked before it is returned.
+std::string generate_scenario(const GeneratorSpec& spec);
+
+}  // namespace uavsim

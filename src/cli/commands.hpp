@@ -1,0 +1,33 @@
+#pragma once
+// uavsim's subcommands: `uavsim sweep ...` (docs/studies.md) and `uavsim generate ...`. Each returns the
+// process's exit status: 0 success, 2 bad arguments (one line on stderr), 1 anything else.
+
+#include <boost/program_options.hpp>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace uavsim {
+
+/// If argv[1] names a subcommand, runs it with the rest of the arguments and returns its exit status.
+std::optional<int> run_subcommand(int argc, char** argv);
+
+/// Fails early (InputError naming `option`), before long work, if nothing could be written into `dir` (which
+/// may not exist yet) at the end.
+void check_output_dir(const std::filesystem::path& dir, const std::string& option);
+
+/// A subcommand's own options, and the --key=value arguments it does not know (scenario keys, --cfg=...),
+/// which it passes on. InputError on a malformed command line.
+struct SubcommandLine {
+  boost::program_options::variables_map options;
+  std::vector<std::string> pass_through;
+};
+SubcommandLine parse_subcommand_line(const std::vector<std::string>& args,
+                                     const boost::program_options::options_description& options,
+                                     const boost::program_options::positional_options_description& positional);
+
+int sweep_command(const std::vector<std::string>& args);
+int generate_command(const std::vector<std::string>& args);
+
+}  // namespace uavsim

@@ -1,0 +1,121 @@
+// uavsim generate: writes a random scenario file (study/generator.hpp), atomically, or prints it.
+
+#include <charconv>
+#include <filesystem>
+#include <iostream>
+
+#include "commands.hpp"
+#include "uavsim/common/errors.hpp"
+#include "uavsim/output/atomic_file.hpp"
+#include "uavsim/study/generator.hpp"
+
+namespace uavsim {
+
+namespace po = boost::program_options;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: uavsim generate [--nodes=N] [--cells=C|CXxCY] [--cell-size-m=M] [--priorities=LOW-HIGH] [--seed=S]\n"
+    "                       [--name=NAME] [--output=FILE] [--key=value ...]\n\n"
+    "Writes a random scenario: N nodes on distinct cells of a grid of CX x CY cells of M metres (at the cell\n"
+    "centres), priorities drawn uniformly from LOW..HIGH, the UAV at the grid's corner (0, 0). Any other\n"
+    "--key=value is a scenario key written into the file (--revenue.w1=300, --policy=greedy,double-q). The same\n"
+    "arguments give the same file. Without --output, the scenario goes to stdout.\n\n";
+
+po::options_description generate_options() {
+  po::options_description o("Generator options");
+  o.add_options()("nodes", po::value<std::string>(), "N: nodes [6]")(
+      "cells", po::value<std::string>(), "C or CXxCY: the grid in cells [6, the paper's 6 x 6]")(
+      "cell-size-m", po::value<std::string>(), "M: cell side in metres [50]")(
+      "priorities", po::value<std::string>(), "LOW-HIGH or P: the priorities drawn [1-4]")(
+      "seed", po::value<std::string>(), "S: the layout's seed, also the scenario's seed [1]")(
+      "name", po::value<std::string>(), "NAME: the scenario's name [random-N-seed-S]")(
+      "output", po::value<std::string>(), "FILE: where to write it (atomically) [stdout]")("help", "this help");
+  return o;
+}
+
+template <class Integer>
+Integer integer(const std::string& option, const std::string& text) {
+  Integer value{};
+  auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size()) {
+    throw InputError("--" + option + "=" + text + ": not an integer" +
+                     (std::is_unsigned_v<Integer> ? " (non-negative)" : ""));
+  }
+  return value;
+}
+
+/// "6" -> (6, 6); "8x5" -> (8, 5).
+std::pair<int, int> cells(const std::string& text) {
+  const auto x = text.find('x');
+  if (x == std::string::npos) {
+    const int c = integer<int>("cells", text);
+    return {c, c};
+  }
+  return {integer<int>("cells", text.substr(0, x)), integer<int>("cells", text.substr(x + 1))};
+}
+
+GeneratorSpec parse(const std::vector<std::string>& args, std::string& output) {
+  const SubcommandLine line = parse_subcommand_line(args, generate_options(), {});
+  const po::variables_map& vm = line.options;
+  GeneratorSpec spec;
+  if (vm.count("nodes")) spec.nodes = integer<int>("nodes", vm["nodes"].as<std::string>());
+  if (vm.count("cells")) std::tie(spec.cells_x, spec.cells_y) = cells(vm["cells"].as<std::string>());
+  if (vm.count("cell-size-m")) {
+    const std::string text = vm["cell-size-m"].as<std::string>();
+    auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), spec.cell_size_m);
+    if (text.empty() || ec != std::errc() || end != text.data() + text.size()) {
+      throw InputError("--cell-size-m=" + text + ": not a number");
+    }
+  }
+  if (vm.count("priorities")) {
+    const std::string text = vm["priorities"].as<std::string>();
+    const auto dash = text.find('-');
+    spec.min_priority = integer<int>("priorities", text.substr(0, dash));
+    spec.max_priority = dash == std::string::npos ? spec.min_priority : integer<int>("priorities", text.substr(dash + 1));
+  }
+  if (vm.count("seed")) spec.seed = integer<std::uint64_t>("seed", vm["seed"].as<std::string>());
+  if (vm.count("name")) spec.name = vm["name"].as<std::string>();
+  if (vm.count("output")) {
+    output = vm["output"].as<std::string>();
+    if (output.empty()) throw InputError("--output needs a file name");
+  }
+  for (const std::string& arg : line.pass_through) spec.keys.push_back(arg.substr(2));
+  return spec;
+}
+
+}  // namespace
+
+int generate_command(const std::vector<std::string>& args) {
+  try {
+    for (const std::string& a : args) {
+      if (a == "--help") {
+        std::cout << kUsage << generate_options();
+        return 0;
+      }
+    }
+    std::string output;
+    const GeneratorSpec spec = parse(args, output);
+    const std::string text = generate_scenario(spec);
+    if (output.empty()) {
+      std::cout << text;
+      return 0;
+    }
+    const fs::path path(output);
+    if (fs::is_directory(path)) throw InputError("--output=" + output + ": is a directory");
+    check_output_dir(path.has_parent_path() ? path.parent_path() : fs::path("."), "--output=" + output);
+    if (path.has_parent_path()) fs::create_directories(path.parent_path());
+    write_file_atomically(path, text);
+    return 0;
+  } catch (const InputError& e) {
+    std::cerr << "uavsim generate: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "uavsim generate: error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace uavsim

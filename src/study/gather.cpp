@@ -1,0 +1,179 @@
+#include "uavsim/study/gather.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "text.hpp"
+#include "uavsim/model/decision_problem.hpp"
+#include "uavsim/output/atomic_file.hpp"
+#include "uavsim/study/statistics.hpp"
+
+namespace uavsim {
+
+namespace fs = std::filesystem;
+using study_text::csv_field;
+using study_text::number;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double number_or_nan(const nlohmann::json& value) { return value.is_number() ? value.get<double>() : kNaN; }
+
+/// The identifying columns of a run's combination.
+std::string combination_columns(const SweepRun& run) {
+  std::string out = csv_field(run.combination) + "," + csv_field(run.scenario) + "," + csv_field(run.case_name);
+  for (const std::string& value : run.values) out.append(",").append(csv_field(value));
+  return out;
+}
+
+std::string combination_header(const SweepSpec& spec) {
+  std::string out = "combination,scenario,case";
+  for (const SweepDimension& d : spec.vary) out.append(",").append(csv_field(d.key));
+  return out;
+}
+
+/// Rows grouped by (combination, policy), in the order the groups first appear.
+std::vector<std::vector<const GatheredRow*>> groups_of(const std::vector<GatheredRow>& rows) {
+  std::vector<std::vector<const GatheredRow*>> groups;
+  std::map<std::pair<std::string, std::string>, std::size_t> index;
+  for (const GatheredRow& row : rows) {
+    auto [it, fresh] = index.emplace(std::make_pair(row.run->combination, row.policy), groups.size());
+    if (fresh) groups.emplace_back();
+    groups[it->second].push_back(&row);
+  }
+  return groups;
+}
+
+SampleSummary summarize_metric(const std::vector<const GatheredRow*>& group, std::size_t metric) {
+  std::vector<double> values;
+  for (const GatheredRow* row : group) {
+    if (!std::isnan(row->metrics[metric])) values.push_back(row->metrics[metric]);
+  }
+  return summarize(values);
+}
+
+}  // namespace
+
+const std::vector<std::string>& gathered_metrics() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n{"revenue", "discounted_return", "energy_j", "distance_m", "duration_s", "mean_delay_s"};
+    for (int p = 1; p <= kMaxPriority; ++p) n.push_back("mean_delay_s_p" + std::to_string(p));
+    return n;
+  }();
+  return names;
+}
+
+std::vector<GatheredRow> gather_runs(const std::vector<SweepRun>& runs) {
+  std::vector<GatheredRow> rows;
+  for (const SweepRun& run : runs) {
+    const fs::path file = run.dir / "summary.json";
+    std::ifstream in(file);
+    nlohmann::json summary;
+    try {
+      summary = nlohmann::json::parse(in);
+      for (const nlohmann::json& policy_run : summary.at("runs")) {
+        const nlohmann::json& e = policy_run.at("evaluation");
+        GatheredRow row;
+        row.run = &run;
+        row.policy = policy_run.at("policy").get<std::string>();
+        row.episodes = policy_run.at("episodes").get<long long>();
+        for (const nlohmann::json& node : e.at("order")) {
+          row.order += (row.order.empty() ? "" : " ") + std::to_string(node.get<int>());
+        }
+        double delay_sum_s = 0.0;
+        int served = 0;
+        for (const nlohmann::json& d : e.at("service_delay_s")) {
+          if (d.is_number()) {
+            delay_sum_s += d.get<double>();
+            ++served;
+          }
+        }
+        row.metrics = {number_or_nan(e.at("revenue")),    number_or_nan(e.at("discounted_return")),
+                       number_or_nan(e.at("energy_j")),   number_or_nan(e.at("distance_m")),
+                       number_or_nan(e.at("duration_s")), served > 0 ? delay_sum_s / served : kNaN};
+        const nlohmann::json& by_priority = e.at("mean_delay_s_by_priority");
+        for (int p = 1; p <= kMaxPriority; ++p) {
+          const std::string key = std::to_string(p);
+          row.metrics.push_back(by_priority.contains(key) ? number_or_nan(by_priority[key]) : kNaN);
+        }
+        rows.push_back(std::move(row));
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw std::runtime_error("cannot read " + file.string() + ": " + e.what());
+    }
+  }
+  return rows;
+}
+
+std::string runs_csv(const SweepSpec& spec, const std::vector<GatheredRow>& rows) {
+  std::string out = combination_header(spec) + ",seed,policy,episodes";
+  for (const std::string& m : gathered_metrics()) out.append(",").append(m);
+  out += ",order,run_dir\n";
+  const fs::path root = fs::absolute(spec.output_dir).lexically_normal();
+  for (const GatheredRow& row : rows) {
+    out += combination_columns(*row.run) + "," + std::to_string(row.run->effective_seed) + "," + csv_field(row.policy) +
+           "," + std::to_string(row.episodes);
+    for (double v : row.metrics) out.append(",").append(number(v));
+    out.append(",").append(csv_field(row.order)).append(",");
+    out.append(csv_field(row.run->dir.lexically_relative(root).string())).append("\n");
+  }
+  return out;
+}
+
+std::string summary_csv(const SweepSpec& spec, const std::vector<GatheredRow>& rows) {
+  std::string out = combination_header(spec) + ",policy,metric,n,mean,stddev,ci95_half_width,ci95_low,ci95_high\n";
+  for (const auto& group : groups_of(rows)) {
+    const GatheredRow& first = *group.front();
+    for (std::size_t m = 0; m < gathered_metrics().size(); ++m) {
+      const SampleSummary s = summarize_metric(group, m);
+      if (s.n == 0) continue;  // a priority class that the scenario does not have
+      out += combination_columns(*first.run) + "," + csv_field(first.policy) + "," + gathered_metrics()[m] + "," +
+             std::to_string(s.n) + "," + number(s.mean) + "," + number(s.stddev) + "," + number(s.ci_half_width) + "," +
+             number(s.ci_low()) + "," + number(s.ci_high()) + "\n";
+    }
+  }
+  return out;
+}
+
+std::string summary_table(const std::vector<GatheredRow>& rows) {
+  std::size_t width = 11;
+  for (const GatheredRow& row : rows) width = std::max(width, row.run->combination.size());
+  std::string out;
+  char line[512];
+  std::snprintf(line, sizeof line, "%-*s  %-10s %3s  %24s  %20s\n", static_cast<int>(width), "combination", "policy", "n",
+                "revenue (95% CI)", "energy_kJ (95% CI)");
+  out += line;
+  auto with_ci = [](const SampleSummary& s, double scale, int decimals) {
+    char text[64];
+    if (std::isnan(s.ci_half_width)) {
+      std::snprintf(text, sizeof text, "%.*f", decimals, s.mean * scale);
+    } else {
+      std::snprintf(text, sizeof text, "%.*f +- %.*f", decimals, s.mean * scale, decimals, s.ci_half_width * scale);
+    }
+    return std::string(text);
+  };
+  for (const auto& group : groups_of(rows)) {
+    const SampleSummary revenue = summarize_metric(group, 0);
+    const SampleSummary energy = summarize_metric(group, 2);
+    std::snprintf(line, sizeof line, "%-*s  %-10s %3d  %24s  %20s\n", static_cast<int>(width),
+                  group.front()->run->combination.c_str(), group.front()->policy.c_str(), revenue.n,
+                  with_ci(revenue, 1.0, 1).c_str(), with_ci(energy, 1e-3, 3).c_str());
+    out += line;
+  }
+  return out;
+}
+
+void write_gathered(const SweepSpec& spec, const std::vector<GatheredRow>& rows) {
+  const std::string runs = runs_csv(spec, rows);
+  const std::string summary = summary_csv(spec, rows);
+  write_file_atomically(spec.output_dir / "runs.csv", runs);
+  write_file_atomically(spec.output_dir / "summary.csv", summary);
+}
+
+}  // namespace uavsim

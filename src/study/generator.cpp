@@ -1,0 +1,127 @@
+// The generator draws from the project's Rng (std::mt19937_64 with its own transforms, common/rng.hpp) on
+// a stream of its own ("generate"), so a layout depends only on its seed, not on the standard library.
+
+#include "uavsim/study/generator.hpp"
+
+#include <map>
+#include <numeric>
+#include <sstream>
+
+#include "text.hpp"
+#include "uavsim/common/errors.hpp"
+#include "uavsim/common/rng.hpp"
+#include "uavsim/model/decision_problem.hpp"
+#include "uavsim/scenario/scenario_reader.hpp"
+
+namespace uavsim {
+
+namespace {
+
+constexpr int kMaxCellsPerSide = 10000;
+
+void check_spec(const GeneratorSpec& spec) {
+  auto bad = [](const std::string& option, const std::string& value, const std::string& problem) {
+    throw InputError("--" + option + "=" + value + ": " + problem);
+  };
+  if (spec.cells_x < 1 || spec.cells_x > kMaxCellsPerSide || spec.cells_y < 1 || spec.cells_y > kMaxCellsPerSide) {
+    bad("cells", std::to_string(spec.cells_x) + "x" + std::to_string(spec.cells_y),
+        "each side must be in 1.." + std::to_string(kMaxCellsPerSide));
+  }
+  const long long cells = static_cast<long long>(spec.cells_x) * spec.cells_y;
+  if (spec.nodes < 1 || spec.nodes > kMaxNodes) {
+    bad("nodes", std::to_string(spec.nodes), "must be in 1.." + std::to_string(kMaxNodes));
+  }
+  if (spec.nodes > cells) {
+    bad("nodes", std::to_string(spec.nodes), "more nodes than the " + std::to_string(cells) + " cells of the grid");
+  }
+  if (!(spec.cell_size_m > 0.0) || !std::isfinite(spec.cell_size_m)) {
+    bad("cell-size-m", study_text::number(spec.cell_size_m), "must be > 0");
+  }
+  if (spec.min_priority < 1 || spec.max_priority > kMaxPriority || spec.min_priority > spec.max_priority) {
+    bad("priorities", std::to_string(spec.min_priority) + "-" + std::to_string(spec.max_priority),
+        "must be LOW-HIGH with 1 <= LOW <= HIGH <= " + std::to_string(kMaxPriority));
+  }
+}
+
+/// "revenue.w1=30" -> ("revenue.w1", "30"), checked for what an INI line cannot hold.
+std::pair<std::string, std::string> split_key(const std::string& text) {
+  const auto equals = text.find('=');
+  if (equals == std::string::npos || equals == 0) {
+    throw InputError("--" + text + ": expected --key=value with a scenario key (uavsim --help lists them)");
+  }
+  std::string key = text.substr(0, equals);
+  std::string value = text.substr(equals + 1);
+  if (key == "seed" || key == "name") throw InputError("--" + text + ": give the " + key + " with --" + key + "=");
+  if (key == "nodes.node") throw InputError("--" + text + ": the generator writes the nodes; use --nodes=N");
+  if (value.find_first_of("#\r\n") != std::string::npos) {
+    throw InputError("--" + text + ": a scenario file value cannot hold '#' or a line break");
+  }
+  return {std::move(key), std::move(value)};
+}
+
+}  // namespace
+
+std::string generate_scenario(const GeneratorSpec& spec) {
+  check_spec(spec);
+  const std::string name = spec.name.empty()
+                               ? "random-" + std::to_string(spec.nodes) + "-seed-" + std::to_string(spec.seed)
+                               : spec.name;
+  if (name.find_first_of("#\r\n") != std::string::npos) throw InputError("--name=" + name + ": cannot hold '#' or a line break");
+
+  // Distinct cells: the first `nodes` places of a partial Fisher-Yates shuffle of all cells.
+  Rng rng = Rng::for_stream(spec.seed, "generate");
+  std::vector<int> cells(static_cast<std::size_t>(spec.cells_x) * spec.cells_y);
+  std::iota(cells.begin(), cells.end(), 0);
+  std::ostringstream node_lines;
+  const auto levels = static_cast<std::uint32_t>(spec.max_priority - spec.min_priority + 1);
+  for (int i = 0; i < spec.nodes; ++i) {
+    const auto pick = i + rng.below(static_cast<std::uint32_t>(cells.size() - i));
+    std::swap(cells[i], cells[pick]);
+    const int cx = cells[i] % spec.cells_x;
+    const int cy = cells[i] / spec.cells_x;
+    const int priority = spec.min_priority + static_cast<int>(rng.below(levels));
+    node_lines << "node = " << study_text::number((cx + 0.5) * spec.cell_size_m) << " "
+               << study_text::number((cy + 0.5) * spec.cell_size_m) << " " << priority << "\n";
+  }
+
+  // The keys passed through, grouped by section in order of first appearance.
+  std::vector<std::string> top_level;
+  std::vector<std::string> section_order{"nodes"};
+  std::map<std::string, std::vector<std::string>> sections;
+  std::vector<std::string> overrides;
+  for (const std::string& text : spec.keys) {
+    auto [key, value] = split_key(text);
+    overrides.push_back(key + "=" + value);
+    const auto dot = key.find('.');
+    if (dot == std::string::npos) {
+      top_level.push_back(key + " = " + value);
+      continue;
+    }
+    const std::string section = key.substr(0, dot);
+    if (!sections.count(section) && section != "nodes") section_order.push_back(section);
+    sections[section].push_back(key.substr(dot + 1) + " = " + value);
+  }
+
+  std::ostringstream text;
+  text << "# Generated by uavsim generate --nodes=" << spec.nodes << " --cells=" << spec.cells_x << "x" << spec.cells_y
+       << " --cell-size-m=" << study_text::number(spec.cell_size_m) << " --priorities=" << spec.min_priority << "-"
+       << spec.max_priority << " --seed=" << spec.seed << "\n"
+       << "# Nodes at distinct cell centres; x_m y_m priority (1 low .. 4 very high).\n"
+       << "name = " << name << "\n"
+       << "seed = " << spec.seed << "\n";
+  for (const std::string& line : top_level) text << line << "\n";
+  for (const std::string& section : section_order) {
+    text << "\n[" << section << "]\n";
+    for (const std::string& line : sections[section]) text << line << "\n";
+    if (section == "nodes") text << node_lines.str();
+  }
+
+  // Bad keys are reported as the command line's (the user typed them there), then the file is checked whole.
+  std::istringstream nodes_only("[nodes]\n" + node_lines.str());
+  read_scenario(nodes_only, "generated nodes", overrides);
+  std::istringstream whole(text.str());
+  read_scenario(whole, "generated scenario");
+  return text.str();
+}
+
+}  // namespace uavsim

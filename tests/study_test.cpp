@@ -1,0 +1,406 @@
+// The study tools without running anything: confidence intervals, the sweep's plan and its parsing, the
+// scenario generator, the progress bar (on a fake clock) and the monitor chain. The sweep itself, through
+// GNU parallel and Slurm, is tested end to end in sweep_test.sh.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "progress.hpp"
+#include "uavsim/common/errors.hpp"
+#include "uavsim/run/mission.hpp"
+#include "uavsim/run/model_world.hpp"
+#include "uavsim/run/monitor_chain.hpp"
+#include "uavsim/scenario/scenario_reader.hpp"
+#include "uavsim/study/generator.hpp"
+#include "uavsim/study/statistics.hpp"
+#include "uavsim/study/sweep.hpp"
+
+using namespace uavsim;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// The InputError message that `f` raises ("" if none).
+template <class F>
+std::string error_of(F f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const std::string kScenario1 = UAVSIM_SOURCE_DIR "/scenarios/paper-scenario1.ini";
+
+}  // namespace
+
+// ---- statistics ---------------------------------------------------------------------------------------
+
+TEST(Statistics, StudentTIntervalMatchesTables) {
+  // 1..10: mean 5.5, s = sqrt(55/6); t(0.975, 9) = 2.262157 (any t table).
+  const std::vector<double> values{1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
+  const SampleSummary s = summarize(values);
+  EXPECT_EQ(s.n, 10);
+  EXPECT_DOUBLE_EQ(s.mean, 5.5);
+  EXPECT_NEAR(s.stddev, std::sqrt(55.0 / 6.0), 1e-12);
+  EXPECT_NEAR(s.ci_half_width, 2.2621571628 * std::sqrt(55.0 / 6.0) / std::sqrt(10.0), 1e-8);
+  EXPECT_NEAR(s.ci_low(), 5.5 - s.ci_half_width, 1e-12);
+  // Two values: t(0.975, 1) = 12.7062.
+  const std::vector<double> two{1.0, 3.0};
+  EXPECT_NEAR(summarize(two).ci_half_width, 12.7062047362 * std::sqrt(2.0) / std::sqrt(2.0), 1e-8);
+  // 99%: t(0.995, 9) = 3.249836.
+  EXPECT_NEAR(summarize(values, 0.99).ci_half_width, 3.2498355416 * std::sqrt(55.0 / 6.0) / std::sqrt(10.0), 1e-8);
+}
+
+TEST(Statistics, SmallSamples) {
+  const std::vector<double> one{4.0};
+  const SampleSummary s = summarize(one);
+  EXPECT_EQ(s.n, 1);
+  EXPECT_EQ(s.mean, 4.0);
+  EXPECT_TRUE(std::isnan(s.ci_half_width));
+  EXPECT_EQ(summarize(std::vector<double>{}).n, 0);
+  const std::vector<double> same{2.5, 2.5, 2.5};
+  EXPECT_EQ(summarize(same).ci_half_width, 0.0);
+}
+
+// ---- sweep arguments and plan -------------------------------------------------------------------------
+
+TEST(SweepPlan, SeedLists) {
+  EXPECT_EQ(parse_seed_list("1-3,7"), (std::vector<std::uint64_t>{1, 2, 3, 7}));
+  EXPECT_EQ(parse_seed_list("5"), (std::vector<std::uint64_t>{5}));
+  EXPECT_EQ(parse_seed_list("0-0"), (std::vector<std::uint64_t>{0}));
+  EXPECT_NE(error_of([] { parse_seed_list("3-1"); }).find("runs backwards"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_seed_list("1,x"); }).find("'x' is not a seed"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_seed_list("1-3,2"); }).find("seed 2 is given twice"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_seed_list(""); }).find("names no seed"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_seed_list("-4"); }).find("is not a seed"), std::string::npos);
+}
+
+TEST(SweepPlan, DimensionsAndCases) {
+  const SweepDimension d = parse_dimension("revenue.w1=30,300");
+  EXPECT_EQ(d.key, "revenue.w1");
+  EXPECT_EQ(d.values, (std::vector<std::string>{"30", "300"}));
+  EXPECT_NE(error_of([] { parse_dimension("revenue.w1"); }).find("not key=value"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_dimension("revenue.w1=1,,2"); }).find("an empty value"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_dimension("revenue.w1=1,1"); }).find("given twice"), std::string::npos);
+
+  const SweepCase c = parse_case("DQL1:revenue.w1=30000,training.episodes=10");
+  EXPECT_EQ(c.name, "DQL1");
+  EXPECT_EQ(c.overrides, (std::vector<std::string>{"revenue.w1=30000", "training.episodes=10"}));
+  EXPECT_TRUE(parse_case("paper:").overrides.empty());
+  EXPECT_NE(error_of([] { parse_case("revenue.w1=3"); }).find("expected NAME:"), std::string::npos);
+}
+
+TEST(SweepPlan, CartesianProductInOrder) {
+  SweepSpec spec;
+  spec.scenarios = {kScenario1};
+  spec.cases = {parse_case("A:revenue.w2=1"), parse_case("B:revenue.w2=2")};
+  spec.vary = {parse_dimension("revenue.w1=10,20,30")};
+  spec.seeds = {4, 5};
+  spec.run_args = {"--training.episodes=10"};
+  spec.output_dir = "/tmp/sweep-plan-test";
+  spec.uavsim = "/opt/uavsim";
+  const std::vector<SweepRun> runs = plan_sweep(spec);
+  ASSERT_EQ(runs.size(), 2u * 3u * 2u);
+  EXPECT_EQ(runs[0].combination, "A,revenue.w1=10");
+  EXPECT_EQ(runs[1].combination, "A,revenue.w1=10");
+  EXPECT_EQ(runs[2].combination, "A,revenue.w1=20");
+  EXPECT_EQ(runs[11].combination, "B,revenue.w1=30");
+  EXPECT_EQ(runs[1].effective_seed, 5u);
+  EXPECT_EQ(runs[11].dir, fs::path("/tmp/sweep-plan-test/runs/B,revenue.w1=30/seed-5"));
+  EXPECT_EQ(runs[11].args, (std::vector<std::string>{kScenario1, "--training.episodes=10", "--revenue.w2=2",
+                                                      "--revenue.w1=30", "--seed=5", "--quiet",
+                                                      "--output=/tmp/sweep-plan-test/runs/B,revenue.w1=30/seed-5"}));
+  EXPECT_EQ(runs[0].command.rfind("'/opt/uavsim' '", 0), 0u) << runs[0].command;
+  std::set<fs::path> dirs;
+  for (const SweepRun& run : runs) dirs.insert(run.dir);
+  EXPECT_EQ(dirs.size(), runs.size());
+  // What the runs' command.txt hold differs with the scenario's content.
+  EXPECT_NE(runs[0].spec.find("scenario_fnv1a64 "), std::string::npos);
+}
+
+TEST(SweepPlan, WithoutSeedsEachRunHasTheScenariosSeed) {
+  SweepSpec spec;
+  spec.vary = {parse_dimension("revenue.w3=0.1,1")};
+  spec.output_dir = "/tmp/s";
+  spec.uavsim = "/opt/uavsim";
+  const std::vector<SweepRun> runs = plan_sweep(spec);
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0].effective_seed, 1u);  // the embedded paper scenario 1
+  EXPECT_EQ(runs[0].dir.filename(), "seed-1");
+  EXPECT_EQ(plan_sweep(SweepSpec{{}, {}, {}, {}, {}, "/tmp/s", "/opt/uavsim"}).front().combination, "base");
+}
+
+TEST(SweepPlan, BadSettingsStopTheSweepBeforeAnythingRuns) {
+  SweepSpec spec;
+  spec.output_dir = "/tmp/s";
+  spec.uavsim = "/opt/uavsim";
+  spec.seeds = {1, 2};
+  spec.vary = {parse_dimension("uav.speed_mps=5,-1")};
+  EXPECT_NE(error_of([&] { plan_sweep(spec); }).find("run uav.speed_mps=-1 seed 1: command line: uav.speed_mps = '-1'"),
+            std::string::npos)
+      << error_of([&] { plan_sweep(spec); });
+  spec.vary = {parse_dimension("uav.wings=2")};
+  EXPECT_NE(error_of([&] { plan_sweep(spec); }).find("unrecognised option '--uav.wings=2'"), std::string::npos);
+
+  spec.vary = {parse_dimension("revenue.w1=1,2")};
+  spec.run_args = {"--revenue.w1=5"};
+  EXPECT_EQ(error_of([&] { plan_sweep(spec); }), "revenue.w1 is set both by --revenue.w1 and by --vary revenue.w1");
+  spec.run_args = {"--seed=3"};
+  EXPECT_EQ(error_of([&] { plan_sweep(spec); }), "seed is set both by --seed and by --seeds");
+  spec.run_args = {"--output=/x"};
+  EXPECT_NE(error_of([&] { plan_sweep(spec); }).find("the sweep's own option"), std::string::npos);
+  spec.run_args = {"training.episodes=3"};
+  EXPECT_NE(error_of([&] { plan_sweep(spec); }).find("take the form --key=value"), std::string::npos);
+
+  spec.run_args = {};
+  spec.cases = {parse_case("a/b:revenue.w2=1"), parse_case("a_b:revenue.w2=2")};
+  EXPECT_NE(error_of([&] { plan_sweep(spec); }).find("would share the directory runs/a_b,revenue.w1=1"),
+            std::string::npos);
+}
+
+TEST(SweepPlan, ResumeRuleAndFailureReport) {
+  const fs::path dir = fs::temp_directory_path() / ("uavsim-resume-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  SweepSpec spec;
+  spec.output_dir = dir;
+  spec.uavsim = "/opt/uavsim";
+  spec.vary = {parse_dimension("revenue.w1=1")};
+  const SweepRun run = plan_sweep(spec).front();
+  EXPECT_FALSE(run_complete(run));
+  prepare_run(run);
+  for (const char* f : {"summary.json", "episodes.csv", "trajectory.csv"}) std::ofstream(run.dir / f) << "x";
+  EXPECT_TRUE(run_complete(run));
+  // Another command (here: another binary) for the same directory is not the same run.
+  SweepSpec other = spec;
+  other.uavsim = "/opt/other";
+  EXPECT_FALSE(run_complete(plan_sweep(other).front()));
+  fs::remove(run.dir / "episodes.csv");
+  EXPECT_FALSE(run_complete(run));
+
+  prepare_run(run);  // clears the outputs that are left
+  EXPECT_FALSE(fs::exists(run.dir / "summary.json"));
+  std::ofstream(run.dir / "exit_status") << "2\n";
+  std::ofstream(run.dir / "log.txt") << "uavsim: something bad\n";
+  const std::string report = failure_report(run);
+  EXPECT_NE(report.find("failed with exit status 2"), std::string::npos) << report;
+  EXPECT_NE(report.find("command: '/opt/uavsim'"), std::string::npos) << report;
+  EXPECT_NE(report.find("| uavsim: something bad"), std::string::npos) << report;
+  fs::remove(run.dir / "exit_status");
+  EXPECT_NE(failure_report(run).find("did not finish"), std::string::npos);
+
+  const std::string line = job_line(run);
+  EXPECT_NE(line.find(">'" + (run.dir / "log.txt").string() + "' 2>&1"), std::string::npos) << line;
+  const std::string script = slurm_script(spec, {&run}, {"--partition=short"});
+  EXPECT_NE(script.find("#SBATCH --array=1-1\n"), std::string::npos) << script;
+  EXPECT_NE(script.find("#SBATCH --partition=short\n"), std::string::npos) << script;
+  EXPECT_NE(script.find("  1) " + line + " ;;\n"), std::string::npos) << script;
+  fs::remove_all(dir);
+}
+
+// ---- the generator ------------------------------------------------------------------------------------
+
+TEST(Generator, DeterministicDistinctCellsAndReadable) {
+  GeneratorSpec spec;
+  spec.nodes = 30;
+  spec.seed = 7;
+  const std::string text = generate_scenario(spec);
+  EXPECT_EQ(generate_scenario(spec), text);
+  spec.seed = 8;
+  EXPECT_NE(generate_scenario(spec), text);
+
+  std::istringstream in(text);
+  const Scenario scenario = read_scenario(in, "generated");
+  EXPECT_EQ(scenario.name, "random-30-seed-7");
+  EXPECT_EQ(scenario.seed, 7u);
+  ASSERT_EQ(scenario.nodes.size(), 30u);
+  std::set<std::pair<double, double>> cells;
+  std::set<int> priorities;
+  for (const NodeSpec& node : scenario.nodes) {
+    EXPECT_TRUE(cells.emplace(node.position_m.x(), node.position_m.y()).second) << "two nodes on one cell";
+    EXPECT_EQ(std::fmod(node.position_m.x() - 25.0, 50.0), 0.0);  // cell centres of 50 m cells
+    EXPECT_GE(node.position_m.x(), 25.0);
+    EXPECT_LE(node.position_m.y(), 275.0);
+    priorities.insert(node.priority);
+  }
+  EXPECT_EQ(priorities, (std::set<int>{1, 2, 3, 4}));  // 30 draws from four levels
+}
+
+TEST(Generator, FillsTheWholeGridAndPassesKeysThrough) {
+  GeneratorSpec spec;
+  spec.nodes = 6;
+  spec.cells_x = 3;
+  spec.cells_y = 2;
+  spec.cell_size_m = 10;
+  spec.min_priority = spec.max_priority = 3;
+  spec.name = "tiny";
+  spec.keys = {"revenue.w1=300", "policy=greedy,optimal", "training.episodes=5", "revenue.w3=1"};
+  const std::string text = generate_scenario(spec);
+  std::istringstream in(text);
+  const Scenario scenario = read_scenario(in, "generated");
+  EXPECT_EQ(scenario.revenue.w1, 300.0);
+  EXPECT_EQ(scenario.revenue.w3, 1.0);
+  EXPECT_EQ(scenario.training.schedule.episodes, 5);
+  EXPECT_EQ(scenario.policies, (std::vector<std::string>{"greedy", "optimal"}));
+  std::set<std::pair<double, double>> cells;
+  for (const NodeSpec& node : scenario.nodes) {
+    cells.emplace(node.position_m.x(), node.position_m.y());
+    EXPECT_EQ(node.priority, 3);
+  }
+  EXPECT_EQ(cells, (std::set<std::pair<double, double>>{{5, 5}, {15, 5}, {25, 5}, {5, 15}, {15, 15}, {25, 15}}));
+  EXPECT_NE(text.find("[revenue]\nw1 = 300\nw3 = 1\n"), std::string::npos) << text;
+}
+
+TEST(Generator, BadSpecsNameTheOption) {
+  auto error = [](auto change) {
+    GeneratorSpec spec;
+    change(spec);
+    return error_of([&] { generate_scenario(spec); });
+  };
+  EXPECT_EQ(error([](GeneratorSpec& s) { s.nodes = 40; }), "--nodes=40: more nodes than the 36 cells of the grid");
+  EXPECT_EQ(error([](GeneratorSpec& s) { s.nodes = 0; }), "--nodes=0: must be in 1..64");
+  EXPECT_EQ(error([](GeneratorSpec& s) { s.max_priority = 5; }),
+            "--priorities=1-5: must be LOW-HIGH with 1 <= LOW <= HIGH <= 4");
+  EXPECT_EQ(error([](GeneratorSpec& s) { s.cell_size_m = 0; }), "--cell-size-m=0: must be > 0");
+  EXPECT_EQ(error([](GeneratorSpec& s) { s.cells_x = 0; }), "--cells=0x6: each side must be in 1..10000");
+  EXPECT_EQ(error([](GeneratorSpec& s) { s.keys = {"revenue.w1=abc"}; }),
+            "command line: revenue.w1 = 'abc': not a number");
+  EXPECT_NE(error([](GeneratorSpec& s) { s.keys = {"uav.wings=4"}; }).find("unrecognised option '--uav.wings=4'"),
+            std::string::npos);
+  EXPECT_NE(error([](GeneratorSpec& s) { s.keys = {"seed=4"}; }).find("give the seed with --seed="), std::string::npos);
+  EXPECT_NE(error([](GeneratorSpec& s) { s.keys = {"name=a#b"}; }).find("give the name"), std::string::npos);
+  EXPECT_NE(error([](GeneratorSpec& s) { s.keys = {"policy=a#b"}; }).find("cannot hold '#'"), std::string::npos);
+}
+
+// ---- progress -----------------------------------------------------------------------------------------
+
+namespace {
+
+struct FakeClock {
+  double now_s = 100.0;
+  ProgressBar::Clock clock() {
+    return [this] { return now_s; };
+  }
+};
+
+int redraws(const std::string& text) { return static_cast<int>(std::count(text.begin(), text.end(), '\r')); }
+
+}  // namespace
+
+TEST(Progress, RedrawsAtMostTenTimesASecondAndEndsTheLine) {
+  FakeClock fake;
+  std::ostringstream out;
+  {
+    ProgressBar bar(out, "sweep", 10000, ProgressBar::Style{}, fake.clock());
+    for (int i = 1; i <= 10000; ++i) {
+      fake.now_s += 2.0 / 10000;  // two seconds in all
+      bar.update(i);
+    }
+  }
+  const std::string text = out.str();
+  EXPECT_GE(redraws(text), 19);
+  EXPECT_LE(redraws(text), 22);  // 2 s at 10 redraws a second, plus the final line
+  EXPECT_EQ(text.back(), '\n');
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1);
+  EXPECT_NE(text.find("10000/10000  100%  5000 runs/s  in 0:02"), std::string::npos) << text;
+}
+
+TEST(Progress, LineShowsCountRateAndEta) {
+  FakeClock fake;
+  std::ostringstream out;
+  ProgressBar::Style style;
+  style.unit = "episodes";
+  style.width = 10;
+  ProgressBar bar(out, "double-q", 8000, style, fake.clock());
+  EXPECT_EQ(bar.line(2000, 1.0), "double-q  [##........]  2000/8000  25%  2000 episodes/s  ETA 0:03");
+  EXPECT_EQ(bar.line(4000, 0.25), "double-q  [#####.....]  4000/8000  50%  16.0k episodes/s  ETA 0:00");
+  EXPECT_EQ(bar.line(1, 4000.0), "double-q  [..........]  1/8000  0%  0.00 episodes/s  ETA 8887:46:40");
+  EXPECT_EQ(bar.line(0, 0.0), "double-q  [..........]  0/8000  0%");
+}
+
+TEST(Progress, ShortWorkDrawsNothing) {
+  FakeClock fake;
+  std::ostringstream out;
+  TrainingProgress progress(out, fake.clock());
+  for (int i = 1; i <= 8000; ++i) {
+    fake.now_s += 0.3 / 8000;  // 0.3 s of training: under the one-second threshold
+    progress.on_episode("double-q", i, 8000);
+  }
+  EXPECT_EQ(out.str(), "");
+}
+
+TEST(Progress, LongTrainingDrawsOneBarPerPolicy) {
+  FakeClock fake;
+  std::ostringstream out;
+  TrainingProgress progress(out, fake.clock());
+  for (const char* policy : {"q-learning", "double-q"}) {
+    for (int i = 1; i <= 1000; ++i) {
+      fake.now_s += 3.0 / 1000;
+      progress.on_episode(policy, i, 1000);
+    }
+  }
+  const std::string text = out.str();
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 2) << text;
+  EXPECT_NE(text.find("q-learning  ["), std::string::npos);
+  EXPECT_NE(text.find("double-q  [##############################]  1000/1000  100%  334 episodes/s  in 0:03\033[K\n"),
+            std::string::npos)
+      << text;
+  EXPECT_LE(redraws(text), 2 * (20 + 1) + 1);
+}
+
+// ---- monitors -----------------------------------------------------------------------------------------
+
+namespace {
+
+class CountingMonitor final : public TrainingMonitor {
+ public:
+  explicit CountingMonitor(int stop_after = -1) : stop_after_(stop_after) {}
+  void on_episode(const std::string&, int done, int) override {
+    ++calls;
+    last_done = done;
+  }
+  bool stop_requested() const override { return stop_after_ >= 0 && calls >= stop_after_; }
+  int calls = 0;
+  int last_done = 0;
+
+ private:
+  int stop_after_;
+};
+
+}  // namespace
+
+TEST(MonitorChain, EveryMonitorSeesEveryEpisodeAndAnyMayStop) {
+  std::ifstream file(kScenario1);
+  const Scenario scenario = read_scenario(file, "paper-scenario1.ini", {"training.episodes=500", "policy=double-q"});
+  const DecisionProblem problem(problem_config(scenario, std::vector<double>(scenario.nodes.size(), 0.0)));
+
+  CountingMonitor watcher;
+  CountingMonitor stopper(120);
+  FakeClock fake;
+  std::ostringstream shown;
+  TrainingProgress progress(shown, fake.clock());
+  MonitorChain chain;
+  chain.add(watcher);
+  chain.add(progress);
+  chain.add(stopper);
+
+  Recorder recorder;
+  auto runs = make_policy_runs(scenario, problem, recorder);
+  ModelWorld world(problem);
+  run_policies(scenario, problem, runs, world, &chain);
+  EXPECT_EQ(watcher.calls, 120);
+  EXPECT_EQ(stopper.calls, 120);
+  EXPECT_TRUE(recorder.policies().front().interrupted);
+  EXPECT_EQ(recorder.policies().front().episodes.size(), 120u);
+
+  MonitorChain empty;
+  EXPECT_FALSE(empty.stop_requested());
+  empty.on_episode("x", 1, 1);
+}
