@@ -32,3 +32,10 @@ gtest_discover_tests(study_tests DISCOVERY_TIMEOUT 30)
 
 # uavsim sweep through GNU parallel, and uavsim generate, end to end.
 add_test(NAME sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})
+
+# scripts/reproduce-paper, reduced, and the committed results in sync with their data.
+add_test(NAME reproduce_paper COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})
+
+# uavsim sweep --engine=slurm against a single-node Slurm that the test starts (skips without root or Slurm).
+add_test(NAME slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400)

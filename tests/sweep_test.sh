@@ -6,10 +6,7 @@
 set -uo pipefail
 uavsim=$(realpath "$1")
 source_dir=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "$0")/test_support.sh"
 # What a program printed on a terminal under script(1), without script's own header and footer lines.
 printed() { grep -v -e '^Script started on' -e '^Script done on' -e '^$' "$1"; }
 quick=(--training.episodes=800 --training.epsilon_hold=100 --training.epsilon_zero=600)
@@ -168,8 +165,4 @@ check_generate_bad "--priorities=0-2: must be LOW-HIGH" --priorities=0-2
 check_generate_bad "command line: revenue.w1 = 'x': not a number" --revenue.w1=x
 check_generate_bad "unrecognised option '--wings=3'" --wings=3
 
-if ((failures)); then
-  echo "$failures failure(s)"
-  exit 1
-fi
-echo "all sweep checks passed"
+finish sweep

@@ -177,7 +177,7 @@ int run(const SweepCommand& c) {
     std::cerr << "uavsim sweep: " << runs.size() << " runs, " << runs.size() - pending.size() << " complete; "
               << (c.engine == "parallel" ? "running " : "") << pending.size()
               << (c.engine == "parallel" ? " through GNU parallel, " + std::to_string(c.jobs) + " at a time"
-                                         : " for Slurm")
+                                         : " into a Slurm job array")
               << "\n";
   }
 
