@@ -120,7 +120,10 @@ check_bad "revenue.w1 is set both by --revenue.w1 and by --vary revenue.w1" --ou
 check_bad "--submit needs --engine=slurm" --output="$work/b" --submit
 check_bad "not a writable directory" --output="$work/table.txt/x"
 [[ -e "$work/b" ]] && fail "a refused sweep wrote $work/b"
-"$uavsim" sweep --help | grep -q -- '--vary' || fail "sweep --help lacks --vary"
+help_text=$("$uavsim" sweep --help) || fail "sweep --help exited $?"
+grep -q -- '--vary' <<<"$help_text" || fail "sweep --help lacks --vary"
+help_text=$("$uavsim" generate --help) || fail "generate --help exited $?"
+grep -q -- '--cells' <<<"$help_text" || fail "generate --help lacks --cells"
 
 # ---- progress: a bar on a terminal, nothing with --quiet --------------------------------------------------
 rm "$work"/s/runs/revenue.w1=30/seed-*/summary.json
@@ -144,7 +147,7 @@ done
   fail "generate is not deterministic (or stdout differs from --output)"
 cmp -s "$work/gen/l1.ini" "$work/gen/l2.ini" && fail "two seeds gave the same layout"
 [[ $(grep -c '^node = ' "$work/gen/l1.ini") -eq 5 ]] || fail "generated file lacks 5 nodes"
-ls "$work/gen" | grep -q tmp && fail "generate left a temporary file"
+[[ $(ls "$work/gen") == *tmp* ]] && fail "generate left a temporary file"
 "$uavsim" sweep "$work"/gen/l1.ini "$work"/gen/l2.ini --output="$work/g" --seeds=1-2 --quiet >"$work/table.txt" ||
   fail "sweep over generated scenarios exited $?"
 [[ $(grep -c '^l[12] ' "$work/table.txt") -eq 4 ]] || fail "sweep over generated scenarios: $(cat "$work/table.txt")"
