@@ -8,7 +8,9 @@ uavsim=$(realpath "$1")
 source_dir=$2
 source "$(dirname "$0")/test_support.sh"
 # What a program printed on a terminal under script(1), without script's own header and footer lines.
-printed() { grep -v -e '^Script started on' -e '^Script done on' -e '^$' "$1"; }
+# The commands run there end with `echo END`, so that a recording that failed cannot pass for silence.
+printed() { grep -v -e '^Script started on' -e '^Script done on' -e '^$' -e '^END' "$1"; }
+recorded() { grep -q '^END' "$1" || fail "script(1) recorded nothing in $1"; }
 quick=(--training.episodes=800 --training.epsilon_hold=100 --training.epsilon_zero=600)
 scenario2=$source_dir/scenarios/paper-scenario2.ini
 
@@ -126,16 +128,19 @@ help_text=$("$uavsim" generate --help) || fail "generate --help exited $?"
 grep -q -- '--cells' <<<"$help_text" || fail "generate --help lacks --cells"
 
 # ---- progress: a bar on a terminal, nothing with --quiet --------------------------------------------------
+# (script(1) gives the command a terminal; its own stdin must be open, or it records nothing.)
 rm "$work"/s/runs/revenue.w1=30/seed-*/summary.json
-script -qec "$(printf '%q ' "$uavsim" "${sweep[@]}" --training.alpha=0.4) >/dev/null" "$work/tty.txt" >/dev/null ||
+script -qec "$(printf '%q ' "$uavsim" "${sweep[@]}" --training.alpha=0.4) >/dev/null" "$work/tty.txt" </dev/null >/dev/null ||
   fail "sweep under a terminal exited $?"
 grep -q 'sweep  \[' "$work/tty.txt" || fail "no progress bar on a terminal: $(cat -v "$work/tty.txt")"
 grep -q '4/4  100%.*runs/s' "$work/tty.txt" || fail "progress bar lacks the count and rate: $(cat -v "$work/tty.txt")"
 rm "$work"/s/runs/revenue.w1=30/seed-*/summary.json
-script -qec "$(printf '%q ' "$uavsim" "${sweep[@]}" --training.alpha=0.4 --quiet) >/dev/null" "$work/tty.txt" >/dev/null
+script -qec "$(printf '%q ' "$uavsim" "${sweep[@]}" --training.alpha=0.4 --quiet) >/dev/null; echo END" "$work/tty.txt" </dev/null >/dev/null
+recorded "$work/tty.txt"
 [[ -n $(printed "$work/tty.txt") ]] && fail "--quiet sweep on a terminal printed: $(cat -v "$work/tty.txt")"
-# A short training run on a terminal stays silent (the bar waits a second), and so does --quiet.
-script -qec "$(printf '%q ' "$uavsim" --training.episodes=300 --quiet) >/dev/null" "$work/tty.txt" >/dev/null
+# Training with --quiet on a terminal prints nothing either.
+script -qec "$(printf '%q ' "$uavsim" --training.episodes=300 --quiet) >/dev/null; echo END" "$work/tty.txt" </dev/null >/dev/null
+recorded "$work/tty.txt"
 [[ -n $(printed "$work/tty.txt") ]] && fail "--quiet run on a terminal printed: $(cat -v "$work/tty.txt")"
 
 # ---- the generator: deterministic, atomic, checked; its scenarios run in a sweep --------------------------
