@@ -461,7 +461,9 @@ Invocation parse_command_line(const std::vector<std::string>& args) {
 
 std::string help_text() {
   std::ostringstream out;
-  out << "usage: uavsim [SCENARIO.ini] [--key=value ...] [--output=DIR] [--cfg=simgrid/option:value ...]\n\n"
+  out << "usage: uavsim [SCENARIO.ini] [--key=value ...] [--output=DIR] [--cfg=simgrid/option:value ...]\n"
+         "       uavsim sweep ...     runs of many settings and seeds (uavsim sweep --help)\n"
+         "       uavsim generate ...  a random scenario file (uavsim generate --help)\n\n"
          "Simulates a UAV base station that collects data from IoT nodes with service priorities, choosing\n"
          "the next node with a policy (--policy=help lists them). Without SCENARIO, runs the embedded paper\n"
          "scenario 1 with greedy and double-q. Every scenario key is also an option: --section.key=value.\n\n"
