@@ -300,7 +300,9 @@ std::string slurm_script(const SweepSpec& spec, const std::vector<const SweepRun
       << "#SBATCH --array=1-" << runs.size() << "\n"
       << "#SBATCH --ntasks=1\n"
       << "#SBATCH --cpus-per-task=1\n"
-      << "#SBATCH --output=" << (root / "slurm" / "%A_%a.out").string() << "\n";
+      << "#SBATCH --output=" << (root / "slurm" / "%A_%a.out").string() << "\n"
+      // Relative paths among the options passed to the runs mean what they meant to the sweep.
+      << "#SBATCH --chdir=" << fs::current_path().string() << "\n";
   for (const std::string& option : sbatch_options) out << "#SBATCH " << option << "\n";
   out << "\ncase \"${SLURM_ARRAY_TASK_ID:?not a Slurm array task}\" in\n";
   for (std::size_t i = 0; i < runs.size(); ++i) out << "  " << i + 1 << ") " << job_line(*runs[i]) << " ;;\n";
