@@ -54,18 +54,19 @@ target_precompile_headers(uavsim_sim PRIVATE <simgrid/s4u.hpp>)
 
 # Studies: sweeps over settings and seeds (GNU parallel, Slurm), the gathering of their results with
 # confidence intervals (Boost.Math, header-only), the scenario generator. No SimGrid: every run is its own
-# uavsim process.
-add_library(uavsim_study SHARED src/study/statistics.cpp src/study/generator.cpp src/study/sweep.cpp
+# uavsim process. Part of the command, not of the installed API (its headers are in src/study).
+add_library(uavsim_study STATIC src/study/statistics.cpp src/study/generator.cpp src/study/sweep.cpp
   src/study/gather.cpp src/study/engines.cpp)
+target_include_directories(uavsim_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(uavsim_study PUBLIC uavsim_io PRIVATE Boost::headers nlohmann_json::nlohmann_json uavsim_warnings)
 
-# The command line: the subcommands (sweep, generate) and the progress display.
-add_library(uavsim_cli STATIC src/cli/commands.cpp src/cli/progress.cpp src/cli/sweep_command.cpp
-  src/cli/generate_command.cpp)
+# The command line: --plugin loading, the subcommands (sweep, generate) and the progress display.
+add_library(uavsim_cli STATIC src/cli/commands.cpp src/cli/plugins.cpp src/cli/progress.cpp
+  src/cli/sweep_command.cpp src/cli/generate_command.cpp)
 target_include_directories(uavsim_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/cli)
 target_link_libraries(uavsim_cli PUBLIC uavsim_study Boost::program_options PRIVATE uavsim_warnings)
 
-add_executable(uavsim src/cli/main.cpp src/cli/plugins.cpp)
+add_executable(uavsim src/cli/main.cpp)
 target_link_libraries(uavsim PRIVATE uavsim_cli uavsim_sim uavsim_io uavsim_warnings)
 
 # Installation (headers, libraries, the command, the CMake package, pkg-config files) and the API reference.

@@ -31,7 +31,8 @@ target_compile_definitions(study_tests PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOUR
 gtest_discover_tests(study_tests DISCOVERY_TIMEOUT 30)
 
 # uavsim sweep through GNU parallel, and uavsim generate, end to end.
-add_test(NAME sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})
+add_test(NAME sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR}
+         $<TARGET_FILE:plugin-fixture-good>)
 
 # scripts/reproduce-paper, reduced, and the committed results in sync with their data.
 add_test(NAME reproduce_paper COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})

@@ -12,14 +12,14 @@
 #include <sstream>
 
 #include "progress.hpp"
+#include "study/generator.hpp"
+#include "study/statistics.hpp"
+#include "study/sweep.hpp"
 #include "uavsim/common/errors.hpp"
 #include "uavsim/run/mission.hpp"
 #include "uavsim/run/model_world.hpp"
 #include "uavsim/run/monitor_chain.hpp"
 #include "uavsim/scenario/scenario_reader.hpp"
-#include "uavsim/study/generator.hpp"
-#include "uavsim/study/statistics.hpp"
-#include "uavsim/study/sweep.hpp"
 
 using namespace uavsim;
 namespace fs = std::filesystem;

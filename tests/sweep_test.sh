@@ -2,10 +2,11 @@
 # End-to-end tests of uavsim sweep (through GNU parallel) and uavsim generate: the gathered numbers equal
 # single runs of the same settings, resume redoes only the incomplete runs, a failed run is reported with
 # its command and error, bad arguments exit 2 with one line, progress only on a terminal.
-# Usage: sweep_test.sh BUILD/uavsim SOURCE_DIR
+# Usage: sweep_test.sh BUILD/uavsim SOURCE_DIR PLUGIN.so (a policy plugin, tests/module's fixture-good)
 set -uo pipefail
 uavsim=$(realpath "$1")
 source_dir=$2
+plugin=$3
 source "$(dirname "$0")/test_support.sh"
 # What a program printed on a terminal under script(1), without script's own header and footer lines.
 # The commands run there end with `echo END`, so that a recording that failed cannot pass for silence.
@@ -172,5 +173,11 @@ check_generate_bad "--cells=3y: not an integer" --cells=3y
 check_generate_bad "--priorities=0-2: must be LOW-HIGH" --priorities=0-2
 check_generate_bad "command line: revenue.w1 = 'x': not a number" --revenue.w1=x
 check_generate_bad "unrecognised option '--wings=3'" --wings=3
+
+# ---- a plugin's policy in a sweep: the sweep loads it to check the runs, and each run loads it ---------------
+"$uavsim" sweep --output="$work/p" --plugin="$plugin" --policy=fixture-index --fixture_index.order=ascending \
+  --seeds=1-2 --quiet >"$work/table.txt" 2>"$work/err.txt" || fail "plugin sweep exited $?: $(cat "$work/err.txt")"
+[[ $(grep -c '^base  *fixture-index  *2 ' "$work/table.txt") -eq 1 ]] || fail "plugin sweep: $(cat "$work/table.txt")"
+grep -q ',fixture-index,0,.*,1 2 3 4 5 6,' "$work/p/runs.csv" || fail "plugin sweep: not in index order: $(cat "$work/p/runs.csv")"
 
 finish sweep

@@ -5,9 +5,9 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "study/generator.hpp"
 #include "uavsim/common/errors.hpp"
 #include "uavsim/output/atomic_file.hpp"
-#include "uavsim/study/generator.hpp"
 
 namespace uavsim {
 

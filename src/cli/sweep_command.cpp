@@ -8,12 +8,13 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "plugins.hpp"
 #include "progress.hpp"
+#include "study/engines.hpp"
+#include "study/gather.hpp"
+#include "study/sweep.hpp"
 #include "uavsim/common/errors.hpp"
 #include "uavsim/output/atomic_file.hpp"
-#include "uavsim/study/engines.hpp"
-#include "uavsim/study/gather.hpp"
-#include "uavsim/study/sweep.hpp"
 
 namespace uavsim {
 
@@ -121,6 +122,9 @@ SweepCommand parse(const std::vector<std::string>& args) {
     c.spec.uavsim = this_executable();
   }
   c.spec.run_args = line.pass_through;
+  // The runs' plugins are loaded here too, so that their policies and keys pass the check of every run.
+  std::vector<std::string> plugin_args = line.pass_through;
+  cli::load_plugins(plugin_args);
   return c;
 }
 

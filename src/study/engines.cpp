@@ -1,4 +1,4 @@
-#include "uavsim/study/engines.hpp"
+#include "study/engines.hpp"
 
 #include <fcntl.h>
 #include <poll.h>

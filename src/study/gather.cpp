@@ -1,4 +1,4 @@
-#include "uavsim/study/gather.hpp"
+#include "study/gather.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -8,10 +8,10 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "study/statistics.hpp"
 #include "text.hpp"
 #include "uavsim/model/decision_problem.hpp"
 #include "uavsim/output/atomic_file.hpp"
-#include "uavsim/study/statistics.hpp"
 
 namespace uavsim {
 

@@ -1,7 +1,7 @@
 // The generator draws from the project's Rng (std::mt19937_64 with its own transforms, common/rng.hpp) on
 // a stream of its own ("generate"), so a layout depends only on its seed, not on the standard library.
 
-#include "uavsim/study/generator.hpp"
+#include "study/generator.hpp"
 
 #include <map>
 #include <numeric>

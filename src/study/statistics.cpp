@@ -1,4 +1,4 @@
-#include "uavsim/study/statistics.hpp"
+#include "study/statistics.hpp"
 
 #include <boost/math/distributions/students_t.hpp>
 #include <cmath>

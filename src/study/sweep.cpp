@@ -1,4 +1,4 @@
-#include "uavsim/study/sweep.hpp"
+#include "study/sweep.hpp"
 
 #include <charconv>
 #include <fstream>
@@ -221,7 +221,12 @@ std::vector<SweepRun> plan_sweep(const SweepSpec& spec) {
       // Checked as uavsim would check it, so a bad value stops the sweep before anything runs.
       std::uint64_t effective_seed = 0;
       try {
-        effective_seed = parse_command_line(run.args).scenario.seed;
+        // --plugin is the command's, read before its parser (the sweep has loaded the plugins).
+        std::vector<std::string> checked;
+        for (const std::string& a : run.args) {
+          if (a.rfind("--plugin=", 0) != 0) checked.push_back(a);
+        }
+        effective_seed = parse_command_line(checked).scenario.seed;
       } catch (const InputError& e) {
         throw InputError("run " + run.combination + (seed ? " seed " + std::to_string(*seed) : "") + ": " + e.what());
       }

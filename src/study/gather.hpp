@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "uavsim/study/sweep.hpp"
+#include "study/sweep.hpp"
 
 namespace uavsim {
 
