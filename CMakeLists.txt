@@ -11,6 +11,7 @@ endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(UAVSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(UAVSIM_BUILD_BENCHMARKS "Build the benchmarks in bench/ (run by scripts/bench, not by ctest)" ON)
 option(UAVSIM_WERROR "Treat warnings as errors" OFF)
 
 find_package(PkgConfig REQUIRED)
@@ -32,7 +33,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS scenarios/paper-s
 # The engine-free model: geometry, energy, revenue, the decision problem, the policies, the episode loop,
 # the scenario as data. No SimGrid, no Boost.
 add_library(uavsim_model SHARED
-  src/model/propulsion.cpp src/model/revenue.cpp src/model/decision_problem.cpp
+  src/model/propulsion.cpp src/model/decision_problem.cpp
   src/policy/registry.cpp src/policy/q_table.cpp src/policy/greedy.cpp src/policy/random_policy.cpp
   src/policy/q_learning.cpp src/policy/double_q.cpp src/policy/optimal.cpp src/policy/plugin.cpp
   src/run/episode.cpp src/run/training.cpp src/run/mission.cpp
@@ -76,4 +77,8 @@ include(cmake/docs.cmake)
 if(UAVSIM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(UAVSIM_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
 endif()

@@ -30,8 +30,9 @@ int DoubleQPolicy::choose(const State& state) {
     return epsilon_greedy(state, epsilon_, rng_, [&] {
       const double* a = table_a_.find(state.key);
       const double* b = table_b_.find(state.key);
+      if (a != nullptr && b != nullptr) return best_waiting_node_by(state, [&](int node) { return a[node] + b[node]; });
       if (a == nullptr && b == nullptr) return best_waiting_node(state, nullptr);
-      return best_waiting_node_by(state, [&](int node) { return (a ? a[node] : 0.0) + (b ? b[node] : 0.0); });
+      return best_waiting_node(state, a != nullptr ? a : b);
     });
   }
   acting_on_a_ = next_is_a_;

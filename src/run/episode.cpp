@@ -3,18 +3,22 @@
 #include <string>
 
 #include "uavsim/common/errors.hpp"
+#include "uavsim/run/model_world.hpp"
 
 namespace uavsim {
 
-void EpisodeRunner::run(Policy& policy, World& world, const EpisodeContext& context, bool record_legs,
-                        EpisodeResult& out) const {
+// THE episode loop. It is compiled twice: for any World (the simulation's, through the virtual interface)
+// and for the ModelWorld, whose final, inline visit() the compiler folds into the loop.
+template <class AnyWorld>
+void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext& context, bool record_legs,
+                           EpisodeResult& out) const {
   out.totals = EpisodeTotals{};
   out.order.clear();
   out.legs.clear();
 
   world.reset();
-  const double start_s = world.now_s();
-  State state = problem_.initial_state();
+  const double start_s = record_legs ? world.now_s() : 0.0;
+  State state = initial_;
   double discount = 1.0;
   policy.begin_episode(context);
   while (!DecisionProblem::is_terminal(state)) {
@@ -22,7 +26,7 @@ void EpisodeRunner::run(Policy& policy, World& world, const EpisodeContext& cont
     if (node < 0 || node >= problem_.node_count() || !DecisionProblem::is_waiting(state, node)) {
       throw InputError("policy chose node " + std::to_string(node + 1) + ", which is not waiting to be served");
     }
-    const double depart_s = world.now_s() - start_s;
+    const double depart_s = record_legs ? world.now_s() - start_s : 0.0;
     const Visit visit = world.visit(state.location, node);
     const double elapsed_s = visit.flight_s + visit.hover_s;
     const double revenue = problem_.revenue(state, node, elapsed_s, visit.energy_j);
@@ -55,6 +59,16 @@ void EpisodeRunner::run(Policy& policy, World& world, const EpisodeContext& cont
     state = next;
   }
   policy.end_episode();
+}
+
+void EpisodeRunner::run(Policy& policy, World& world, const EpisodeContext& context, bool record_legs,
+                        EpisodeResult& out) const {
+  run_in(policy, world, context, record_legs, out);
+}
+
+void EpisodeRunner::run(Policy& policy, ModelWorld& world, const EpisodeContext& context, bool record_legs,
+                        EpisodeResult& out) const {
+  run_in(policy, world, context, record_legs, out);
 }
 
 }  // namespace uavsim

@@ -3,13 +3,19 @@
 #include <chrono>
 #include <limits>
 
+#include "uavsim/run/model_world.hpp"
+
 namespace uavsim {
 
-void train_and_evaluate(const DecisionProblem& problem, double gamma, const TrainingSchedule& schedule, Policy& policy,
-                        World& world, PolicyRecord& record, TrainingMonitor* monitor) {
-  const EpisodeRunner runner(problem, gamma);
-  EpisodeResult result;
+namespace {
 
+// The training episodes, for any world or for the model world (whose EpisodeRunner::run overload inlines
+// the visits): one loop, compiled for both.
+template <class AnyWorld>
+void train_in(const EpisodeRunner& runner, const DecisionProblem& problem, const TrainingSchedule& schedule,
+              Policy& policy, AnyWorld& world, PolicyRecord& record, TrainingMonitor* monitor) {
+  EpisodeResult result;
+  result.order.reserve(problem.node_count());
   const int episodes = policy.learns() ? schedule.episodes : 0;
   record.episodes.reserve(episodes);
   record.orders.reserve(static_cast<std::size_t>(episodes) * problem.node_count());
@@ -34,15 +40,34 @@ void train_and_evaluate(const DecisionProblem& problem, double gamma, const Trai
     }
   }
   record.training_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+}
+
+}  // namespace
+
+void train_and_evaluate(const DecisionProblem& problem, double gamma, const TrainingSchedule& schedule, Policy& policy,
+                        World& training_world, World& evaluation_world, PolicyRecord& record,
+                        TrainingMonitor* monitor) {
+  const EpisodeRunner runner(problem, gamma);
+  if (auto* model = dynamic_cast<ModelWorld*>(&training_world)) {
+    train_in(runner, problem, schedule, policy, *model, record, monitor);
+  } else {
+    train_in(runner, problem, schedule, policy, training_world, record, monitor);
+  }
   if (record.interrupted) return;
 
-  runner.run(policy, world, EpisodeContext{0, 0.0, false}, true, result);
+  EpisodeResult result;
+  runner.run(policy, evaluation_world, EpisodeContext{0, 0.0, false}, true, result);
   Evaluation& evaluation = record.evaluation;
   evaluation.totals = result.totals;
   evaluation.order = result.order;
   evaluation.legs = result.legs;
   evaluation.service_delay_s.assign(problem.node_count(), std::numeric_limits<double>::quiet_NaN());
   for (const LegRecord& leg : result.legs) evaluation.service_delay_s[leg.node] = leg.service_end_s;
+}
+
+void train_and_evaluate(const DecisionProblem& problem, double gamma, const TrainingSchedule& schedule, Policy& policy,
+                        World& world, PolicyRecord& record, TrainingMonitor* monitor) {
+  train_and_evaluate(problem, gamma, schedule, policy, world, world, record, monitor);
 }
 
 }  // namespace uavsim

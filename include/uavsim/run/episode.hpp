@@ -12,6 +12,8 @@
 
 namespace uavsim {
 
+class ModelWorld;
+
 /// What one episode produced. Reused from episode to episode, so its vectors stop allocating.
 struct EpisodeResult {
   EpisodeTotals totals;  ///< revenue, return, energy, distance, duration
@@ -23,15 +25,24 @@ struct EpisodeResult {
 class EpisodeRunner {
  public:
   /// Episodes of `problem`, discounting the return by `gamma`.
-  EpisodeRunner(const DecisionProblem& problem, double gamma) : problem_(problem), gamma_(gamma) {}
+  EpisodeRunner(const DecisionProblem& problem, double gamma)
+      : problem_(problem), gamma_(gamma), initial_(problem.initial_state()) {}
 
   /// Runs one episode of `policy` in `world` from the scenario's initial state. Throws InputError if the
   /// policy picks a node that is not waiting.
   void run(Policy& policy, World& world, const EpisodeContext& context, bool record_legs, EpisodeResult& out) const;
+  /// The same loop compiled for the model world, whose visits the compiler inlines: the offline trainer's.
+  void run(Policy& policy, ModelWorld& world, const EpisodeContext& context, bool record_legs,
+           EpisodeResult& out) const;
 
  private:
+  template <class AnyWorld>
+  void run_in(Policy& policy, AnyWorld& world, const EpisodeContext& context, bool record_legs,
+              EpisodeResult& out) const;
+
   const DecisionProblem& problem_;
   double gamma_;
+  State initial_;  // the scenario's initial state, built once
 };
 
 }  // namespace uavsim

@@ -30,8 +30,13 @@ struct TrainingSchedule {
   EpsilonSchedule epsilon;  ///< exploration over those episodes
 };
 
-/// Trains `policy` in `world` (if it learns) and evaluates it; fills `record`. A monitor that requests a
-/// stop ends training after the current episode and skips the evaluation.
+/// Trains `policy` in `training_world` (if it learns) and evaluates it in `evaluation_world`; fills
+/// `record`. A monitor that requests a stop ends training after the current episode and skips the
+/// evaluation.
+void train_and_evaluate(const DecisionProblem& problem, double gamma, const TrainingSchedule& schedule, Policy& policy,
+                        World& training_world, World& evaluation_world, PolicyRecord& record,
+                        TrainingMonitor* monitor = nullptr);
+/// Trains and evaluates in the same world.
 void train_and_evaluate(const DecisionProblem& problem, double gamma, const TrainingSchedule& schedule, Policy& policy,
                         World& world, PolicyRecord& record, TrainingMonitor* monitor = nullptr);
 
