@@ -19,6 +19,7 @@ pkg_check_modules(SimGrid REQUIRED IMPORTED_TARGET simgrid>=3.32)
 find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(absl REQUIRED CONFIG)
 
 add_library(uavsim_warnings INTERFACE)
 target_compile_options(uavsim_warnings INTERFACE -Wall -Wextra -Wshadow $<$<BOOL:${UAVSIM_WERROR}>:-Werror>)
@@ -31,7 +32,7 @@ configure_file(cmake/default_scenario.hpp.in ${UAVSIM_GENERATED}/default_scenari
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS scenarios/paper-scenario1.ini)
 
 # The engine-free model: geometry, energy, revenue, the decision problem, the policies, the episode loop,
-# the scenario as data. No SimGrid, no Boost.
+# the scenario as data. No SimGrid, no Boost (Abseil's flat_hash_map indexes hashed Q-tables, privately).
 add_library(uavsim_model SHARED
   src/model/propulsion.cpp src/model/decision_problem.cpp
   src/policy/registry.cpp src/policy/q_table.cpp src/policy/greedy.cpp src/policy/random_policy.cpp
@@ -40,7 +41,7 @@ add_library(uavsim_model SHARED
   src/scenario/scenario.cpp)
 target_include_directories(uavsim_model PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${UAVSIM_GENERATED}>)
-target_link_libraries(uavsim_model PUBLIC Eigen3::Eigen PRIVATE ${CMAKE_DL_LIBS} uavsim_warnings)
+target_link_libraries(uavsim_model PUBLIC Eigen3::Eigen PRIVATE ${CMAKE_DL_LIBS} absl::flat_hash_map uavsim_warnings)
 
 # Input and output: the scenario reader (Boost.Program_options) and the output writers (nlohmann-json).
 add_library(uavsim_io SHARED src/scenario/scenario_reader.cpp src/output/outputs.cpp src/output/atomic_file.cpp)

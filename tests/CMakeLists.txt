@@ -21,6 +21,10 @@ gtest_discover_tests(scenario_tests DISCOVERY_TIMEOUT 30)
 # The command end to end: outputs, reproducibility, exit statuses.
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})
 
+# [training] engine = model against engine = simulation on the paper's scenarios.
+add_test(NAME training_engine
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/training_engine_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})
+
 # uavsim as a module: plugins, the API reference, the installed package (tests/module).
 add_subdirectory(module)
 

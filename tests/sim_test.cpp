@@ -13,6 +13,8 @@
 #include "uavsim/scenario/scenario_reader.hpp"
 #include "uavsim/sim/simulation.hpp"
 
+#include <simgrid/s4u/Engine.hpp>
+
 using namespace uavsim;
 
 namespace {
@@ -140,4 +142,23 @@ TEST(Simulation, UserConfigurationWinsOverTheDefaults) {
   const Recorder simulated = simulation.run();
   const LegRecord& leg = simulated.policies()[0].evaluation.legs[0];
   EXPECT_GT(leg.service_end_s - leg.arrive_s, upload_time_s(10000.0, 250000.0, 0.01) + 0.05);
+}
+
+TEST(Simulation, EngineModelTrainsOffTheEngineThenEvaluatesInIt) {
+  const Scenario scenario = paper_scenario({"policy=greedy,double-q,q-learning", "training.engine=model"});
+  ASSERT_EQ(scenario.training.engine, TrainingEngine::model);
+  Simulation simulation(scenario, {});
+  const Recorder simulated = simulation.run();
+  // Training in the model world, then the evaluation round in the simulation: the same records as
+  // training and evaluating in the model world alone (zero data: the simulation equals the model).
+  const Recorder model = run_in_model(scenario, simulation.problem());
+  expect_same_records(simulated, model);
+  double evaluated_s = 0.0;
+  for (const PolicyRecord& record : simulated.policies()) {
+    EXPECT_EQ(record.training_engine, TrainingEngine::model) << record.policy;
+    evaluated_s += record.evaluation.totals.duration_s;
+  }
+  EXPECT_EQ(simulated.policies()[1].episodes.size(), 8000u);
+  // The simulated clock ran for the evaluation rounds only: the 8000 training episodes took no simulated time.
+  EXPECT_NEAR(simgrid::s4u::Engine::get_clock(), evaluated_s, 1e-6);
 }

@@ -69,7 +69,10 @@ std::string summary_json(const Scenario& scenario, const Recorder& recorder) {
   for (const PolicyRecord& record : recorder.policies()) {
     runs.push_back({{"policy", record.policy},
                     {"episodes", record.episodes.size()},
-                    {"training", {{"wall_s", record.training_wall_s}, {"decisions", record.training_decisions}}},
+                    {"training",
+                     {{"engine", training_engine_name(record.training_engine)},
+                      {"wall_s", record.training_wall_s},
+                      {"decisions", record.training_decisions}}},
                     {"evaluation", evaluation_json(scenario, record.evaluation)}});
   }
   nlohmann::json summary = {{"scenario", scenario.name},
@@ -109,7 +112,8 @@ std::string trajectory_csv(const Scenario&, const Recorder& recorder) {
 
 std::string comparison_table(const Scenario& scenario, const Recorder& recorder) {
   std::ostringstream out;
-  out << scenario.name << ": " << scenario.nodes.size() << " nodes, seed " << scenario.seed << "\n";
+  out << scenario.name << ": " << scenario.nodes.size() << " nodes, seed " << scenario.seed
+      << (scenario.training.engine == TrainingEngine::model ? ", learners trained in the model (no SimGrid)" : "") << "\n";
   char line[256];
   std::snprintf(line, sizeof line, "%-12s %8s %12s %12s %10s %10s %10s  %s\n", "policy", "episodes", "revenue",
                 "disc_return", "energy_kJ", "distance_m", "duration_s", "order");

@@ -16,9 +16,9 @@ std::uint64_t checked_state_count(const DecisionProblem& problem) {
 }  // namespace
 
 DoubleQPolicy::DoubleQPolicy(const DecisionProblem& problem, const LearningParams& learning, Selector selector,
-                             Rng& rng)
-    : learning_(learning), selector_(selector), rng_(rng), table_a_(checked_state_count(problem), problem.node_count()),
-      table_b_(problem.state_count(), problem.node_count()) {}
+                             Rng& rng, std::size_t dense_limit_bytes)
+    : n_(problem.node_count()), learning_(learning), selector_(selector), rng_(rng),
+      table_(checked_state_count(problem), 2 * problem.node_count(), dense_limit_bytes) {}
 
 void DoubleQPolicy::begin_episode(const EpisodeContext& context) {
   epsilon_ = context.epsilon;
@@ -28,30 +28,29 @@ void DoubleQPolicy::begin_episode(const EpisodeContext& context) {
 int DoubleQPolicy::choose(const State& state) {
   if (selector_ == Selector::random) {
     return epsilon_greedy(state, epsilon_, rng_, [&] {
-      const double* a = table_a_.find(state.key);
-      const double* b = table_b_.find(state.key);
-      if (a != nullptr && b != nullptr) return best_waiting_node_by(state, [&](int node) { return a[node] + b[node]; });
-      if (a == nullptr && b == nullptr) return best_waiting_node(state, nullptr);
-      return best_waiting_node(state, a != nullptr ? a : b);
+      const double* q = table_.at(row_of(state.key));
+      return best_waiting_node_by(state, [q, n = n_](int node) { return q[node] + q[n + node]; });
     });
   }
   acting_on_a_ = next_is_a_;
   next_is_a_ = !next_is_a_;  // Algorithm 1 toggles after every step, learning or not
-  const QTable& acting = acting_on_a_ ? table_a_ : table_b_;
-  return epsilon_greedy(state, epsilon_, rng_, [&] { return best_waiting_node(state, acting.find(state.key)); });
+  return epsilon_greedy(state, epsilon_, rng_, [&] {
+    return best_waiting_node(state, table_.at(row_of(state.key)) + (acting_on_a_ ? 0 : n_));
+  });
 }
 
 void DoubleQPolicy::learn(const Transition& t) {
+  const QTable::Row from = row_of(t.from.key);
   const bool update_a = selector_ == Selector::random ? rng_.coin() : acting_on_a_;
-  QTable& updated = update_a ? table_a_ : table_b_;
-  const QTable& other = update_a ? table_b_ : table_a_;
+  const int updated = update_a ? 0 : n_;  // where the updated table's values start in a row
+  const int other = update_a ? n_ : 0;
   double target = t.revenue;
   if (!DecisionProblem::is_terminal(t.to)) {
-    const int best = best_waiting_node(t.to, updated.find(t.to.key));  // eq. 3 or 4
-    const double* bootstrap = other.find(t.to.key);
-    target += learning_.gamma * (bootstrap ? bootstrap[best] : 0.0);
+    const double* next = table_.at(row_of(t.to.key));   // stores s' (next to s): the next decision's row
+    const int best = best_waiting_node(t.to, next + updated);  // eq. 3 or 4
+    target += learning_.gamma * next[other + best];
   }
-  double& q = updated.values(t.from.key)[t.action];  // eq. 1 or 2
+  double& q = table_.at(from)[updated + t.action];  // eq. 1 or 2
   q += learning_.alpha * (target - q);
 }
 

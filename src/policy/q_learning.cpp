@@ -19,16 +19,17 @@ QLearningPolicy::QLearningPolicy(const DecisionProblem& problem, const LearningP
       table_((require_keyed(problem, "q-learning"), problem.state_count()), problem.node_count()) {}
 
 int QLearningPolicy::choose(const State& state) {
-  return epsilon_greedy(state, epsilon_, rng_, [&] { return best_waiting_node(state, table_.find(state.key)); });
+  return epsilon_greedy(state, epsilon_, rng_, [&] { return best_waiting_node(state, table_.at(row_of(state.key))); });
 }
 
 void QLearningPolicy::learn(const Transition& t) {
+  const QTable::Row from = row_of(t.from.key);
   double target = t.revenue;
   if (!DecisionProblem::is_terminal(t.to)) {
-    const double* next = table_.find(t.to.key);
-    target += learning_.gamma * (next ? next[best_waiting_node(t.to, next)] : 0.0);
+    const double* next = table_.at(row_of(t.to.key));  // stores s': the next decision's row
+    target += learning_.gamma * next[best_waiting_node(t.to, next)];
   }
-  double& q = table_.values(t.from.key)[t.action];
+  double& q = table_.at(from)[t.action];
   q += learning_.alpha * (target - q);
 }
 

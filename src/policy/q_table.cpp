@@ -2,10 +2,15 @@
 
 #include <sys/mman.h>
 
+#include <absl/container/flat_hash_map.h>
 #include <new>
 #include <utility>
 
 namespace uavsim {
+
+struct QTable::HashIndex {
+  absl::flat_hash_map<std::uint64_t, Row> rows;
+};
 
 QTable::ZeroPages::ZeroPages(std::size_t count) : count_(count) {
   if (count == 0) return;
@@ -28,20 +33,41 @@ QTable::ZeroPages::~ZeroPages() {
   if (data_ != nullptr) ::munmap(data_, count_ * sizeof(double));
 }
 
-QTable::QTable(std::uint64_t state_count, int action_count, std::size_t dense_limit_bytes)
-    : action_count_(action_count) {
-  const long double dense_bytes = static_cast<long double>(state_count) * action_count * sizeof(double);
+QTable::QTable(std::uint64_t state_count, int width, std::size_t dense_limit_bytes) : width_(width) {
+  const long double dense_bytes = static_cast<long double>(state_count) * width * sizeof(double);
   dense_ = dense_bytes <= static_cast<long double>(dense_limit_bytes);
-  if (dense_) dense_values_ = ZeroPages(static_cast<std::size_t>(state_count) * action_count);
+  if (dense_) {
+    dense_values_ = ZeroPages(static_cast<std::size_t>(state_count) * width);
+  } else {
+    index_ = std::make_unique<HashIndex>();
+  }
+}
+
+QTable::~QTable() = default;
+QTable::QTable(QTable&&) noexcept = default;
+QTable& QTable::operator=(QTable&&) noexcept = default;
+
+QTable::Row QTable::hashed_row(std::uint64_t key) {
+  auto [slot, inserted] = index_->rows.try_emplace(key, values_.size());
+  if (inserted) values_.resize(values_.size() + width_, 0.0);
+  return slot->second;
+}
+
+const double* QTable::hashed_find(std::uint64_t key) const {
+  auto slot = index_->rows.find(key);
+  return slot == index_->rows.end() ? nullptr : values_.data() + slot->second;
+}
+
+std::size_t QTable::stored_states() const {
+  return dense_ ? dense_values_.size() / width_ : index_->rows.size();
 }
 
 std::size_t QTable::memory_bytes() const {
   if (dense_) return dense_values_.size() * sizeof(double);
-  // libstdc++ unordered_map: one node (next pointer, key, value, cached hash) per entry plus a bucket pointer.
-  std::size_t bytes = values_.capacity() * sizeof(double);
-  bytes += rows_.size() * (sizeof(void*) + sizeof(std::uint64_t) + sizeof(std::size_t) + sizeof(std::size_t));
-  bytes += rows_.bucket_count() * sizeof(void*);
-  return bytes;
+  // absl::flat_hash_map: one slot (key and row) and one control byte per bucket, plus a group of control
+  // bytes for the probe's wrap-around.
+  const std::size_t buckets = index_->rows.bucket_count();
+  return values_.capacity() * sizeof(double) + buckets * (sizeof(std::uint64_t) + sizeof(Row) + 1) + 16;
 }
 
 }  // namespace uavsim

@@ -13,7 +13,7 @@ template <class AnyWorld>
 void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext& context, bool record_legs,
                            EpisodeResult& out) const {
   out.totals = EpisodeTotals{};
-  out.order.clear();
+  out.order.resize(n_);  // written by index below, then cut to the decisions made
   out.legs.clear();
 
   world.reset();
@@ -23,7 +23,7 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
   policy.begin_episode(context);
   while (!DecisionProblem::is_terminal(state)) {
     const int node = policy.choose(state);
-    if (node < 0 || node >= problem_.node_count() || !DecisionProblem::is_waiting(state, node)) {
+    if (node < 0 || node >= n_ || !DecisionProblem::is_waiting(state, node)) {
       throw InputError("policy chose node " + std::to_string(node + 1) + ", which is not waiting to be served");
     }
     const double depart_s = record_legs ? world.now_s() - start_s : 0.0;
@@ -40,8 +40,8 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
     t.energy_j += visit.energy_j;
     t.distance_m += visit.distance_m;
     t.duration_s += elapsed_s;
+    out.order[t.decisions] = node;
     ++t.decisions;
-    out.order.push_back(node);
     if (record_legs) {
       LegRecord& leg = out.legs.emplace_back();
       leg.leg = t.decisions;
@@ -58,6 +58,7 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
     }
     state = next;
   }
+  out.order.resize(out.totals.decisions);
   policy.end_episode();
 }
 

@@ -21,13 +21,18 @@ std::vector<PolicyRun> make_policy_runs(const Scenario& scenario, const Decision
   return runs;
 }
 
-void run_policies(const Scenario& scenario, const DecisionProblem& problem, std::vector<PolicyRun>& runs, World& world,
-                  TrainingMonitor* monitor) {
+void run_policies(const Scenario& scenario, const DecisionProblem& problem, std::vector<PolicyRun>& runs,
+                  World& training_world, World& evaluation_world, TrainingMonitor* monitor) {
   for (PolicyRun& run : runs) {
-    train_and_evaluate(problem, scenario.training.learning.gamma, scenario.training.schedule, *run.policy, world,
-                       *run.record, monitor);
+    train_and_evaluate(problem, scenario.training.learning.gamma, scenario.training.schedule, *run.policy,
+                       training_world, evaluation_world, *run.record, monitor);
     if (run.record->interrupted) break;
   }
+}
+
+void run_policies(const Scenario& scenario, const DecisionProblem& problem, std::vector<PolicyRun>& runs, World& world,
+                  TrainingMonitor* monitor) {
+  run_policies(scenario, problem, runs, world, world, monitor);
 }
 
 }  // namespace uavsim

@@ -48,7 +48,9 @@ void train_and_evaluate(const DecisionProblem& problem, double gamma, const Trai
                         World& training_world, World& evaluation_world, PolicyRecord& record,
                         TrainingMonitor* monitor) {
   const EpisodeRunner runner(problem, gamma);
-  if (auto* model = dynamic_cast<ModelWorld*>(&training_world)) {
+  auto* model = dynamic_cast<ModelWorld*>(&training_world);
+  record.training_engine = model != nullptr ? TrainingEngine::model : TrainingEngine::simulation;
+  if (model != nullptr) {
     train_in(runner, problem, schedule, policy, *model, record, monitor);
   } else {
     train_in(runner, problem, schedule, policy, training_world, record, monitor);

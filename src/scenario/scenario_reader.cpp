@@ -229,6 +229,19 @@ const std::vector<Setting>& settings() {
                      [](auto& s) -> auto& { return s.training.learning.alpha; }, Bounds{0.0, 1.0, true, false}));
     t.push_back(real("training.gamma", "discount factor gamma, in [0, 1]",
                      [](auto& s) -> auto& { return s.training.learning.gamma; }, Bounds{0.0, 1.0, false, false}));
+    t.push_back({"training.engine",
+                 "where learning policies train: simulation (SimGrid actors) or model (the decision problem alone, "
+                 "no SimGrid); both evaluate in the simulation",
+                 [](const Scenario& s) { return std::string(training_engine_name(s.training.engine)); },
+                 [](Scenario& s, const std::vector<std::string>& v) {
+                   for (TrainingEngine engine : {TrainingEngine::simulation, TrainingEngine::model}) {
+                     if (v.back() == training_engine_name(engine)) {
+                       s.training.engine = engine;
+                       return;
+                     }
+                   }
+                   throw SettingError("training.engine", v.back(), "must be simulation or model");
+                 }});
     return t;
   }();
   return table;

@@ -4,6 +4,7 @@
 
 #include "uavsim/model/radio.hpp"
 #include "uavsim/run/mission.hpp"
+#include "uavsim/run/model_world.hpp"
 #include "uavsim/sim/uav.hpp"
 
 XBT_LOG_NEW_CATEGORY(uavsim, "uavsim: UAV base station simulator");
@@ -50,7 +51,11 @@ Recorder Simulation::run(TrainingMonitor* monitor) {
     nodes.push_back(node.get());
   }
   Uav uav(hosts_.uav, *problem_, nodes);
-  uav.start([&](World& world) { run_policies(scenario_, *problem_, runs, world, monitor); });
+  ModelWorld model(*problem_);  // [training] engine = model: learners train here, off the engine
+  uav.start([&](World& world) {
+    World& training_world = scenario_.training.engine == TrainingEngine::model ? static_cast<World&>(model) : world;
+    run_policies(scenario_, *problem_, runs, training_world, world, monitor);
+  });
   engine_->run();
   uav.check_finished();
   return recorder;

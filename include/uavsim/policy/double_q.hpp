@@ -11,6 +11,10 @@
 //   step, epsilon-greedy on the selected table, which is also the one updated. Q_A then only learns states
 //   at even depths and Q_B at odd ones, so the argmax in (3)-(4) reads a table that never learned s' and
 //   the target picks an arbitrary action: it reaches the optimum far less often (docs/model.md).
+//
+// Q_A and Q_B share one QTable: a state's row holds Q_A's n values then Q_B's, so one look-up serves both.
+// The row of the state the UAV is in is remembered from one call to the next (the next state of a step
+// is the state of the next decision): a step costs one look-up.
 
 #include "uavsim/common/rng.hpp"
 #include "uavsim/policy/policy.hpp"
@@ -25,24 +29,42 @@ class DoubleQPolicy final : public Policy {
   /// Which table a step updates: a fair coin (van Hasselt), or A/B alternating (Algorithm 1 as printed).
   enum class Selector { random, alternate };
 
-  /// Both tables at zero; all randomness from `rng`, which must outlive the policy.
-  DoubleQPolicy(const DecisionProblem& problem, const LearningParams& learning, Selector selector, Rng& rng);
+  /// Both tables at zero; all randomness from `rng`, which must outlive the policy. The Q-table is dense
+  /// while it fits in `dense_limit_bytes` (QTable).
+  DoubleQPolicy(const DecisionProblem& problem, const LearningParams& learning, Selector selector, Rng& rng,
+                std::size_t dense_limit_bytes = QTable::kDefaultDenseLimitBytes);
 
   bool learns() const override { return true; }
   void begin_episode(const EpisodeContext& context) override;
   int choose(const State& state) override;
   void learn(const Transition& transition) override;
 
-  const QTable& table_a() const { return table_a_; }  ///< Q_A
-  const QTable& table_b() const { return table_b_; }  ///< Q_B
+  /// Q_A(key, .) and Q_B(key, .): n values each, or nullptr for a state never stored (all zeros).
+  const double* q_a(std::uint64_t key) const { return table_.find(key); }
+  /// Q_B(key, .), as q_a().
+  const double* q_b(std::uint64_t key) const {
+    const double* row = table_.find(key);
+    return row == nullptr ? nullptr : row + n_;
+  }
+  const QTable& table() const { return table_; }  ///< both tables: a row is Q_A's n values, then Q_B's
   Selector selector() const { return selector_; }  ///< as constructed
 
  private:
+  QTable::Row row_of(std::uint64_t key) {
+    if (key != cached_key_) {
+      cached_row_ = table_.row(key);
+      cached_key_ = key;
+    }
+    return cached_row_;
+  }
+
+  int n_;
   LearningParams learning_;
   Selector selector_;
   Rng& rng_;
-  QTable table_a_;
-  QTable table_b_;
+  QTable table_;            // row: Q_A(s, 0..n-1), then Q_B(s, 0..n-1)
+  std::uint64_t cached_key_ = ~std::uint64_t{0};  // the key whose row is cached_row_ (none: no key is all ones)
+  QTable::Row cached_row_ = 0;
   double epsilon_ = 0.0;
   bool next_is_a_ = true;   // alternate: the table the next step selects
   bool acting_on_a_ = true; // alternate: the table the current step selected

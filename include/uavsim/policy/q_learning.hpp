@@ -1,7 +1,8 @@
 #pragma once
 // Tabular Q-learning (Watkins 1989; Sutton and Barto, Sec. 6.5) with epsilon-greedy exploration: one
 // table, Q(s,a) <- (1 - alpha) Q(s,a) + alpha (R + gamma max_a' Q(s',a')). The single-table counterpart of
-// double-q, for comparison.
+// double-q, for comparison. As in double-q, the row of the state the UAV is in is remembered from one
+// call to the next: a step costs one look-up.
 
 #include "uavsim/common/rng.hpp"
 #include "uavsim/policy/policy.hpp"
@@ -24,9 +25,19 @@ class QLearningPolicy final : public Policy {
   const QTable& table() const { return table_; }  ///< Q
 
  private:
+  QTable::Row row_of(std::uint64_t key) {
+    if (key != cached_key_) {
+      cached_row_ = table_.row(key);
+      cached_key_ = key;
+    }
+    return cached_row_;
+  }
+
   LearningParams learning_;
   Rng& rng_;
   QTable table_;
+  std::uint64_t cached_key_ = ~std::uint64_t{0};  // the key whose row is cached_row_ (none: no key is all ones)
+  QTable::Row cached_row_ = 0;
   double epsilon_ = 0.0;
 };
 

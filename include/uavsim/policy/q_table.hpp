@@ -1,14 +1,17 @@
 #pragma once
-// Action values of a tabular learner: one row of n values per state key. Dense (one flat array over all
-// (n + 1) * 5^n keys) while that fits in `dense_limit_bytes`, else only the visited states, hashed.
+// Values of a tabular learner: one row of `width` values per state key (the actions; double-q keeps both
+// of its tables' actions side by side in one row, so that one look-up finds both). Dense (one flat array
+// over all (n + 1) * 5^n keys) while that fits in `dense_limit_bytes`, else only the states stored, in a
+// hash index (absl::flat_hash_map, open addressing) over rows kept back to back.
 //
-// The dense array is anonymous memory that the kernel zeroes on first touch (mmap): building a table
-// costs no time, and only the pages of the rows visited take memory (a 6-node table reserves 5.25 MB and
-// training on the paper's scenario touches a few hundred kB of it).
+// Memory that a process touches for the first time is expensive (on the 2-core VM of docs/performance.md,
+// about 10 us per 4 KiB page), so a table is laid out to touch few pages: the dense array is anonymous
+// memory that the kernel zeroes on first touch (building a table costs nothing, only the pages of rows
+// visited take memory), and hashed rows are stored in visit order, a state's row next to the previous one.
 
 #include <cstddef>
 #include <cstdint>
-#include <unordered_map>
+#include <memory>
 #include <vector>
 
 namespace uavsim {
@@ -16,32 +19,37 @@ namespace uavsim {
 /// The action values of a tabular learner, dense or hashed by state key.
 class QTable {
  public:
-  static constexpr std::size_t kDefaultDenseLimitBytes = std::size_t{64} << 20;  ///< 64 MiB
+  /// A row, by its offset into the table's storage: stable while the table lives (row pointers are not:
+  /// storing a new state may move the rows).
+  using Row = std::size_t;
 
-  /// A table for keys in [0, state_count) with `action_count` values each, dense if it fits in `dense_limit_bytes`.
-  QTable(std::uint64_t state_count, int action_count, std::size_t dense_limit_bytes = kDefaultDenseLimitBytes);
+  /// Dense only while the whole array is this small (a 3-node double-q table): dense rows scattered over
+  /// the key space touch a page each, and from 4 nodes up a fresh process trains faster, in less memory,
+  /// on the hashed table (measured: docs/performance.md).
+  static constexpr std::size_t kDefaultDenseLimitBytes = std::size_t{64} << 10;  ///< 64 KiB
 
-  /// The values of every action at `key`; a state seen for the first time starts at zeros.
-  double* values(std::uint64_t key) {
-    if (dense_) return dense_values_.data() + key * action_count_;
-    auto [slot, inserted] = rows_.try_emplace(key, values_.size());
-    if (inserted) values_.resize(values_.size() + action_count_, 0.0);
-    return &values_[slot->second];
-  }
+  QTable(std::uint64_t state_count, int width, std::size_t dense_limit_bytes = kDefaultDenseLimitBytes);
+  ~QTable();
+  QTable(QTable&&) noexcept;
+  QTable& operator=(QTable&&) noexcept;
 
+  /// The row of `key`; a state seen for the first time is stored, with zeros.
+  Row row(std::uint64_t key) { return dense_ ? key * width_ : hashed_row(key); }
+  /// The values of a row.
+  double* at(Row row) { return storage() + row; }
+  const double* at(Row row) const { return storage() + row; }
+
+  /// The values at `key`; a state seen for the first time starts at zeros.
+  double* values(std::uint64_t key) { return at(row(key)); }
   /// The values at `key`, or nullptr for a state never stored (all its values are zero).
-  const double* find(std::uint64_t key) const {
-    if (dense_) return dense_values_.data() + key * action_count_;
-    auto slot = rows_.find(key);
-    return slot == rows_.end() ? nullptr : &values_[slot->second];
-  }
+  const double* find(std::uint64_t key) const { return dense_ ? dense_values_.data() + key * width_ : hashed_find(key); }
 
-  int action_count() const { return action_count_; }  ///< values per row: the node count
+  int width() const { return width_; }  ///< values per row
   bool dense() const { return dense_; }  ///< whether every key has a row in one flat array
-  /// States that have a row: all of them when dense, the visited ones when hashed.
-  std::size_t stored_states() const { return dense_ ? dense_values_.size() / action_count_ : rows_.size(); }
-  /// Approximate memory held, in bytes (dense: the address space reserved, which the kernel backs only
-  /// where rows were touched).
+  /// States that have a row: all of them when dense, the stored ones when hashed.
+  std::size_t stored_states() const;
+  /// Memory held, in bytes (dense: the address space reserved, which the kernel backs only where rows
+  /// were touched; hashed: rows, index slots and control bytes).
   std::size_t memory_bytes() const;
 
  private:
@@ -60,12 +68,18 @@ class QTable {
     double* data_ = nullptr;
     std::size_t count_ = 0;
   };
+  struct HashIndex;  // in q_table.cpp: the hash map stays out of this header
 
-  int action_count_;
+  double* storage() { return dense_ ? dense_values_.data() : values_.data(); }
+  const double* storage() const { return dense_ ? dense_values_.data() : values_.data(); }
+  Row hashed_row(std::uint64_t key);
+  const double* hashed_find(std::uint64_t key) const;
+
+  int width_;
   bool dense_;
-  ZeroPages dense_values_;                               // dense: row of key k at k * action_count_
-  std::vector<double> values_;                           // hashed: the rows, back to back
-  std::unordered_map<std::uint64_t, std::size_t> rows_;  // hashed: key -> offset into values_
+  ZeroPages dense_values_;            // dense: the row of key k at k * width_
+  std::vector<double> values_;        // hashed: the rows, back to back in the order stored
+  std::unique_ptr<HashIndex> index_;  // hashed: key -> offset into values_
 };
 
 }  // namespace uavsim

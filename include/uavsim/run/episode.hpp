@@ -26,7 +26,7 @@ class EpisodeRunner {
  public:
   /// Episodes of `problem`, discounting the return by `gamma`.
   EpisodeRunner(const DecisionProblem& problem, double gamma)
-      : problem_(problem), gamma_(gamma), initial_(problem.initial_state()) {}
+      : problem_(problem), n_(problem.node_count()), gamma_(gamma), initial_(problem.initial_state()) {}
 
   /// Runs one episode of `policy` in `world` from the scenario's initial state. Throws InputError if the
   /// policy picks a node that is not waiting.
@@ -41,6 +41,7 @@ class EpisodeRunner {
               EpisodeResult& out) const;
 
   const DecisionProblem& problem_;
+  int n_;
   double gamma_;
   State initial_;  // the scenario's initial state, built once
 };

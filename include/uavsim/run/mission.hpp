@@ -25,7 +25,11 @@ struct PolicyRun {
 /// each recording into `recorder`.
 std::vector<PolicyRun> make_policy_runs(const Scenario& scenario, const DecisionProblem& problem, Recorder& recorder);
 
-/// Trains and evaluates each run in `world`, in order; stops at the first run the monitor interrupts.
+/// Trains each run in `training_world` and evaluates it in `evaluation_world`, in order; stops at the
+/// first run the monitor interrupts.
+void run_policies(const Scenario& scenario, const DecisionProblem& problem, std::vector<PolicyRun>& runs,
+                  World& training_world, World& evaluation_world, TrainingMonitor* monitor = nullptr);
+/// Trains and evaluates each run in `world`.
 void run_policies(const Scenario& scenario, const DecisionProblem& problem, std::vector<PolicyRun>& runs, World& world,
                   TrainingMonitor* monitor = nullptr);
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "uavsim/model/geometry.hpp"
+#include "uavsim/run/training_engine.hpp"
 
 namespace uavsim {
 
@@ -59,6 +60,7 @@ struct PolicyRecord {
   std::string policy;  ///< its name
   std::vector<EpisodeRow> episodes;  ///< one per training episode
   std::vector<std::uint8_t> orders;  ///< the training episodes' service orders, back to back
+  TrainingEngine training_engine = TrainingEngine::simulation;  ///< where the training episodes ran
   double training_wall_s = 0.0;  ///< wall-clock time of training (the only field that is not reproducible)
   std::uint64_t training_decisions = 0;  ///< decisions over all training episodes
   bool interrupted = false;  ///< training was stopped before its last episode; no evaluation

@@ -15,6 +15,7 @@
 #include "uavsim/model/revenue.hpp"
 #include "uavsim/policy/registry.hpp"
 #include "uavsim/run/training.hpp"
+#include "uavsim/run/training_engine.hpp"
 
 namespace uavsim {
 
@@ -58,6 +59,7 @@ struct Scenario {
   struct Training {
     TrainingSchedule schedule;  ///< 8000 episodes, epsilon 1 until 1000, 0 at 6400
     LearningParams learning;    ///< alpha 0.5, gamma 0.95
+    TrainingEngine engine = TrainingEngine::simulation;  ///< where learners train (model: no SimGrid)
   } training;  ///< [training]
 
   /// Each registered policy's own section, by section name ("double_q"), defaults filled in.

@@ -1,0 +1,21 @@
+# Benchmarks (Google Benchmark): built with the project, never run as tests. scripts/bench runs them and
+# prints the table; scripts/bench --scaling also writes the scaling curves of docs/performance.md.
+find_package(benchmark 1.7 REQUIRED CONFIG)
+
+# The engine-free model: offline training, the dense C++ floor it is compared with, QTable, optimal.
+add_executable(bench_model model_bench.cpp)
+target_link_libraries(bench_model PRIVATE uavsim_io benchmark::benchmark uavsim_warnings)
+target_compile_definitions(bench_model PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Training in the simulation (uavsim's SimGrid actors), one engine per process.
+add_executable(bench_simulation simulation_bench.cpp)
+target_link_libraries(bench_simulation PRIVATE uavsim_sim uavsim_io benchmark::benchmark uavsim_warnings)
+target_compile_definitions(bench_simulation PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The floor of the simulation: a bare SimGrid program doing one decision's activities.
+add_executable(bench_simgrid_floor baselines/simgrid_floor.cpp)
+target_link_libraries(bench_simgrid_floor PRIVATE PkgConfig::SimGrid benchmark::benchmark uavsim_warnings)
+
+# Time and memory against the number of nodes, one process per point (scripts/bench --scaling).
+add_executable(bench_scaling scaling.cpp)
+target_link_libraries(bench_scaling PRIVATE uavsim_model uavsim_warnings)

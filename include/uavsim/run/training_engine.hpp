@@ -1,0 +1,18 @@
+#pragma once
+// Where the learning policies train ([training] engine): in the simulation (the SimGrid actors, the
+// default) or in the model (the decision problem's analytic legs, no SimGrid: the offline trainer). Either
+// way the policies are then evaluated in the simulation. docs/performance.md says when the two give
+// identical results.
+
+#include <string_view>
+
+namespace uavsim {
+
+enum class TrainingEngine { simulation, model };
+
+/// "simulation" or "model": the value of [training] engine and of summary.json's training.engine.
+constexpr std::string_view training_engine_name(TrainingEngine engine) {
+  return engine == TrainingEngine::model ? "model" : "simulation";
+}
+
+}  // namespace uavsim
