@@ -1,11 +1,15 @@
-// Offline training on the engine-free model (what [training] engine = model runs), against the floor: a
-// dense, allocation-free loop of the same algorithm (baselines/dense_double_q.hpp).
+// The engine-free model: offline training ([training] engine = model) against the floor of a dense,
+// allocation-free loop of the same algorithm (baselines/dense_double_q.hpp), what building a policy and
+// touching fresh memory cost, and the exact optimum.
 
 #include <benchmark/benchmark.h>
+#include <sys/mman.h>
 
 #include <fstream>
 
+#include "allocation_counter.hpp"
 #include "baselines/dense_double_q.hpp"
+#include "uavsim/policy/optimal.hpp"
 #include "uavsim/run/mission.hpp"
 #include "uavsim/run/model_world.hpp"
 #include "uavsim/scenario/scenario_reader.hpp"
@@ -21,33 +25,40 @@ Scenario paper_scenario_1() {
 
 void set_decision_counters(benchmark::State& state, double decisions_per_iteration) {
   state.counters["decisions_per_s"] = benchmark::Counter(decisions_per_iteration, benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["ns_per_decision"] = benchmark::Counter(
-      decisions_per_iteration * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["time_per_decision"] = benchmark::Counter(
+      decisions_per_iteration, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
-// engine = model: the paper's scenario 1, double-q, the paper's schedule (8000 episodes): the training
-// loop (run_policies; building the policy is outside the timing, see BM_BuildDoubleQ).
+// engine = model: the paper's scenario 1, double-q, the paper's schedule (8000 episodes), from a new
+// policy at each iteration: the training loop and the evaluation round (run_policies). Building the
+// policy is outside the timing (BM_BuildPolicy).
 void BM_TrainModel(benchmark::State& state) {
   const Scenario scenario = paper_scenario_1();
   const DecisionProblem problem(problem_config(scenario, radio_service_times_s(scenario)));
   std::uint64_t decisions = 0;
+  std::uint64_t allocations = 0;
   for (auto _ : state) {
     state.PauseTiming();
     Recorder recorder;
     auto runs = make_policy_runs(scenario, problem, recorder);
     ModelWorld world(problem);
+    const auto before = bench::allocations();
     state.ResumeTiming();
     run_policies(scenario, problem, runs, world);
-    decisions = runs[0].record->training_decisions;
     state.PauseTiming();
+    allocations += bench::allocations().count - before.count;
+    decisions = runs[0].record->training_decisions;
     runs.clear();
     state.ResumeTiming();
   }
   set_decision_counters(state, static_cast<double>(decisions));
+  state.counters["allocs_per_decision"] =
+      static_cast<double>(allocations) / (static_cast<double>(decisions) * static_cast<double>(state.iterations()));
 }
 BENCHMARK(BM_TrainModel)->Unit(benchmark::kMillisecond);
 
-// The floor: the same algorithm, the same generator, as one dense loop.
+// The floor: the same algorithm, the same generator, as one dense loop (its tables cleared outside the
+// timing). It must learn uavsim's tour, or the two did not time the same work.
 void BM_DenseFloor(benchmark::State& state) {
   const Scenario scenario = paper_scenario_1();
   const DecisionProblem problem(problem_config(scenario, radio_service_times_s(scenario)));
@@ -60,7 +71,6 @@ void BM_DenseFloor(benchmark::State& state) {
     state.ResumeTiming();
     benchmark::DoNotOptimize(floor.train(schedule.episodes, schedule.epsilon, rng));
   }
-  // Same draws, same tables: the floor's tour must be uavsim's.
   Recorder recorder;
   auto runs = make_policy_runs(scenario, problem, recorder);
   ModelWorld world(problem);
@@ -70,27 +80,48 @@ void BM_DenseFloor(benchmark::State& state) {
 }
 BENCHMARK(BM_DenseFloor)->Unit(benchmark::kMillisecond);
 
-}  // namespace
-
-
-namespace {
-void BM_TrainModelWarm(benchmark::State& state) {
-  using namespace uavsim;
+// What a run pays once per policy: building double-q (its Q-table) from the registry.
+void BM_BuildPolicy(benchmark::State& state) {
   const Scenario scenario = paper_scenario_1();
   const DecisionProblem problem(problem_config(scenario, radio_service_times_s(scenario)));
-  Recorder recorder;
-  auto runs = make_policy_runs(scenario, problem, recorder);
-  ModelWorld world(problem);
-  std::uint64_t decisions = 0;
   for (auto _ : state) {
-    state.PauseTiming();
-    runs[0].record->episodes.clear();runs[0].record->orders.clear();
-    state.ResumeTiming();
-    run_policies(scenario, problem, runs, world);
-    decisions = 48000;
+    Recorder recorder;
+    benchmark::DoNotOptimize(make_policy_runs(scenario, problem, recorder));
   }
-  set_decision_counters(state, static_cast<double>(decisions));
 }
-BENCHMARK(BM_TrainModelWarm)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BuildPolicy)->Unit(benchmark::kMicrosecond);
+
+// The machine: the first touch of a fresh 4 KiB page of anonymous memory (mmap, write one byte, munmap),
+// per page. It sets what a process pays for the memory it uses for the first time.
+void BM_FirstTouch(benchmark::State& state) {
+  constexpr std::size_t kPages = 256;
+  constexpr std::size_t kPage = 4096;
+  for (auto _ : state) {
+    void* p = ::mmap(nullptr, kPages * kPage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (p == MAP_FAILED) {
+      state.SkipWithError("mmap failed");
+      break;
+    }
+    auto* bytes = static_cast<volatile char*>(p);
+    for (std::size_t i = 0; i < kPages; ++i) bytes[i * kPage] = 1;
+    ::munmap(p, kPages * kPage);
+  }
+  state.counters["time_per_page"] = benchmark::Counter(static_cast<double>(kPages),
+                                                       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
+BENCHMARK(BM_FirstTouch)->Unit(benchmark::kMicrosecond);
+
+// The exact optimum's table on scenario 1 (rebuilt at each iteration: a fresh policy each time).
+void BM_OptimalPaperScenario(benchmark::State& state) {
+  const Scenario scenario = paper_scenario_1();
+  const DecisionProblem problem(problem_config(scenario, radio_service_times_s(scenario)));
+  for (auto _ : state) {
+    OptimalPolicy optimal(problem, scenario.training.learning.gamma);
+    benchmark::DoNotOptimize(optimal.value(problem.initial_state()));
+  }
+}
+BENCHMARK(BM_OptimalPaperScenario)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
 BENCHMARK_MAIN();

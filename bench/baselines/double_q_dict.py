@@ -7,7 +7,10 @@ picks the table to update, epsilon-greedy on Q_A + Q_B, ties to the lowest index
 (epsilon 1 until epsilon_hold, linear to 0 at epsilon_zero). Its own random stream (Python's), so its
 episodes differ from uavsim's; it prints the tour it learned so that one can see it learned the same.
 
-Usage: double_q_dict.py SCENARIO.ini [--episodes N] [--repeat R]
+Two layouts of the tables, both plain dicts: --tables=row (the default: state -> list of the n action
+values) and --tables=pair (the textbook form: (state, action) -> value, absent pairs 0).
+
+Usage: double_q_dict.py SCENARIO.ini [--episodes N] [--repeat R] [--tables row|pair]
 Prints one JSON object: decisions, the best wall and CPU seconds over R runs, decisions per second.
 This is a yardstick for bench/, not part of uavsim.
 """
@@ -44,7 +47,7 @@ def propulsion_power_w(v):
             + 0.5 * d0 * rho * s * a * v ** 3)
 
 
-def train(values, nodes, episodes, rng):
+def train(values, nodes, episodes, rng, tables="row"):
     n = len(nodes)
     start = tuple(float(c) for c in values.get("uav.start_m", "0 0").split())
     speed = float(values.get("uav.speed_mps", 5))
@@ -62,8 +65,8 @@ def train(values, nodes, episodes, rng):
     q_a, q_b = {}, {}
     zeros = [0.0] * n
 
-    def argmax(row, waiting):
-        return max(waiting, key=lambda a: (row[a], -a))
+    def value(q, state, action):  # the greedy tour at the end reads either layout through this
+        return q.get(state, zeros)[action] if tables == "row" else q.get((state, action), 0.0)
 
     decisions = 0
     for episode in range(1, episodes + 1):
@@ -74,11 +77,17 @@ def train(values, nodes, episodes, rng):
             waiting = [i for i in range(n) if omega[i] > 0]
             if not waiting:
                 break
-            if epsilon > 0 and rng.random() < epsilon:
-                action = rng.choice(waiting)
+            if tables == "row":
+                if epsilon > 0 and rng.random() < epsilon:
+                    action = rng.choice(waiting)
+                else:
+                    a, b = q_a.get(state, zeros), q_b.get(state, zeros)
+                    action = max(waiting, key=lambda i: (a[i] + b[i], -i))
             else:
-                a, b = q_a.get(state, zeros), q_b.get(state, zeros)
-                action = max(waiting, key=lambda i: (a[i] + b[i], -i))
+                if epsilon > 0 and rng.random() < epsilon:
+                    action = rng.choice(waiting)
+                else:
+                    action = max(waiting, key=lambda i: (q_a.get((state, i), 0.0) + q_b.get((state, i), 0.0), -i))
             flight_s, energy_j = legs[location][action]
             sp = omega[action]
             revenue = w1 * sp - w2 * (sum(omega) - sp) * flight_s - w3 * energy_j
@@ -88,19 +97,26 @@ def train(values, nodes, episodes, rng):
             updated, other = (q_a, q_b) if rng.random() < 0.5 else (q_b, q_a)
             target = revenue
             next_waiting = [i for i in range(n) if next_omega[i] > 0]
-            if next_waiting:
-                best = argmax(updated.get(next_state, zeros), next_waiting)
-                target += gamma * other.get(next_state, zeros)[best]
-            row = updated.setdefault(state, [0.0] * n)
-            row[action] += alpha * (target - row[action])
+            if tables == "row":
+                if next_waiting:
+                    row = updated.get(next_state, zeros)
+                    best = max(next_waiting, key=lambda i: (row[i], -i))
+                    target += gamma * other.get(next_state, zeros)[best]
+                row = updated.setdefault(state, [0.0] * n)
+                row[action] += alpha * (target - row[action])
+            else:
+                if next_waiting:
+                    best = max(next_waiting, key=lambda i: (updated.get((next_state, i), 0.0), -i))
+                    target += gamma * other.get((next_state, best), 0.0)
+                old = updated.get((state, action), 0.0)
+                updated[(state, action)] = old + alpha * (target - old)
             decisions += 1
             state = next_state
     # The learned tour, exploration off.
     order, state = [], initial
     while any(state[1]):
-        a, b = q_a.get(state, zeros), q_b.get(state, zeros)
         waiting = [i for i in range(n) if state[1][i] > 0]
-        action = max(waiting, key=lambda i: (a[i] + b[i], -i))
+        action = max(waiting, key=lambda i: (value(q_a, state, i) + value(q_b, state, i), -i))
         omega = list(state[1])
         omega[action] = 0
         order.append(action + 1)
@@ -113,16 +129,17 @@ def main():
     parser.add_argument("scenario")
     parser.add_argument("--episodes", type=int)
     parser.add_argument("--repeat", type=int, default=1)
+    parser.add_argument("--tables", choices=("row", "pair"), default="row")
     args = parser.parse_args()
     values, nodes = read_scenario(args.scenario)
     episodes = args.episodes or int(values.get("training.episodes", 8000))
     best_wall, best_cpu = math.inf, math.inf
     for r in range(args.repeat):
         wall, cpu = time.perf_counter(), time.process_time()
-        decisions, order = train(values, nodes, episodes, random.Random(r + 1))
+        decisions, order = train(values, nodes, episodes, random.Random(r + 1), args.tables)
         best_wall = min(best_wall, time.perf_counter() - wall)
         best_cpu = min(best_cpu, time.process_time() - cpu)
-    print(json.dumps({"baseline": "python-dict-double-q", "episodes": episodes, "decisions": decisions,
+    print(json.dumps({"baseline": "python-dict-double-q", "tables": args.tables, "episodes": episodes, "decisions": decisions,
                       "wall_s": best_wall, "cpu_s": best_cpu, "decisions_per_s": decisions / best_cpu,
                       "order": order}))
 
