@@ -26,17 +26,20 @@ class QTable {
   /// Dense only while the whole array is this small (a 3-node double-q table): dense rows scattered over
   /// the key space touch a page each, and from 4 nodes up a fresh process trains faster, in less memory,
   /// on the hashed table (measured: docs/performance.md).
-  static constexpr std::size_t kDefaultDenseLimitBytes = std::size_t{64} << 10;  ///< 64 KiB
+  static constexpr std::size_t kDefaultDenseLimitBytes = std::size_t{64} << 10;
 
+  /// A table for keys in [0, state_count) with `width` values each (all zero), dense if it fits in
+  /// `dense_limit_bytes`.
   QTable(std::uint64_t state_count, int width, std::size_t dense_limit_bytes = kDefaultDenseLimitBytes);
   ~QTable();
-  QTable(QTable&&) noexcept;
-  QTable& operator=(QTable&&) noexcept;
+  QTable(QTable&&) noexcept;             ///< moves the rows; the source is left empty
+  QTable& operator=(QTable&&) noexcept;  ///< moves the rows; the source is left empty
 
   /// The row of `key`; a state seen for the first time is stored, with zeros.
   Row row(std::uint64_t key) { return dense_ ? key * width_ : hashed_row(key); }
   /// The values of a row.
   double* at(Row row) { return storage() + row; }
+  /// The values of a row, read-only.
   const double* at(Row row) const { return storage() + row; }
 
   /// The values at `key`; a state seen for the first time starts at zeros.

@@ -8,7 +8,11 @@
 
 namespace uavsim {
 
-enum class TrainingEngine { simulation, model };
+/// Where learning policies train.
+enum class TrainingEngine {
+  simulation,  ///< in the SimGrid actors (the default)
+  model,       ///< in the ModelWorld: the decision problem alone, no SimGrid
+};
 
 /// "simulation" or "model": the value of [training] engine and of summary.json's training.engine.
 constexpr std::string_view training_engine_name(TrainingEngine engine) {
