@@ -19,3 +19,7 @@ target_link_libraries(bench_simgrid_floor PRIVATE PkgConfig::SimGrid benchmark::
 # Time and memory against the number of nodes, one process per point (scripts/bench --scaling).
 add_executable(bench_scaling scaling.cpp)
 target_link_libraries(bench_scaling PRIVATE uavsim_model uavsim_warnings)
+
+# Which hash map indexes hashed Q-tables (docs/performance.md).
+add_executable(bench_hash_index hash_index_bench.cpp)
+target_link_libraries(bench_hash_index PRIVATE uavsim_model absl::flat_hash_map benchmark::benchmark uavsim_warnings)

@@ -39,6 +39,7 @@ def main():
     floor = google_benchmark(sorted(results.glob("bench_simgrid_floor-*.json")))
     python = json_lines(results / "python.jsonl")
     fresh = json_lines(results / "fresh.jsonl")
+    startup = json_lines(results / "startup.jsonl")
 
     rows = []  # (what, best ns, median ns, note)
     for layout in ("row", "pair"):
@@ -71,6 +72,8 @@ def main():
     sg_floor = best("baseline: bare SimGrid, one decision's activities")
     sg_ours = best("uavsim engine=simulation, training")
     touch = min(r["time_per_page"] for r in model["BM_FirstTouch"]) * 1e6
+    start_cpu = sorted(r["cpu_s"] for r in startup)
+    start_wall = sorted(r["wall_s"] for r in startup)
     build = min(r["cpu_time"] for r in model["BM_BuildPolicy"])
 
     out = ["| what (paper scenario 1, double-q, 6 nodes) | best ns/decision | median | decisions/s (best) | note |",
@@ -84,6 +87,8 @@ def main():
             f"- engine=model training against the dense floor: {ours / dense:.2f} times its time per decision.",
             f"- engine=simulation training against bare SimGrid: {sg_ours / sg_floor:.2f} times its time per decision.",
             f"- building the double-q policy: {build:.1f} us; first touch of a fresh 4 KiB page: {touch:.1f} us.",
+            f"- starting a uavsim process (uavsim --version): {start_cpu[0]:.3f} s of CPU at best "
+            f"(median {statistics.median(start_cpu):.3f}), {start_wall[0]:.3f} s wall.",
             "",
             "CPU time (Google Benchmark's, and the Python baseline's process time) unless said otherwise; "
             "best of the rounds (each round runs every measurement once)."]
