@@ -34,7 +34,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS scenarios/paper-s
 # The engine-free model: geometry, energy, revenue, the decision problem, the policies, the episode loop,
 # the scenario as data. No SimGrid, no Boost (Abseil's flat_hash_map indexes hashed Q-tables, privately).
 add_library(uavsim_model SHARED
-  src/model/propulsion.cpp src/model/decision_problem.cpp
+  src/model/propulsion.cpp src/model/decision_problem.cpp src/model/faults.cpp
   src/policy/registry.cpp src/policy/q_table.cpp src/policy/greedy.cpp src/policy/random_policy.cpp
   src/policy/q_learning.cpp src/policy/double_q.cpp src/policy/optimal.cpp src/policy/plugin.cpp
   src/run/episode.cpp src/run/training.cpp src/run/mission.cpp
@@ -49,8 +49,8 @@ target_include_directories(uavsim_io PRIVATE ${UAVSIM_GENERATED})
 target_link_libraries(uavsim_io PUBLIC uavsim_model PRIVATE Boost::program_options nlohmann_json::nlohmann_json uavsim_warnings)
 
 # The SimGrid layer: platform, sensor-node actors, the UAV's simulated world.
-add_library(uavsim_sim SHARED src/sim/platform.cpp src/sim/sensor_node.cpp src/sim/simulated_world.cpp src/sim/uav.cpp
-  src/sim/simulation.cpp)
+add_library(uavsim_sim SHARED src/sim/platform.cpp src/sim/sensor_node.cpp src/sim/fault_injector.cpp
+  src/sim/simulated_world.cpp src/sim/uav.cpp src/sim/simulation.cpp)
 target_link_libraries(uavsim_sim PUBLIC uavsim_model PkgConfig::SimGrid PRIVATE uavsim_warnings)
 target_precompile_headers(uavsim_sim PRIVATE <simgrid/s4u.hpp>)
 
@@ -62,8 +62,9 @@ add_library(uavsim_study STATIC src/study/statistics.cpp src/study/generator.cpp
 target_include_directories(uavsim_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(uavsim_study PUBLIC uavsim_io PRIVATE Boost::headers nlohmann_json::nlohmann_json uavsim_warnings)
 
-# The command line: --plugin loading, the subcommands (sweep, generate) and the progress display.
-add_library(uavsim_cli STATIC src/cli/commands.cpp src/cli/plugins.cpp src/cli/progress.cpp
+# The command line: --plugin loading, the subcommands (sweep, generate), the progress display, the
+# SIGINT/SIGTERM monitor.
+add_library(uavsim_cli STATIC src/cli/commands.cpp src/cli/plugins.cpp src/cli/progress.cpp src/cli/interrupt.cpp
   src/cli/sweep_command.cpp src/cli/generate_command.cpp)
 target_include_directories(uavsim_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/cli)
 target_link_libraries(uavsim_cli PUBLIC uavsim_study Boost::program_options PRIVATE uavsim_warnings)

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 #include "uavsim/common/errors.hpp"
@@ -28,7 +30,7 @@ Scenario paper_scenario(const std::vector<std::string>& overrides) {
 Recorder run_in_model(const Scenario& scenario, const DecisionProblem& problem) {
   Recorder recorder;
   auto runs = make_policy_runs(scenario, problem, recorder);
-  ModelWorld world(problem);
+  ModelWorld world(problem, &scenario.faults);
   run_policies(scenario, problem, runs, world);
   return recorder;
 }
@@ -46,6 +48,7 @@ void expect_same_records(const Recorder& simulated, const Recorder& model) {
     for (std::size_t e = 0; e < m.episodes.size(); ++e) {
       expect_close(s.episodes[e].totals.revenue, m.episodes[e].totals.revenue, m.policy + " episode revenue");
       expect_close(s.episodes[e].totals.energy_j, m.episodes[e].totals.energy_j, m.policy + " episode energy");
+      EXPECT_EQ(s.episodes[e].totals.failures, m.episodes[e].totals.failures) << m.policy << " episode " << e + 1;
     }
     EXPECT_EQ(s.orders, m.orders) << m.policy;
     EXPECT_EQ(s.evaluation.order, m.evaluation.order) << m.policy;
@@ -58,6 +61,7 @@ void expect_same_records(const Recorder& simulated, const Recorder& model) {
       expect_close(sl.service_end_s, ml.service_end_s, m.policy + " service end");
       expect_close(sl.energy_j, ml.energy_j, m.policy + " leg energy");
       expect_close(sl.revenue, ml.revenue, m.policy + " leg revenue");
+      EXPECT_EQ(sl.failure, ml.failure) << m.policy << " leg " << ml.leg;
     }
     const EpisodeTotals& st = s.evaluation.totals;
     const EpisodeTotals& mt = m.evaluation.totals;
@@ -161,4 +165,139 @@ TEST(Simulation, EngineModelTrainsOffTheEngineThenEvaluatesInIt) {
   EXPECT_EQ(simulated.policies()[1].episodes.size(), 8000u);
   // The simulated clock ran for the evaluation rounds only: the 8000 training episodes took no simulated time.
   EXPECT_NEAR(simgrid::s4u::Engine::get_clock(), evaluated_s, 1e-6);
+}
+
+// ---- injected faults: each kind in the simulation, against the model world's prediction ----------------
+
+namespace {
+
+// Paper scenario 1 with uploads of 3.2 s (100 kB at 250 kbit/s), greedy and a briefly trained double-q.
+// `more` wins over these.
+std::vector<std::string> fault_overrides(const std::vector<std::string>& more) {
+  std::vector<std::string> o;
+  for (std::string base : {"policy=greedy,double-q", "training.episodes=300", "training.epsilon_hold=50",
+                           "training.epsilon_zero=250", "nodes.data_bytes=100000", "nodes.battery_j=1000",
+                           "nodes.idle_power_w=0.5", "nodes.tx_power_w=2"}) {
+    const std::string key = base.substr(0, base.find('='));
+    const bool replaced = std::any_of(more.begin(), more.end(), [&](const std::string& m) { return m.rfind(key + "=", 0) == 0; });
+    if (!replaced) o.push_back(base);
+  }
+  o.insert(o.end(), more.begin(), more.end());
+  return o;
+}
+
+/// Greedy's evaluation legs in the model world, faults included: where to aim the next fault.
+std::vector<LegRecord> greedy_legs(const std::vector<std::string>& overrides) {
+  Scenario scenario = paper_scenario(fault_overrides(overrides));
+  scenario.policies = {"greedy"};
+  const DecisionProblem problem(problem_config(scenario, radio_service_times_s(scenario)));
+  return run_in_model(scenario, problem).policies()[0].evaluation.legs;
+}
+
+std::string seconds(double s) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", s);
+  return text;
+}
+
+std::string fault(int node, double from_s, double until_s = INFINITY) {
+  std::string text = std::to_string(node + 1) + " " + seconds(from_s);
+  if (std::isfinite(until_s)) text += " " + seconds(until_s);
+  return text;
+}
+
+/// Runs the scenario in the simulation, checks it against the model world, returns greedy's legs.
+std::vector<LegRecord> simulate(const std::vector<std::string>& overrides) {
+  const Scenario scenario = paper_scenario(fault_overrides(overrides));
+  Simulation simulation(scenario, {});
+  const Recorder simulated = simulation.run();
+  expect_same_records(simulated, run_in_model(scenario, simulation.problem()));
+  return simulated.policies()[0].evaluation.legs;
+}
+
+}  // namespace
+
+TEST(Faults, NodeOffDuringItsUploadFailsThere) {
+  const LegRecord third = greedy_legs({})[2];
+  const std::vector<LegRecord> legs = simulate({"faults.node_off=" + fault(third.node, third.arrive_s + 1.0)});
+  ASSERT_EQ(legs.size(), 6u);
+  EXPECT_EQ(legs[2].node, third.node);
+  EXPECT_EQ(legs[2].failure, ServiceFailure::node_off);
+  EXPECT_NEAR(legs[2].service_end_s - legs[2].arrive_s, 1.0, 1e-9);
+  EXPECT_TRUE(std::isnan(legs[2].reported_residual_j));
+  for (int i : {0, 1, 3, 4, 5}) EXPECT_EQ(legs[i].failure, ServiceFailure::none) << "leg " << i + 1;
+  // The UAV went on at once: the next leg departs when it gave up.
+  EXPECT_NEAR(legs[3].depart_s, third.arrive_s + 1.0, 1e-9);
+}
+
+TEST(Faults, NodeBackOnUploadsWhileTheUavHovers) {
+  // The second node visited is off from 10 s until 2 s after the UAV arrives: its new actor answers the
+  // pending request. The fourth is off for the whole episode: nobody answers, the UAV times out.
+  const LegRecord second = greedy_legs({})[1];
+  const std::string back_on = "faults.node_off=" + fault(second.node, 10.0, second.arrive_s + 2.0);
+  const LegRecord fourth = greedy_legs({back_on})[3];
+  const std::vector<LegRecord> legs =
+      simulate({back_on, "faults.node_off=" + fault(fourth.node, 0.0), "uav.hover_timeout_s=30"});
+  EXPECT_EQ(legs[1].failure, ServiceFailure::none);
+  EXPECT_NEAR(legs[1].service_end_s - legs[1].arrive_s, 2.0 + 3.2, 1e-9);
+  // Powered off, the battery drew nothing: idle from 0 to 10 s, off, then uploading from the restart on.
+  EXPECT_NEAR(legs[1].reported_residual_j, 1000.0 - 0.5 * 10.0, 1e-9);
+  EXPECT_EQ(legs[3].failure, ServiceFailure::timeout);
+  EXPECT_NEAR(legs[3].service_end_s - legs[3].arrive_s, 30.0, 1e-9);
+}
+
+TEST(Faults, LinkDownFailsTheUploadAndRecovers) {
+  // Leg 2's link is down when the UAV arrives (fails at once), leg 4's goes down during the upload,
+  // leg 5's was down but is back before the UAV arrives.
+  const LegRecord second = greedy_legs({})[1];
+  std::vector<std::string> overrides{"faults.link_down=" + fault(second.node, 0.0, second.arrive_s + 0.5)};
+  const LegRecord fourth = greedy_legs(overrides)[3];
+  overrides.push_back("faults.link_down=" + fault(fourth.node, fourth.arrive_s + 1.5));
+  const LegRecord fifth = greedy_legs(overrides)[4];
+  overrides.push_back("faults.link_down=" + fault(fifth.node, 0.0, fifth.arrive_s - 1.0));
+  const std::vector<LegRecord> legs = simulate(overrides);
+  EXPECT_EQ(legs[1].failure, ServiceFailure::link_down);
+  EXPECT_NEAR(legs[1].service_end_s, legs[1].arrive_s, 1e-9);
+  EXPECT_EQ(legs[3].failure, ServiceFailure::link_down);
+  EXPECT_NEAR(legs[3].service_end_s - legs[3].arrive_s, 1.5, 1e-9);
+  EXPECT_EQ(legs[4].failure, ServiceFailure::none);
+  EXPECT_NEAR(legs[4].service_end_s - legs[4].arrive_s, 3.2, 1e-9);
+}
+
+TEST(Faults, SilentNodeTimesOutAndNoLateUploadReachesALaterVisit) {
+  // The first node never answers; the third answers 2 s after the UAV arrives; the fifth answers 1 s after
+  // the UAV gave up: it must not upload then (the request was withdrawn), nor into a later visit (each
+  // report names its visit, and the simulation would fail on a stale one). Double-q's training episodes
+  // visit these nodes at every time of the episode, and match the model world.
+  const std::vector<std::string> timeout{"uav.hover_timeout_s=7.5"};
+  const LegRecord first = greedy_legs(timeout)[0];
+  std::vector<std::string> overrides = timeout;
+  overrides.push_back("faults.silent=" + fault(first.node, 0.0));
+  const LegRecord third = greedy_legs(overrides)[2];
+  overrides.push_back("faults.silent=" + fault(third.node, 0.0, third.arrive_s + 2.0));
+  const LegRecord fifth = greedy_legs(overrides)[4];
+  overrides.push_back("faults.silent=" + fault(fifth.node, 0.0, fifth.arrive_s + 7.5 + 1.0));
+  const std::vector<LegRecord> legs = simulate(overrides);
+  EXPECT_EQ(legs[0].failure, ServiceFailure::timeout);
+  EXPECT_NEAR(legs[0].service_end_s - legs[0].arrive_s, 7.5, 1e-9);
+  EXPECT_EQ(legs[2].failure, ServiceFailure::none);
+  EXPECT_NEAR(legs[2].service_end_s - legs[2].arrive_s, 2.0 + 3.2, 1e-9);
+  EXPECT_EQ(legs[4].failure, ServiceFailure::timeout);
+  EXPECT_EQ(legs[5].failure, ServiceFailure::none);
+}
+
+TEST(Faults, WithoutDataEveryFaultStillCounts) {
+  // The paper's negligible service time: an upload takes no time, so only a node off or silent when the
+  // UAV arrives, or a link down then, can fail it.
+  const std::vector<std::string> zero{"nodes.data_bytes=0", "uav.hover_timeout_s=5"};
+  const std::vector<LegRecord> nominal = greedy_legs(zero);
+  std::vector<std::string> overrides = zero;
+  overrides.push_back("faults.node_off=" + fault(nominal[1].node, nominal[1].arrive_s - 1.0));
+  overrides.push_back("faults.link_down=" + fault(nominal[3].node, 0.0));
+  const std::vector<LegRecord> legs = simulate(overrides);
+  EXPECT_EQ(legs[1].failure, ServiceFailure::timeout);
+  EXPECT_EQ(legs[3].failure, ServiceFailure::link_down);
+  int failed = 0;
+  for (const LegRecord& leg : legs) failed += leg.failure != ServiceFailure::none;
+  EXPECT_EQ(failed, 2);
 }

@@ -1,6 +1,7 @@
 // The uavsim command: reads the scenario and options, runs the simulation, writes the outputs.
-// Exit status: 0 success, 2 bad input (one line on stderr), 1 any other failure. Nothing is written
-// unless the whole run succeeded.
+// Exit status: 0 success, 2 bad input (one line on stderr), 1 any other failure, 130 / 143 stopped by
+// SIGINT / SIGTERM (the outputs then hold what completed and say interrupted). Nothing is written unless
+// the run succeeded or was stopped cleanly.
 
 #include <iostream>
 
@@ -13,6 +14,7 @@
 #include "uavsim/sim/simulation.hpp"
 #include "uavsim/version.hpp"
 #include "plugins.hpp"
+#include "interrupt.hpp"
 
 int main(int argc, char** argv) {
   if (const std::optional<int> status = uavsim::run_subcommand(argc, argv)) return *status;  // uavsim sweep, generate
@@ -40,13 +42,15 @@ int main(int argc, char** argv) {
     uavsim::MonitorChain monitors;
     uavsim::TrainingProgress progress(std::cerr);
     if (uavsim::progress_wanted(options.quiet)) monitors.add(progress);
+    uavsim::InterruptMonitor interrupt;  // after the engine, whose own SIGINT handler would exit at once
+    monitors.add(interrupt);
     const uavsim::Recorder recorder = simulation.run(&monitors);
     if (options.output_dir.empty()) {
       std::cout << uavsim::comparison_table(invocation.scenario, recorder);
     } else {
       uavsim::write_outputs(options.output_dir, invocation.scenario, recorder);
     }
-    return 0;
+    return uavsim::InterruptMonitor::exit_status();
   } catch (const uavsim::SettingError& e) {
     std::cerr << "uavsim: " << invocation.sources.describe(e) << "\n";
     return 2;

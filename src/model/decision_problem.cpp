@@ -1,11 +1,20 @@
 #include "uavsim/model/decision_problem.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <string>
 
 #include "uavsim/common/errors.hpp"
 
 namespace uavsim {
+
+namespace {
+std::string format_seconds(double s) {
+  char buffer[32];
+  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, s);
+  return std::string(buffer, end);
+}
+}  // namespace
 
 DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
   const int n = node_count();
@@ -16,6 +25,9 @@ DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
   if (!(config_.speed_mps > 0.0) || !std::isfinite(config_.speed_mps)) {
     throw InputError("the UAV speed must be finite and > 0 m/s, not " + std::to_string(config_.speed_mps));
   }
+  if (!(config_.hover_timeout_s > 0.0)) {
+    throw SettingError("uav.hover_timeout_s", format_seconds(config_.hover_timeout_s), "must be > 0");
+  }
   for (int i = 0; i < n; ++i) {
     const NodeSite& site = config_.nodes[i];
     if (site.priority < 1 || site.priority > kMaxPriority) {
@@ -25,6 +37,11 @@ DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
     if (!(site.service_time_s >= 0.0) || !std::isfinite(site.service_time_s)) {
       throw InputError("node-" + std::to_string(i + 1) + " has service time " + std::to_string(site.service_time_s) +
                        " s: it must be finite and >= 0");
+    }
+    if (!(site.service_time_s < config_.hover_timeout_s)) {
+      throw SettingError("uav.hover_timeout_s", format_seconds(config_.hover_timeout_s),
+                         "must be longer than node-" + std::to_string(i + 1) + "'s upload (" +
+                             format_seconds(site.service_time_s) + " s), or every visit to it times out");
     }
   }
 
@@ -38,7 +55,7 @@ DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
       l.distance_m = distance_m(position_of(from), config_.nodes[to].position_m);
       l.flight_s = l.distance_m / config_.speed_mps;
       l.hover_s = config_.nodes[to].service_time_s;
-      l.energy_j = flight_power_w_ * l.flight_s + hover_power_w_ * l.hover_s;
+      l.energy_j = energy_j(l.flight_s, l.hover_s);
     }
   }
 

@@ -48,7 +48,18 @@ nlohmann::json evaluation_json(const Scenario& scenario, const Evaluation& e) {
   for (int p = 1; p <= kMaxPriority; ++p) {
     if (count[p] > 0) by_priority[std::to_string(p)] = sum_s[p] / count[p];
   }
+  // The failed steps: which node, what failed, when (from the start of the round).
+  nlohmann::json failures = nlohmann::json::array();
+  for (const LegRecord& leg : e.legs) {
+    if (leg.failure == ServiceFailure::none) continue;
+    failures.push_back({{"node", leg.node + 1},
+                        {"what", failure_name(leg.failure)},
+                        {"arrive_s", leg.arrive_s},
+                        {"gave_up_s", leg.service_end_s}});
+  }
   return {{"order", order},
+          {"served", static_cast<int>(e.order.size() - failures.size())},
+          {"failures", failures},
           {"revenue", e.totals.revenue},
           {"discounted_return", e.totals.discounted_return},
           {"energy_j", e.totals.energy_j},
@@ -65,46 +76,61 @@ std::string summary_json(const Scenario& scenario, const Recorder& recorder) {
   for (const NodeSpec& n : scenario.nodes) {
     nodes.push_back({{"x_m", n.position_m.x()}, {"y_m", n.position_m.y()}, {"priority", n.priority}});
   }
+  nlohmann::json faults = nlohmann::json::array();
+  for (const Fault& f : scenario.faults.faults()) {
+    faults.push_back({{"kind", fault_key(f.kind)},
+                      {"node", f.node + 1},
+                      {"from_s", f.from_s},
+                      {"until_s", std::isinf(f.until_s) ? nlohmann::json() : nlohmann::json(f.until_s)}});
+  }
   nlohmann::json runs = nlohmann::json::array();
+  bool interrupted = false;
   for (const PolicyRecord& record : recorder.policies()) {
+    interrupted = interrupted || record.interrupted;
     runs.push_back({{"policy", record.policy},
+                    {"interrupted", record.interrupted},
                     {"episodes", record.episodes.size()},
                     {"training",
                      {{"engine", training_engine_name(record.training_engine)},
                       {"wall_s", record.training_wall_s},
                       {"decisions", record.training_decisions}}},
-                    {"evaluation", evaluation_json(scenario, record.evaluation)}});
+                    {"evaluation", record.interrupted ? nlohmann::json() : evaluation_json(scenario, record.evaluation)}});
   }
   nlohmann::json summary = {{"scenario", scenario.name},
+                            {"interrupted", interrupted},
                             {"seed", scenario.seed},
                             {"start_m", {scenario.uav.start_m.x(), scenario.uav.start_m.y()}},
                             {"nodes", nodes},
                             {"weights", {{"w1", scenario.revenue.w1}, {"w2", scenario.revenue.w2}, {"w3", scenario.revenue.w3}}},
                             {"gamma", scenario.training.learning.gamma},
+                            {"hover_timeout_s", scenario.uav.hover_timeout_s},
+                            {"faults", faults},
                             {"runs", runs}};
   return summary.dump(2) + "\n";
 }
 
 std::string episodes_csv(const Recorder& recorder) {
-  std::string out = "policy,episode,epsilon,revenue,energy_j,distance_m,duration_s,order\n";
+  std::string out = "policy,episode,epsilon,revenue,energy_j,distance_m,duration_s,order,failures\n";
   for (const PolicyRecord& record : recorder.policies()) {
     for (const EpisodeRow& row : record.episodes) {
       out += record.policy + "," + std::to_string(row.episode) + "," + number(row.epsilon) + "," +
              number(row.totals.revenue) + "," + number(row.totals.energy_j) + "," + number(row.totals.distance_m) + "," +
-             number(row.totals.duration_s) + "," + order_text(record.order_of(row)) + "\n";
+             number(row.totals.duration_s) + "," + order_text(record.order_of(row)) + "," +
+             std::to_string(row.totals.failures) + "\n";
     }
   }
   return out;
 }
 
 std::string trajectory_csv(const Scenario&, const Recorder& recorder) {
-  std::string out = "policy,leg,from,to,x,y,depart_s,arrive_s,energy_j,service_end_s,distance_m,revenue\n";
+  std::string out = "policy,leg,from,to,x,y,depart_s,arrive_s,energy_j,service_end_s,distance_m,revenue,failure\n";
   for (const PolicyRecord& record : recorder.policies()) {
     for (const LegRecord& leg : record.evaluation.legs) {
       out += record.policy + "," + std::to_string(leg.leg) + "," + std::to_string(leg.from_location) + "," +
              std::to_string(leg.node + 1) + "," + number(leg.to_m.x()) + "," + number(leg.to_m.y()) + "," +
              number(leg.depart_s) + "," + number(leg.arrive_s) + "," + number(leg.energy_j) + "," +
-             number(leg.service_end_s) + "," + number(leg.distance_m) + "," + number(leg.revenue) + "\n";
+             number(leg.service_end_s) + "," + number(leg.distance_m) + "," + number(leg.revenue) + "," +
+             failure_name(leg.failure) + "\n";
     }
   }
   return out;
@@ -118,13 +144,27 @@ std::string comparison_table(const Scenario& scenario, const Recorder& recorder)
   std::snprintf(line, sizeof line, "%-12s %8s %12s %12s %10s %10s %10s  %s\n", "policy", "episodes", "revenue",
                 "disc_return", "energy_kJ", "distance_m", "duration_s", "order");
   out << line;
+  std::string notes;
   for (const PolicyRecord& record : recorder.policies()) {
+    if (record.interrupted) {
+      std::snprintf(line, sizeof line, "%-12s %8zu  interrupted: no evaluation\n", record.policy.c_str(),
+                    record.episodes.size());
+      out << line;
+      continue;
+    }
+    for (const LegRecord& leg : record.evaluation.legs) {
+      if (leg.failure == ServiceFailure::none) continue;
+      std::snprintf(line, sizeof line, "%s: node %d failed (%s), gave up at %.3f s\n", record.policy.c_str(), leg.node + 1,
+                    failure_name(leg.failure), leg.service_end_s);
+      notes += line;
+    }
     const EpisodeTotals& t = record.evaluation.totals;
     std::snprintf(line, sizeof line, "%-12s %8zu %12.1f %12.1f %10.3f %10.1f %10.1f  %s\n", record.policy.c_str(),
                   record.episodes.size(), t.revenue, t.discounted_return, t.energy_j / 1000.0, t.distance_m,
                   t.duration_s, order_text(record.evaluation.order).c_str());
     out << line;
   }
+  out << notes;
   return out.str();
 }
 

@@ -29,7 +29,9 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
     const double depart_s = record_legs ? world.now_s() - start_s : 0.0;
     const Visit visit = world.visit(state.location, node);
     const double elapsed_s = visit.flight_s + visit.hover_s;
-    const double revenue = problem_.revenue(state, node, elapsed_s, visit.energy_j);
+    const bool served = visit.failure == ServiceFailure::none;
+    const double revenue =
+        problem_.revenue(state, node, elapsed_s, visit.energy_j, served ? ServiceEnd::served : ServiceEnd::failed);
     const State next = problem_.next_state(state, node);
     if (context.learning) policy.learn(Transition{state, node, revenue, next});
 
@@ -42,6 +44,7 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
     t.duration_s += elapsed_s;
     out.order[t.decisions] = node;
     ++t.decisions;
+    if (!served) ++t.failures;
     if (record_legs) {
       LegRecord& leg = out.legs.emplace_back();
       leg.leg = t.decisions;
@@ -55,6 +58,7 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
       leg.energy_j = visit.energy_j;
       leg.revenue = revenue;
       leg.reported_residual_j = visit.reported_residual_j;
+      leg.failure = visit.failure;
     }
     state = next;
   }

@@ -23,10 +23,17 @@ std::vector<PolicyRun> make_policy_runs(const Scenario& scenario, const Decision
 
 void run_policies(const Scenario& scenario, const DecisionProblem& problem, std::vector<PolicyRun>& runs,
                   World& training_world, World& evaluation_world, TrainingMonitor* monitor) {
+  bool stopped = false;
   for (PolicyRun& run : runs) {
+    // Once stopped, the runs that follow never start: they are interrupted too, with nothing recorded.
+    stopped = stopped || (monitor != nullptr && monitor->stop_requested());
+    if (stopped) {
+      run.record->interrupted = true;
+      continue;
+    }
     train_and_evaluate(problem, scenario.training.learning.gamma, scenario.training.schedule, *run.policy,
                        training_world, evaluation_world, *run.record, monitor);
-    if (run.record->interrupted) break;
+    stopped = run.record->interrupted;
   }
 }
 

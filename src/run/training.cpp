@@ -64,7 +64,9 @@ void train_and_evaluate(const DecisionProblem& problem, double gamma, const Trai
   evaluation.order = result.order;
   evaluation.legs = result.legs;
   evaluation.service_delay_s.assign(problem.node_count(), std::numeric_limits<double>::quiet_NaN());
-  for (const LegRecord& leg : result.legs) evaluation.service_delay_s[leg.node] = leg.service_end_s;
+  for (const LegRecord& leg : result.legs) {
+    if (leg.failure == ServiceFailure::none) evaluation.service_delay_s[leg.node] = leg.service_end_s;
+  }
 }
 
 void train_and_evaluate(const DecisionProblem& problem, double gamma, const TrainingSchedule& schedule, Policy& policy,

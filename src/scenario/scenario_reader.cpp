@@ -132,6 +132,39 @@ Position parse_position(const std::string& key, const std::string& text) {
   return {parse_real(key, parts[0]), parse_real(key, parts[1])};
 }
 
+/// A [faults] key: one outage per line, 'NODE [FROM_S [UNTIL_S]]' (from the episode's start, until its
+/// end by default). The lines of one key replace that kind's list (the command line replaces the file's).
+/// The table applies nodes.node first, so the node can be checked here.
+Setting fault_setting(FaultKind kind, const std::string& what) {
+  std::string key = std::string("faults.") + fault_key(kind);
+  auto apply = [kind, key](Scenario& s, const std::vector<std::string>& values) {
+    std::vector<Fault> kept;
+    for (const Fault& f : s.faults.faults()) {
+      if (f.kind != kind) kept.push_back(f);
+    }
+    s.faults = FaultPlan(std::move(kept));
+    for (const std::string& text : values) {
+      const auto parts = split(text, ' ');
+      if (parts.empty() || parts.size() > 3) throw SettingError(key, text, "expected 'NODE [FROM_S [UNTIL_S]]'");
+      const long long node = parse_integer(key, parts[0]);
+      if (node < 1 || (!s.nodes.empty() && node > static_cast<long long>(s.nodes.size()))) {
+        throw SettingError(key, text, "node " + parts[0] + " is not one of the scenario's nodes 1.." +
+                                          std::to_string(s.nodes.size()));
+      }
+      Fault fault;
+      fault.kind = kind;
+      fault.node = static_cast<int>(node - 1);
+      if (parts.size() > 1) fault.from_s = parse_real(key, parts[1]);
+      if (parts.size() > 2) fault.until_s = parse_real(key, parts[2]);
+      if (fault.from_s < 0.0) throw SettingError(key, text, "FROM_S must be >= 0");
+      if (!(fault.until_s > fault.from_s)) throw SettingError(key, text, "UNTIL_S must be > FROM_S");
+      s.faults.add(fault);
+    }
+  };
+  return {std::move(key), "a " + what + ": 'NODE [FROM_S [UNTIL_S]]', one line each",
+          [](const Scenario&) { return std::string(); }, apply, true};
+}
+
 const std::vector<Setting>& settings() {
   static const std::vector<Setting> table = [] {
     std::vector<Setting> t;
@@ -179,6 +212,9 @@ const std::vector<Setting>& settings() {
                      [](auto& s) -> auto& { return s.uav.rotor.rotor_solidity; }, kNonNegative));
     t.push_back(real("uav.rotor_disc_area_m2", "A, rotor disc area, m^2",
                      [](auto& s) -> auto& { return s.uav.rotor.rotor_disc_area_m2; }, kNonNegative));
+
+    t.push_back(real("uav.hover_timeout_s", "longest hover over a node for its upload before giving up, s",
+                     [](auto& s) -> auto& { return s.uav.hover_timeout_s; }, kPositive));
 
     Setting node{"nodes.node", "a node: 'x_m y_m priority' (priority 1..4); one line per node, node-1 first",
                  [](const Scenario&) { return std::string(); },
@@ -242,6 +278,10 @@ const std::vector<Setting>& settings() {
                    }
                    throw SettingError("training.engine", v.back(), "must be simulation or model");
                  }});
+
+    t.push_back(fault_setting(FaultKind::node_off, "node's host turned off over [FROM_S, UNTIL_S) of each episode"));
+    t.push_back(fault_setting(FaultKind::link_down, "node's radio link down over [FROM_S, UNTIL_S) of each episode"));
+    t.push_back(fault_setting(FaultKind::silent, "node does not answer the UAV over [FROM_S, UNTIL_S) of each episode"));
     return t;
   }();
   return table;
@@ -327,6 +367,17 @@ LineIndex index_lines(const std::string& text, const std::string& source) {
 
 // ---- reading ------------------------------------------------------------------------------------------
 
+/// Stores parsed command-line options; an option given twice is bad input, like any other.
+void store_command_line(const po::parsed_options& cli, po::variables_map& vm) {
+  try {
+    po::store(cli, vm);
+  } catch (const po::multiple_occurrences& e) {
+    throw InputError("command line: " + e.get_option_name() + " is given more than once");
+  } catch (const po::error& e) {
+    throw InputError(std::string("command line: ") + e.what());
+  }
+}
+
 
 /// Reads `text` with `cli` (already-parsed command-line options) winning, into a Scenario.
 Scenario read(const std::string& text, const std::string& source, const std::string& base_dir,
@@ -340,7 +391,7 @@ Scenario read(const std::string& text, const std::string& source, const std::str
   }
 
   po::variables_map vm;
-  if (cli != nullptr) po::store(*cli, vm);
+  if (cli != nullptr) store_command_line(*cli, vm);
   std::istringstream in(text);
   try {
     po::store(po::parse_config_file(in, keys, false), vm);
@@ -445,7 +496,7 @@ Invocation parse_command_line(const std::vector<std::string>& args) {
   const po::parsed_options cli = parse_overrides(ours, all, &positional);
 
   po::variables_map vm;
-  po::store(cli, vm);
+  store_command_line(cli, vm);
   RunOptions& options = invocation.options;
   options.help = vm.count("help") > 0;
   options.version = vm.count("version") > 0;

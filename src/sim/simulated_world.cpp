@@ -1,6 +1,11 @@
 #include "uavsim/sim/simulated_world.hpp"
 
+#include <simgrid/Exception.hpp>
 #include <simgrid/s4u.hpp>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
 
 XBT_LOG_EXTERNAL_CATEGORY(uavsim);
 XBT_LOG_NEW_DEFAULT_SUBCATEGORY(uavsim_uav, uavsim, "the UAV's flights and uploads");
@@ -10,7 +15,9 @@ namespace sg4 = simgrid::s4u;
 namespace uavsim {
 
 void SimulatedWorld::reset() {
+  if (faults_ != nullptr) faults_->end_episode();
   for (SensorNode* node : nodes_) node->reset();
+  if (faults_ != nullptr) faults_->begin_episode();
 }
 
 double SimulatedWorld::now_s() const { return sg4::Engine::get_clock(); }
@@ -23,17 +30,36 @@ Visit SimulatedWorld::visit(int from_location, int node) {
   const double arrive_s = sg4::Engine::get_clock();
 
   SensorNode& sensor = *nodes_[node];
-  sensor.poll();
-  const auto* report = sensor.uplink()->get<UploadReport>();
+  const std::uint64_t visit = ++visits_;
+  sensor.request_upload(visit);
+  try {
+    const double timeout_s = problem_.hover_timeout_s();
+    const auto* report = std::isinf(timeout_s) ? sensor.uplink()->get<UploadReport>()
+                                               : sensor.uplink()->get<UploadReport>(timeout_s);
+    if (report->visit != visit) {
+      throw std::logic_error("node-" + std::to_string(node + 1) + " answered visit " + std::to_string(report->visit) +
+                             " during visit " + std::to_string(visit));
+    }
+    v.reported_residual_j = report->residual_j;
+    v.uploaded_bytes = report->bytes;
+  } catch (const simgrid::TimeoutException&) {
+    v.failure = ServiceFailure::timeout;
+  } catch (const simgrid::NetworkFailureException&) {
+    v.failure = sensor.powered() ? ServiceFailure::link_down : ServiceFailure::node_off;
+  }
+  sensor.withdraw_request();
   const double end_s = sg4::Engine::get_clock();
 
   v.flight_s = arrive_s - depart_s;
   v.hover_s = end_s - arrive_s;
-  v.energy_j = problem_.flight_power_w() * v.flight_s + problem_.hover_power_w() * v.hover_s;
-  v.reported_residual_j = report->residual_j;
-  v.uploaded_bytes = report->bytes;
-  XBT_VERB("node-%d: flew %.3f m in %.6f s, hovered %.6f s, node battery %.3f J", node + 1, v.distance_m, v.flight_s,
-           v.hover_s, report->residual_j);
+  v.energy_j = problem_.energy_j(v.flight_s, v.hover_s);
+  if (v.failure == ServiceFailure::none) {
+    XBT_VERB("node-%d: flew %.3f m in %.6f s, hovered %.6f s, node battery %.3f J", node + 1, v.distance_m, v.flight_s,
+             v.hover_s, v.reported_residual_j);
+  } else {
+    XBT_VERB("node-%d: flew %.3f m in %.6f s, gave up after %.6f s of hovering: %s", node + 1, v.distance_m, v.flight_s,
+             v.hover_s, failure_name(v.failure));
+  }
   return v;
 }
 

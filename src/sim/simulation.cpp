@@ -5,6 +5,7 @@
 #include "uavsim/model/radio.hpp"
 #include "uavsim/run/mission.hpp"
 #include "uavsim/run/model_world.hpp"
+#include "uavsim/sim/fault_injector.hpp"
 #include "uavsim/sim/uav.hpp"
 
 XBT_LOG_NEW_CATEGORY(uavsim, "uavsim: UAV base station simulator");
@@ -13,9 +14,24 @@ namespace sg4 = simgrid::s4u;
 
 namespace uavsim {
 
+// SimGrid's fast contexts switch stacks behind AddressSanitizer's back (Debian's build has no fiber
+// annotations), which it reports as stack-buffer-overflows that are not there: an ASan build of uavsim
+// runs its actors on threads instead (slower, but clean). The user's --cfg still wins.
+#if defined(__SANITIZE_ADDRESS__)
+#define UAVSIM_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define UAVSIM_ASAN 1
+#endif
+#endif
+
 std::vector<std::string> Simulation::default_simgrid_args() {
-  return {"--log=xbt_cfg.thres:warning", "--cfg=network/model:CM02", "--cfg=network/crosstraffic:0",
-          "--cfg=network/TCP-gamma:0"};
+  std::vector<std::string> args{"--log=xbt_cfg.thres:warning", "--cfg=network/model:CM02",
+                                "--cfg=network/crosstraffic:0", "--cfg=network/TCP-gamma:0"};
+#ifdef UAVSIM_ASAN
+  args.push_back("--cfg=contexts/factory:thread");
+#endif
+  return args;
 }
 
 Simulation::Simulation(const Scenario& scenario, const std::vector<std::string>& simgrid_args) : scenario_(scenario) {
@@ -50,8 +66,14 @@ Recorder Simulation::run(TrainingMonitor* monitor) {
     node->start();
     nodes.push_back(node.get());
   }
-  Uav uav(hosts_.uav, *problem_, nodes);
-  ModelWorld model(*problem_);  // [training] engine = model: learners train here, off the engine
+  std::unique_ptr<FaultInjector> faults;
+  if (!scenario_.faults.empty()) {
+    faults = std::make_unique<FaultInjector>(scenario_.faults, nodes, hosts_.uav);
+    faults->start();
+  }
+  Uav uav(hosts_.uav, *problem_, nodes, faults.get());
+  // [training] engine = model: learners train here, off the engine, meeting the same faults.
+  ModelWorld model(*problem_, &scenario_.faults);
   uav.start([&](World& world) {
     World& training_world = scenario_.training.engine == TrainingEngine::model ? static_cast<World&>(model) : world;
     run_policies(scenario_, *problem_, runs, training_world, world, monitor);

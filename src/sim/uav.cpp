@@ -26,7 +26,7 @@ class Uav::ObservedWorld final : public World {
   double now_s() const override { return uav_.world_.now_s(); }
   Visit visit(int from_location, int node) override {
     Visit v = uav_.world_.visit(from_location, node);
-    if (uav_.observer_) uav_.observer_(Upload{node, from_location, episode_, uav_.world_.now_s(), v});
+    if (uav_.observer_ && v.failure == ServiceFailure::none) uav_.observer_(Upload{node, from_location, episode_, uav_.world_.now_s(), v});
     return v;
   }
 
@@ -35,8 +35,8 @@ class Uav::ObservedWorld final : public World {
   int episode_ = 0;
 };
 
-Uav::Uav(sg4::Host* host, const DecisionProblem& problem, std::vector<SensorNode*> nodes)
-    : host_(host), problem_(problem), world_(problem, nodes), observed_(std::make_unique<ObservedWorld>(*this)) {
+Uav::Uav(sg4::Host* host, const DecisionProblem& problem, std::vector<SensorNode*> nodes, FaultInjector* faults)
+    : host_(host), problem_(problem), world_(problem, nodes, faults), observed_(std::make_unique<ObservedWorld>(*this)) {
   if (host == nullptr) throw InputError("the UAV needs a host");
   if (static_cast<int>(nodes.size()) != problem.node_count()) {
     throw InputError("the UAV was given " + std::to_string(nodes.size()) + " sensor nodes for a problem of " +

@@ -8,10 +8,18 @@
 // (sp 1..4 while a node waits, 0 once served). Actions: the nodes still waiting. A step flies straight to
 // the chosen node at speed V, hovers there while it uploads, and earns the revenue of eq. 5 over the
 // elapsed time t_s (flight plus hover) and the energy spent in it (P(V) in flight, P(0) in hover).
+//
+// A failed step (uavsim's extension, docs/reliability.md): when the node's upload fails or times out, the
+// UAV gives up after at most `hover_timeout_s` of hovering and goes on. The step is defined here once, for
+// the simulation, the model world and the learners alike: the UAV is over the node, the node leaves the
+// waiting set with sp 0 (it is not visited again in the episode) exactly as if served, and the revenue is
+// eq. 5 with served priority 0: no w1 reward, while the delay penalty of the other waiting nodes and the
+// energy penalty of the flight and the hover apply in full.
 
 #include <array>
 #include <bit>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -50,6 +58,10 @@ struct Leg {
   double duration_s() const { return flight_s + hover_s; }  ///< t_s: flight plus hover
 };
 
+/// How the service of a step ended: the node's upload completed, or it failed or timed out and the UAV
+/// gave up (a failed step: no reward for the node, which leaves the waiting set all the same).
+enum class ServiceEnd : std::uint8_t { served, failed };
+
 /// What the model predicts for one step: the leg and its revenue.
 struct StepOutcome {
   Leg leg;  ///< its duration and energy
@@ -76,10 +88,14 @@ class DecisionProblem {
     double speed_mps = 5.0;       ///< cruise speed V
     RotaryWingParams rotor;       ///< P(V)
     RevenueWeights weights;       ///< eq. 5
+    /// The longest the UAV hovers over a node for its upload before it gives up (a failed step); every
+    /// node's service time must fit in it. Infinity: it never gives up.
+    double hover_timeout_s = std::numeric_limits<double>::infinity();
   };
 
-  /// Checks the configuration (at least one node, at most kMaxNodes, priorities 1..4, speed > 0) and
-  /// precomputes every leg. Throws InputError naming the bad value.
+  /// Checks the configuration (at least one node, at most kMaxNodes, priorities 1..4, speed > 0, hover
+  /// timeout > 0 and no shorter than any service time) and precomputes every leg. Throws InputError naming
+  /// the bad value (SettingError "uav.hover_timeout_s" for a timeout too short).
   explicit DecisionProblem(Config config);
 
   int node_count() const { return static_cast<int>(config_.nodes.size()); }  ///< n
@@ -89,6 +105,9 @@ class DecisionProblem {
   double speed_mps() const { return config_.speed_mps; }  ///< V
   double flight_power_w() const { return flight_power_w_; }  ///< P(V) at the cruise speed
   double hover_power_w() const { return hover_power_w_; }    ///< P(0)
+  double hover_timeout_s() const { return config_.hover_timeout_s; }
+  /// The UAV's energy over `flight_s` at speed V and `hover_s` in hover: P(V) flight_s + P(0) hover_s.
+  double energy_j(double flight_s, double hover_s) const { return flight_power_w_ * flight_s + hover_power_w_ * hover_s; }
 
   /// Where location `location` (0: start, i + 1: node i) is.
   const Position& position_of(int location) const {
@@ -105,7 +124,7 @@ class DecisionProblem {
   /// Whether `node` still waits in `state`.
   static bool is_waiting(const State& state, int node) { return (state.waiting_mask >> node) & 1u; }
 
-  /// The state after serving `node` (which must be waiting): the UAV over it, its sp set to 0.
+  /// The state after serving `node` (which must be waiting), or failing to: the UAV over it, its sp set to 0.
   State next_state(const State& state, int node) const {
     State next = state;
     const int sp = next.priority[node];
@@ -123,11 +142,13 @@ class DecisionProblem {
   /// The analytic leg from `from_location` to `node`.
   const Leg& leg(int from_location, int node) const { return legs_[from_location * node_count() + node]; }
 
-  /// Eq. 5 for serving `node` from `state`, given the elapsed time and energy of the step (measured by the
-  /// simulation, or predicted by leg()).
-  double revenue(const State& state, int node, double elapsed_s, double energy_j) const {
+  /// Eq. 5 for the step to `node` from `state`, given the elapsed time and energy of the step (measured by
+  /// the simulation, or predicted by leg()). A failed step earns it with served priority 0.
+  double revenue(const State& state, int node, double elapsed_s, double energy_j,
+                 ServiceEnd end = ServiceEnd::served) const {
     const int sp = state.priority[node];
-    return uavsim::revenue(config_.weights, sp, state.priority_sum - sp, elapsed_s, energy_j);
+    return uavsim::revenue(config_.weights, end == ServiceEnd::served ? sp : 0, state.priority_sum - sp, elapsed_s,
+                           energy_j);
   }
 
   /// The model's prediction for serving `node` from `state`.

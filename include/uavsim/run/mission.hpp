@@ -26,7 +26,8 @@ struct PolicyRun {
 std::vector<PolicyRun> make_policy_runs(const Scenario& scenario, const DecisionProblem& problem, Recorder& recorder);
 
 /// Trains each run in `training_world` and evaluates it in `evaluation_world`, in order; stops at the
-/// first run the monitor interrupts.
+/// first run the monitor interrupts (a stop requested between runs also counts), and marks it and every
+/// run after it interrupted.
 void run_policies(const Scenario& scenario, const DecisionProblem& problem, std::vector<PolicyRun>& runs,
                   World& training_world, World& evaluation_world, TrainingMonitor* monitor = nullptr);
 /// Trains and evaluates each run in `world`.

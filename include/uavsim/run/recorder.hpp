@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "uavsim/model/faults.hpp"
 #include "uavsim/model/geometry.hpp"
 #include "uavsim/run/training_engine.hpp"
 
@@ -17,15 +18,16 @@ namespace uavsim {
 struct LegRecord {
   int leg = 0;            ///< 1-based
   int from_location = 0;  ///< 0: start, i + 1: node i
-  int node = 0;           ///< 0-based node served
+  int node = 0;           ///< 0-based node visited
   Position to_m{0.0, 0.0};  ///< where the leg ends, metres
   double depart_s = 0.0;  ///< departure from the previous location
   double arrive_s = 0.0;  ///< arrival over the node
-  double service_end_s = 0.0;  ///< end of the node's upload
+  double service_end_s = 0.0;  ///< end of the node's upload, or when the UAV gave up on it
   double distance_m = 0.0;  ///< flown
   double energy_j = 0.0;  ///< the UAV's, over flight and hover
   double revenue = 0.0;  ///< R of the step, eq. 5
   double reported_residual_j = 0.0;  ///< the node's residual energy in its report (NaN: none)
+  ServiceFailure failure = ServiceFailure::none;  ///< none: served; else why the UAV gave up (a failed step)
 };
 
 /// Totals of one episode.
@@ -35,7 +37,8 @@ struct EpisodeTotals {
   double energy_j = 0.0;  ///< the UAV's energy
   double distance_m = 0.0;  ///< flown
   double duration_s = 0.0;  ///< flight plus hover over the episode
-  int decisions = 0;  ///< nodes served
+  int decisions = 0;  ///< nodes visited
+  int failures = 0;  ///< failed steps: visits whose upload failed or timed out
 };
 
 /// One training episode: a row of episodes.csv.
@@ -51,8 +54,8 @@ struct EpisodeRow {
 struct Evaluation {
   EpisodeTotals totals;  ///< what the round earned and cost
   std::vector<int> order;             ///< 0-based node indices in service order
-  std::vector<LegRecord> legs;  ///< one per node served, in order
-  std::vector<double> service_delay_s;  ///< per node: departure to end of its upload (NaN: not served)
+  std::vector<LegRecord> legs;  ///< one per node visited, in order
+  std::vector<double> service_delay_s;  ///< per node: departure to end of its upload (NaN: not served, or failed)
 };
 
 /// Everything recorded of one policy's run.
@@ -63,7 +66,7 @@ struct PolicyRecord {
   TrainingEngine training_engine = TrainingEngine::simulation;  ///< where the training episodes ran
   double training_wall_s = 0.0;  ///< wall-clock time of training (the only field that is not reproducible)
   std::uint64_t training_decisions = 0;  ///< decisions over all training episodes
-  bool interrupted = false;  ///< training was stopped before its last episode; no evaluation
+  bool interrupted = false;  ///< stopped (or never started) before its evaluation: episodes cut short, no evaluation
   Evaluation evaluation;  ///< the evaluation round (empty if interrupted)
 
   /// The service order of a training episode, 0-based nodes.

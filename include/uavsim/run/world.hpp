@@ -6,16 +6,19 @@
 #include <cmath>
 #include <limits>
 
+#include "uavsim/model/faults.hpp"
+
 namespace uavsim {
 
 /// What carrying out one decision measured.
 struct Visit {
   double distance_m = 0.0;  ///< flown
   double flight_s = 0.0;    ///< from departure to arrival over the node
-  double hover_s = 0.0;     ///< from arrival to the end of the node's upload
+  double hover_s = 0.0;     ///< from arrival to the end of the node's upload, or until the UAV gave up
   double energy_j = 0.0;    ///< the UAV's energy over flight and hover
   double reported_residual_j = std::numeric_limits<double>::quiet_NaN();  ///< the node's report (NaN: none)
   double uploaded_bytes = 0.0;  ///< data the node uploaded in the hover (the model world carries none)
+  ServiceFailure failure = ServiceFailure::none;  ///< why the upload failed; none: the node was served
 };
 
 /// Where decisions are carried out and measured: the simulation or the analytic model.
@@ -26,7 +29,8 @@ class World {
   virtual void reset() = 0;
   /// The world's clock, in seconds.
   virtual double now_s() const = 0;
-  /// Flies from `from_location` (0: start, i + 1: node i) to node `node`, hovers while it uploads.
+  /// Flies from `from_location` (0: start, i + 1: node i) to node `node`, hovers while it uploads (at most
+  /// the problem's hover_timeout_s; a visit whose upload fails says why in Visit::failure).
   virtual Visit visit(int from_location, int node) = 0;
 };
 

@@ -11,6 +11,7 @@
 
 #include "uavsim/model/battery.hpp"
 #include "uavsim/model/decision_problem.hpp"
+#include "uavsim/model/faults.hpp"
 #include "uavsim/model/propulsion.hpp"
 #include "uavsim/model/revenue.hpp"
 #include "uavsim/policy/registry.hpp"
@@ -37,6 +38,10 @@ struct Scenario {
     Position start_m{0.0, 0.0};  ///< start and base: the grid's bottom-left corner
     double speed_mps = 5.0;      ///< V, Table I
     RotaryWingParams rotor;      ///< P(V), Table I
+    /// The longest hover over a node for its upload before the UAV gives up (a failed step). Not in the
+    /// paper (its service time is negligible): twice the time to upload a TelosB-class mote's whole 1 MB
+    /// flash at 250 kbit/s (32 s), so that it never cuts a real upload short.
+    double hover_timeout_s = 60.0;
   } uav;  ///< [uav]
 
   std::vector<NodeSpec> nodes;  ///< node-1 .. node-n in file order
@@ -54,6 +59,8 @@ struct Scenario {
   } radio;  ///< [radio]
 
   RevenueWeights revenue;  ///< [revenue] w1, w2, w3 (eq. 5)
+
+  FaultPlan faults;  ///< [faults]: injected outages, in episode time; none by default
 
   /// [training]: the schedule and the learning parameters.
   struct Training {

@@ -1,11 +1,22 @@
 #pragma once
 // A sensor node as a SimGrid actor (a daemon on its host). It holds its buffered data and its battery;
-// when the UAV arrives overhead it uploads the buffer to the UAV through SimGrid's network, and the
-// upload carries a report of its residual energy. The battery drains at the idle power between uploads
+// when the UAV arrives overhead and asks, it uploads the buffer to the UAV through SimGrid's network, and
+// the upload carries a report of its residual energy. The battery drains at the idle power between uploads
 // and at the transmit power during one, brought up to date at each change (NodeBattery).
+//
+// Faults (fault_injector.hpp) act through three switches: a node that does not answer (silent, or dead)
+// ignores the UAV's requests; a node powered off loses its actor (SimGrid kills the actors of a host
+// turned off, which fails an upload in progress) and draws no power, and powered on again it gets a new
+// actor that answers a request still pending; its radio link can be turned off by the injector.
+//
+// The node uploads only while the UAV waits for that very visit: the request is withdrawn when the UAV
+// gives up, so a late upload can never reach a later visit's receive (and each report carries its visit
+// number, which the UAV checks).
 
 #include <simgrid/s4u/Mailbox.hpp>
 #include <simgrid/s4u/Semaphore.hpp>
+
+#include <cstdint>
 
 #include "uavsim/model/battery.hpp"
 
@@ -13,9 +24,10 @@ namespace uavsim {
 
 /// What a node's upload carries besides its data.
 struct UploadReport {
-  int node = 0;             ///< 0-based index
-  double residual_j = 0.0;  ///< battery at the start of the upload
-  double bytes = 0.0;       ///< data in the upload
+  int node = 0;               ///< 0-based index
+  std::uint64_t visit = 0;    ///< the UAV's visit this upload answers
+  double residual_j = 0.0;    ///< battery at the start of the upload
+  double bytes = 0.0;         ///< data in the upload
 };
 
 /// A sensor node's actor: its buffer and battery, and an upload each time the UAV polls it.
@@ -26,18 +38,39 @@ class SensorNode {
 
   /// Starts the node's actor on its host.
   void start();
-  /// Back to the initial state (full buffer, full battery) at the current simulated time.
+  /// Back to the initial state (full buffer, full battery, answering) at the current simulated time.
   void reset();
-  /// The UAV is overhead: the node starts its upload now (no simulated time passes).
-  void poll() { poll_->release(); }
+
+  /// The UAV is overhead and waits for visit `visit` (> 0): the node starts its upload now if it answers
+  /// (no simulated time passes), or as soon as it answers again.
+  void request_upload(std::uint64_t visit) {
+    requested_visit_ = visit;
+    wake_->release();
+  }
+  /// The UAV gave up waiting: an upload not started yet must not start later.
+  void withdraw_request() { requested_visit_ = 0; }
   /// Where the node's upload arrives; the payload is an UploadReport*.
   simgrid::s4u::Mailbox* uplink() const { return uplink_; }
+
+  /// Whether the node answers the UAV's requests. A node that does not (silent, or its battery empty) is
+  /// alive but never uploads; the UAV times out.
+  bool answering() const { return answering_; }
+  /// Makes the node answer (a request pending is then served at once) or stop answering.
+  void set_answering(bool answering);
+
+  /// Turns the node's host off: its actor dies, an upload in progress fails, the battery draws nothing.
+  void power_off();
+  /// Turns the node's host back on: a new actor, which answers a request still pending.
+  void power_on();
+  /// Whether the node's host is on.
+  bool powered() const;
 
   int index() const { return index_; }  ///< 0-based
   simgrid::s4u::Host* host() const { return host_; }  ///< where its actor runs
 
  private:
   void run();
+  void upload(std::uint64_t visit);
 
   int index_;
   simgrid::s4u::Host* host_;
@@ -45,7 +78,9 @@ class SensorNode {
   NodeEnergyParams energy_;
   NodeBattery battery_;
   double buffered_bytes_;
-  simgrid::s4u::SemaphorePtr poll_;
+  bool answering_ = true;
+  std::uint64_t requested_visit_ = 0;  // 0: no request pending
+  simgrid::s4u::SemaphorePtr wake_;    // released on a request, and when the node answers again
   simgrid::s4u::Mailbox* uplink_;
   UploadReport report_;
 };

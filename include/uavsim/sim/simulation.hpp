@@ -3,7 +3,7 @@
 // actor, the one non-daemon actor, which runs every policy of the scenario in order through a
 // SimulatedWorld. Network model CM02 without crosstraffic and without the TCP window bound by default
 // (a dedicated radio link, so an upload takes exactly latency + bytes / rate); any SimGrid --cfg= given
-// by the user wins.
+// by the user wins. The scenario's [faults] are carried out by a FaultInjector (fault_injector.hpp).
 
 #include <memory>
 #include <string>

@@ -18,6 +18,7 @@
 #include "uavsim/run/recorder.hpp"
 #include "uavsim/run/training.hpp"
 #include "uavsim/run/world.hpp"
+#include "uavsim/sim/fault_injector.hpp"
 #include "uavsim/sim/sensor_node.hpp"
 #include "uavsim/sim/simulated_world.hpp"
 
@@ -37,15 +38,17 @@ struct Upload {
 /// whatever the mission refers to must outlive the run.
 class Uav {
  public:
-  /// Called in the UAV's actor after each completed upload. Whatever blocks in it delays the UAV (its
+  /// Called in the UAV's actor after each completed upload (not after a failed one: see Visit::failure). Whatever blocks in it delays the UAV (its
   /// next departure), so forward data with an asynchronous or detached put.
   using UploadObserver = std::function<void(const Upload&)>;
   /// What the UAV does, in its actor: it flies and collects through `world`.
   using Mission = std::function<void(World& world)>;
 
   /// The UAV on `host`, serving `nodes` (node i of `problem` is `nodes[i]`; their actors are started by
-  /// the caller). Throws InputError if the host is null or the node count differs from the problem's.
-  Uav(simgrid::s4u::Host* host, const DecisionProblem& problem, std::vector<SensorNode*> nodes);
+  /// the caller), meeting the outages of `faults` if not null (started by the caller; restarted with
+  /// every episode). Throws InputError if the host is null or the node count differs from the problem's.
+  Uav(simgrid::s4u::Host* host, const DecisionProblem& problem, std::vector<SensorNode*> nodes,
+      FaultInjector* faults = nullptr);
   ~Uav();
   Uav(const Uav&) = delete;
   Uav& operator=(const Uav&) = delete;
