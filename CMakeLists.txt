@@ -13,6 +13,12 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(UAVSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(UAVSIM_BUILD_BENCHMARKS "Build the benchmarks in bench/ (run by scripts/bench, not by ctest)" ON)
 option(UAVSIM_WERROR "Treat warnings as errors" OFF)
+# Sanitizers for every target, for example -DUAVSIM_SANITIZE=address,undefined (scripts/check-sanitizers).
+# An AddressSanitizer build runs SimGrid's actors on threads (src/sim/simulation.cpp says why).
+set(UAVSIM_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for every target (empty: none)")
+# The libFuzzer targets in fuzz/ (clang only; scripts/fuzz): the model and the input layer only, with
+# coverage, AddressSanitizer and UndefinedBehaviorSanitizer; no SimGrid layer, no executable, no tests.
+option(UAVSIM_FUZZ "Build the libFuzzer targets instead of the simulator" OFF)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SimGrid REQUIRED IMPORTED_TARGET simgrid>=3.32)
@@ -20,6 +26,17 @@ find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(absl REQUIRED CONFIG)
+
+if(UAVSIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "UAVSIM_FUZZ needs clang (CXX=clang++): libFuzzer is part of clang")
+  endif()
+  set(UAVSIM_SANITIZE "fuzzer-no-link,address,undefined")
+endif()
+if(UAVSIM_SANITIZE)
+  add_compile_options(-fsanitize=${UAVSIM_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=${UAVSIM_SANITIZE})
+endif()
 
 add_library(uavsim_warnings INTERFACE)
 target_compile_options(uavsim_warnings INTERFACE -Wall -Wextra -Wshadow $<$<BOOL:${UAVSIM_WERROR}>:-Werror>)
@@ -47,6 +64,11 @@ target_link_libraries(uavsim_model PUBLIC Eigen3::Eigen PRIVATE ${CMAKE_DL_LIBS}
 add_library(uavsim_io SHARED src/scenario/scenario_reader.cpp src/output/outputs.cpp src/output/atomic_file.cpp)
 target_include_directories(uavsim_io PRIVATE ${UAVSIM_GENERATED})
 target_link_libraries(uavsim_io PUBLIC uavsim_model PRIVATE Boost::program_options nlohmann_json::nlohmann_json uavsim_warnings)
+
+if(UAVSIM_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
 
 # The SimGrid layer: platform, sensor-node actors, the UAV's simulated world.
 add_library(uavsim_sim SHARED src/sim/platform.cpp src/sim/sensor_node.cpp src/sim/fault_injector.cpp

@@ -7,13 +7,14 @@ target_link_libraries(model_tests PRIVATE uavsim_model GTest::gtest_main uavsim_
 gtest_discover_tests(model_tests DISCOVERY_TIMEOUT 30)
 
 # Whole-simulation tests: one SimGrid engine per test process.
-add_executable(sim_tests sim_test.cpp)
+add_executable(sim_tests sim_test.cpp interrupt_test.cpp ${PROJECT_SOURCE_DIR}/src/cli/interrupt.cpp)
+target_include_directories(sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
 target_link_libraries(sim_tests PRIVATE uavsim_sim uavsim_io GTest::gtest_main uavsim_warnings)
 target_compile_definitions(sim_tests PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 30)
 
 # The scenario reader and the command line.
-add_executable(scenario_tests scenario_test.cpp)
+add_executable(scenario_tests scenario_test.cpp fuzz_regression_test.cpp ${PROJECT_SOURCE_DIR}/fuzz/scenario_input.cpp)
 target_link_libraries(scenario_tests PRIVATE uavsim_io GTest::gtest_main uavsim_warnings)
 target_compile_definitions(scenario_tests PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(scenario_tests DISCOVERY_TIMEOUT 30)

@@ -46,9 +46,69 @@ assert a["runs"][0]["episodes"] == 0 and a["runs"][1]["episodes"] == 600
 PY
 lines=$(wc -l < "$work/a/episodes.csv")
 [[ $lines -eq 601 ]] || fail "episodes.csv has $lines lines, expected a header and 600 rows"
-head -1 "$work/a/episodes.csv" | grep -qx 'policy,episode,epsilon,revenue,energy_j,distance_m,duration_s,order' ||
+head -1 "$work/a/episodes.csv" | grep -qx 'policy,episode,epsilon,revenue,energy_j,distance_m,duration_s,order,failures' ||
   fail "episodes.csv header"
+head -1 "$work/a/trajectory.csv" |
+  grep -qx 'policy,leg,from,to,x,y,depart_s,arrive_s,energy_j,service_end_s,distance_m,revenue,failure' ||
+  fail "trajectory.csv header"
 [[ $(grep -c '^optimal,' "$work/a/trajectory.csv") -eq 6 ]] || fail "trajectory.csv: optimal should have 6 legs"
+
+# Determinism: the same inputs and seed give byte-identical files, wall_s aside, for several scenarios
+# and policies, with uploads that take time, and with injected faults.
+same_outputs() {  # DIR_A DIR_B
+  local f
+  for f in episodes.csv trajectory.csv; do cmp -s "$1/$f" "$2/$f" || return 1; done
+  cmp -s <(grep -v '"wall_s"' "$1/summary.json") <(grep -v '"wall_s"' "$2/summary.json")
+}
+faulty=(--nodes.data_bytes=100000 --uav.hover_timeout_s=20 --faults.silent=2 "--faults.node_off=4 30 90"
+        "--faults.link_down=6 0 120" "--faults.link_down=1 50")
+configs=(
+  "paper-scenario1.ini --policy=greedy,double-q,q-learning,random,optimal"
+  "paper-scenario2.ini --policy=double-q --double_q.selector=alternate --revenue.w1=30000 --seed=7"
+  "paper-scenario1.ini --policy=greedy,double-q --nodes.data_bytes=50000 --radio.latency_s=0.01"
+  "paper-scenario2.ini --policy=greedy,double-q,random faults"
+)
+for config in "${configs[@]}"; do
+  read -r -a args <<<"$config"
+  [[ ${args[-1]} == faults ]] && unset 'args[-1]' && args+=("${faulty[@]}")
+  args[0]="$source_dir/scenarios/${args[0]}"
+  for run in 1 2; do
+    "$uavsim" "${args[@]}" "${quick[@]}" --output="$work/det$run" || fail "$config: run $run exited $?"
+  done
+  same_outputs "$work/det1" "$work/det2" || fail "$config: outputs differ between identical runs"
+  rm -rf "$work/det1" "$work/det2"
+done
+
+# Injected faults are recorded: which node, what failed, when; a failed node has no service delay.
+"$uavsim" "$source_dir/scenarios/paper-scenario2.ini" "${quick[@]}" --policy=greedy,double-q "${faulty[@]}" \
+  --output="$work/faults" || fail "faults run exited $?"
+/usr/bin/python3 - "$work/faults" <<'PY' || fail "faults outputs"
+import csv, json, sys
+d = sys.argv[1]
+s = json.load(open(d + "/summary.json"))
+assert s["interrupted"] is False and s["hover_timeout_s"] == 20
+assert {"kind": "silent", "node": 2, "from_s": 0, "until_s": None} in s["faults"], s["faults"]
+legs = list(csv.DictReader(open(d + "/trajectory.csv")))
+rows = list(csv.DictReader(open(d + "/episodes.csv")))
+assert any(int(r["failures"]) > 0 for r in rows)
+for run in s["runs"]:
+    e = run["evaluation"]
+    assert run["interrupted"] is False
+    assert len(e["order"]) == 6 and e["served"] == 6 - len(e["failures"])
+    failed = {f["node"]: f for f in e["failures"]}
+    assert 2 in failed and failed[2]["what"] == "timeout", e["failures"]
+    assert abs(failed[2]["gave_up_s"] - failed[2]["arrive_s"] - 20) < 1e-9
+    mine = [l for l in legs if l["policy"] == run["policy"]]
+    assert {int(l["to"]) for l in mine if l["failure"]} == set(failed), (mine, failed)
+    for l in mine:
+        assert l["failure"] in ("", "timeout", "node-off", "link-down")
+        if l["failure"]:
+            f = failed[int(l["to"])]
+            assert f["what"] == l["failure"] and float(l["service_end_s"]) == f["gave_up_s"]
+    for node in range(1, 7):
+        delay = e["service_delay_s"][node - 1]
+        assert (delay is None) == (node in failed), (node, delay)
+PY
 
 # A different seed gives different training.
 "$uavsim" "$source_dir/scenarios/paper-scenario2.ini" "${quick[@]}" --policy=double-q --seed=2 --output="$work/c" ||
@@ -81,6 +141,54 @@ touch "$work/file"
 err=$("$uavsim" "${quick[@]}" --output="$work/file/sub" 2>&1 >/dev/null)
 [[ $? -eq 2 ]] || fail "unwritable output: status"
 grep -q "not a writable directory" <<<"$err" || fail "unwritable output: $err"
+
+# Interruption: SIGINT or SIGTERM during a long run stops it after the current episode; the outputs hold
+# every completed episode and say interrupted; exit status 128 + the signal. The signal is sent once the
+# simulation runs (the first leg in the verbose log): by then the handler is in place.
+interrupt_run() {  # SIGNAL DIR POLICIES: runs, signals, returns the exit status
+  local signal=$1 dir=$2 policies=$3
+  "$uavsim" --policy="$policies" --training.episodes=5000000 --training.epsilon_zero=4000000 \
+    --log=uavsim.thres:verbose ${dir:+--output="$dir"} >"$work/stdout" 2>"$work/log" &
+  local pid=$! tries=0
+  until grep -q 'uavsim_uav/VERBOSE' "$work/log" 2>/dev/null; do
+    ((++tries < 600)) || { kill -KILL "$pid"; fail "interrupt: the run did not start"; return 0; }
+    sleep 0.05
+  done
+  kill -"$signal" "$pid"
+  wait "$pid"
+}
+interrupt_run INT "$work/int" double-q,greedy
+status=$?
+[[ $status -eq 130 ]] || fail "SIGINT: exit status $status, expected 130"
+ls "$work/int" | grep -q tmp && fail "SIGINT: temporary files left: $(ls "$work/int")"
+/usr/bin/python3 - "$work/int" <<'PY' || fail "SIGINT outputs"
+import csv, json, sys
+d = sys.argv[1]
+s = json.load(open(d + "/summary.json"))
+assert s["interrupted"] is True
+dq, greedy = s["runs"]
+assert dq["policy"] == "double-q" and dq["interrupted"] is True and dq["evaluation"] is None
+assert 0 < dq["episodes"] < 5000000, dq["episodes"]
+assert greedy["interrupted"] is True and greedy["episodes"] == 0 and greedy["evaluation"] is None
+rows = list(csv.DictReader(open(d + "/episodes.csv")))
+assert len(rows) == dq["episodes"] and [int(r["episode"]) for r in rows] == list(range(1, len(rows) + 1))
+assert all(len(r["order"].split()) == 6 for r in rows), "an episode cut short"
+assert list(csv.DictReader(open(d + "/trajectory.csv"))) == []
+PY
+interrupt_run TERM "$work/term" greedy,double-q
+status=$?
+[[ $status -eq 143 ]] || fail "SIGTERM: exit status $status, expected 143"
+/usr/bin/python3 - "$work/term" <<'PY' || fail "SIGTERM outputs"
+import json, sys
+s = json.load(open(sys.argv[1] + "/summary.json"))
+greedy, dq = s["runs"]
+assert s["interrupted"] and not greedy["interrupted"] and greedy["evaluation"]["served"] == 6
+assert dq["interrupted"] and dq["evaluation"] is None
+PY
+interrupt_run INT "" double-q,greedy
+status=$?
+[[ $status -eq 130 ]] || fail "SIGINT without --output: exit status $status"
+grep -Eq '^double-q +[0-9]+  interrupted: no evaluation$' "$work/stdout" || fail "SIGINT: table: $(cat "$work/stdout")"
 
 # Listings.
 help=$("$uavsim" --policy=help) || fail "--policy=help exited $?"

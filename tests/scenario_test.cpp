@@ -141,11 +141,75 @@ TEST(ScenarioReader, ErrorsNameTheLineTheKeyAndTheValue) {
   }
 }
 
+TEST(ScenarioReader, ProblemsBeyondOneValueNameTheSettingToChange) {
+  // Each value is fine alone; together they give legs or uploads of no finite length.
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"[nodes]\nnode = 1e308 1e308 1\n", "test.ini:2: nodes.node = 'node-1': the distance from the start to node-1"},
+      {"[uav]\nspeed_mps = 1e-310\n[nodes]\nnode = 100 100 1\n", "test.ini:2: uav.speed_mps = '1e-310': the leg from"},
+      {"[nodes]\nnode = 1 1 1\ndata_bytes = 1e308\n[radio]\nrate_bps = 1e-300\n",
+       "test.ini:3: nodes.data_bytes = 'node-1': its upload would take inf s"},
+      {"[uav]\nhover_timeout_s = 1\n[nodes]\nnode = 1 1 1\ndata_bytes = 100000\n",
+       "test.ini:2: uav.hover_timeout_s = '1': must be longer than node-1's upload (3.2 s)"},
+  };
+  for (const auto& [text, expected] : cases) {
+    SettingSources sources;
+    std::istringstream in(text);
+    const Scenario s = read_scenario(in, "test.ini", {}, &sources);
+    try {
+      const DecisionProblem problem(problem_config(s, radio_service_times_s(s)));
+      ADD_FAILURE() << "no error for " << text;
+    } catch (const SettingError& e) {
+      EXPECT_EQ(sources.describe(e).rfind(expected, 0), 0u) << sources.describe(e);
+    }
+  }
+}
+
+TEST(ScenarioReader, FaultsAndTheHoverTimeout) {
+  const Scenario s = read_text(kMinimal + "[uav]\nhover_timeout_s = 12.5\n[faults]\nnode_off = 2 40\nnode_off = 1 0 5\n"
+                                          "link_down = 1 10 20\nsilent = 2\n");
+  EXPECT_EQ(s.uav.hover_timeout_s, 12.5);
+  EXPECT_EQ(read_text(kMinimal).uav.hover_timeout_s, 60.0);
+  EXPECT_TRUE(read_text(kMinimal).faults.empty());
+  const auto& f = s.faults.faults();
+  ASSERT_EQ(f.size(), 4u);
+  EXPECT_EQ(f[0].kind, FaultKind::node_off);
+  EXPECT_EQ(f[0].node, 1);
+  EXPECT_EQ(f[0].from_s, 40.0);
+  EXPECT_TRUE(std::isinf(f[0].until_s));
+  EXPECT_EQ(f[1].until_s, 5.0);
+  EXPECT_EQ(f[2].kind, FaultKind::link_down);
+  EXPECT_EQ(f[3].kind, FaultKind::silent);
+  EXPECT_EQ(f[3].from_s, 0.0);
+  // The command line replaces one kind's list and keeps the others.
+  const Scenario o = read_text(kMinimal + "[faults]\nnode_off = 2 40\nsilent = 1\n", {"faults.node_off=1 3"});
+  ASSERT_EQ(o.faults.faults().size(), 2u);
+  EXPECT_TRUE(o.faults.covers(FaultKind::silent, 0, 100.0));
+  EXPECT_TRUE(o.faults.covers(FaultKind::node_off, 0, 3.0));
+  EXPECT_FALSE(o.faults.covers(FaultKind::node_off, 1, 40.0));
+
+  const std::vector<std::pair<std::string, std::string>> errors = {
+      {"[faults]\nnode_off = 3 10\n", "test.ini:5: faults.node_off = '3 10': node 3 is not one of the scenario's nodes 1..2"},
+      {"[faults]\nsilent = 0\n", "faults.silent = '0': node 0 is not one of"},
+      {"[faults]\nlink_down = 1 -1\n", "faults.link_down = '1 -1': FROM_S must be >= 0"},
+      {"[faults]\nlink_down = 1 5 5\n", "faults.link_down = '1 5 5': UNTIL_S must be > FROM_S"},
+      {"[faults]\nlink_down = 1 5 6 7\n", "faults.link_down = '1 5 6 7': expected 'NODE [FROM_S [UNTIL_S]]'"},
+      {"[faults]\nsilent = x\n", "faults.silent = 'x': not an integer"},
+      {"[faults]\nsilent = 1 inf\n", "faults.silent = 'inf': must be finite"},
+      {"[uav]\nhover_timeout_s = 0\n", "uav.hover_timeout_s = '0': must be > 0"},
+  };
+  for (const auto& [text, expected] : errors) {
+    const std::string message = error_of(kMinimal + text);
+    EXPECT_NE(message.find(expected), std::string::npos) << "got: " << message << "\nexpected: " << expected;
+  }
+}
+
 TEST(ScenarioReader, CommandLineErrorsSaySo) {
   EXPECT_EQ(error_of(kMinimal, {"uav.speed_mps=-2"}), "command line: uav.speed_mps = '-2': must be > 0");
   EXPECT_NE(error_of(kMinimal, {"uav.wings=2"}).find("command line: unrecognised option '--uav.wings=2'"),
             std::string::npos);
   EXPECT_NE(error_of(kMinimal, {"rev=2"}).find("unrecognised option"), std::string::npos);  // no abbreviations
+  EXPECT_EQ(error_of(kMinimal, {"seed=1", "seed=2"}), "command line: --seed is given more than once");
+  EXPECT_EQ(error_of(kMinimal, {"seed=1\n2"}), "command line: seed = '1\\n2': not an integer");
 }
 
 TEST(ScenarioReader, PolicyOptionsAreCheckedWhenThePolicyIsBuilt) {

@@ -35,8 +35,8 @@ DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
                        ": it must be 1..4");
     }
     if (!(site.service_time_s >= 0.0) || !std::isfinite(site.service_time_s)) {
-      throw InputError("node-" + std::to_string(i + 1) + " has service time " + std::to_string(site.service_time_s) +
-                       " s: it must be finite and >= 0");
+      throw SettingError("nodes.data_bytes", "node-" + std::to_string(i + 1),
+                         "its upload would take " + format_seconds(site.service_time_s) + " s: it must be finite and >= 0");
     }
     if (!(site.service_time_s < config_.hover_timeout_s)) {
       throw SettingError("uav.hover_timeout_s", format_seconds(config_.hover_timeout_s),
@@ -48,6 +48,12 @@ DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
   flight_power_w_ = propulsion_power_w(config_.rotor, config_.speed_mps);
   hover_power_w_ = propulsion_power_w(config_.rotor, 0.0);
 
+  // Everything the simulation will wait for or add up must be a number: named after the setting to change.
+  if (!std::isfinite(flight_power_w_) || !std::isfinite(hover_power_w_)) {
+    throw SettingError("uav.speed_mps", format_seconds(config_.speed_mps),
+                       "the propulsion power P(V) = " + format_seconds(flight_power_w_) + " W, P(0) = " +
+                           format_seconds(hover_power_w_) + " W is not finite with the rotor parameters of [uav]");
+  }
   legs_.resize(static_cast<std::size_t>(n + 1) * n);
   for (int from = 0; from <= n; ++from) {
     for (int to = 0; to < n; ++to) {
@@ -56,6 +62,18 @@ DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
       l.flight_s = l.distance_m / config_.speed_mps;
       l.hover_s = config_.nodes[to].service_time_s;
       l.energy_j = energy_j(l.flight_s, l.hover_s);
+      auto leg = [&] {
+        return (from == 0 ? std::string("the start") : "node-" + std::to_string(from)) + " to node-" +
+               std::to_string(to + 1);
+      };
+      if (!std::isfinite(l.distance_m)) {
+        throw SettingError("nodes.node", "node-" + std::to_string(to + 1), "the distance from " + leg() + " is not finite");
+      }
+      if (!std::isfinite(l.energy_j)) {
+        throw SettingError("uav.speed_mps", format_seconds(config_.speed_mps),
+                           "the leg from " + leg() + " takes " + format_seconds(l.flight_s) + " s and " +
+                               format_seconds(l.energy_j) + " J: they must be finite");
+      }
     }
   }
 

@@ -7,10 +7,36 @@
 
 namespace uavsim {
 
-/// Bad input from the user: a scenario file, a command-line option, a platform file, a plugin.
+/// `text` with its control characters escaped ("\n", "\x01"): what quotes user input in a one-line message.
+inline std::string one_line(const std::string& text) {
+  static const char kHex[] = "0123456789abcdef";
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u != 0x7f) {
+      out += c;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else {
+      out += "\\x";
+      out += kHex[u >> 4];
+      out += kHex[u & 0xf];
+    }
+  }
+  return out;
+}
+
+/// Bad input from the user: a scenario file, a command-line option, a platform file, a plugin. The message
+/// is one line: control characters from the input are escaped.
 class InputError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit InputError(const std::string& what) : std::runtime_error(one_line(what)) {}
+  explicit InputError(const char* what) : InputError(std::string(what)) {}
 };
 
 /// A setting with a bad value. `key` is the dotted name ("uav.speed_mps"), so that the scenario reader can

@@ -28,7 +28,7 @@ class SettingSources {
   /// Where keys set nowhere are said to come from: the scenario's source.
   void set_default(std::string where) { default_ = std::move(where); }
   /// "where: key = 'value': problem"
-  std::string describe(const SettingError& error) const { return where(error.key()) + ": " + error.what(); }
+  std::string describe(const SettingError& error) const { return one_line(where(error.key()) + ": " + error.what()); }
 
  private:
   std::map<std::string, std::string> where_;
