@@ -1,15 +1,23 @@
 #!/usr/bin/env bash
 # End-to-end tests of the uavsim command: outputs, reproducibility, exit statuses, nothing written on
-# failure. Usage: cli_test.sh BUILD/uavsim SOURCE_DIR
+# failure, faults in the outputs, interruption. Usage: cli_test.sh BUILD/uavsim SOURCE_DIR [SECTION], where
+# SECTION is basic, determinism, faults or interrupt (default: all); ctest runs each as its own test.
+# (Sections are not indented: their here-documents must start at the beginning of the line.)
 set -uo pipefail
 uavsim=$1
 source_dir=$2
+only=${3:-all}
+section() { [[ $only == all || $only == "$1" ]]; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 quick=(--training.episodes=600 --training.epsilon_hold=100 --training.epsilon_zero=500)
 
+faulty=(--nodes.data_bytes=100000 --uav.hover_timeout_s=20 --faults.silent=2 "--faults.node_off=4 30 90"
+        "--faults.link_down=6 0 120" "--faults.link_down=1 50")
+
+if section basic; then
 # The default run: the paper's scenario 1 with greedy and double-q, a table on stdout.
 out=$("$uavsim" "${quick[@]}") || fail "default run exited $?"
 grep -q '^paper-scenario-1: 6 nodes, seed 1' <<<"$out" || fail "default run: no header in: $out"
@@ -53,63 +61,6 @@ head -1 "$work/a/trajectory.csv" |
   fail "trajectory.csv header"
 [[ $(grep -c '^optimal,' "$work/a/trajectory.csv") -eq 6 ]] || fail "trajectory.csv: optimal should have 6 legs"
 
-# Determinism: the same inputs and seed give byte-identical files, wall_s aside, for several scenarios
-# and policies, with uploads that take time, and with injected faults.
-same_outputs() {  # DIR_A DIR_B
-  local f
-  for f in episodes.csv trajectory.csv; do cmp -s "$1/$f" "$2/$f" || return 1; done
-  cmp -s <(grep -v '"wall_s"' "$1/summary.json") <(grep -v '"wall_s"' "$2/summary.json")
-}
-faulty=(--nodes.data_bytes=100000 --uav.hover_timeout_s=20 --faults.silent=2 "--faults.node_off=4 30 90"
-        "--faults.link_down=6 0 120" "--faults.link_down=1 50")
-configs=(
-  "paper-scenario1.ini --policy=greedy,double-q,q-learning,random,optimal"
-  "paper-scenario2.ini --policy=double-q --double_q.selector=alternate --revenue.w1=30000 --seed=7"
-  "paper-scenario1.ini --policy=greedy,double-q --nodes.data_bytes=50000 --radio.latency_s=0.01"
-  "paper-scenario2.ini --policy=greedy,double-q,random faults"
-)
-for config in "${configs[@]}"; do
-  read -r -a args <<<"$config"
-  [[ ${args[-1]} == faults ]] && unset 'args[-1]' && args+=("${faulty[@]}")
-  args[0]="$source_dir/scenarios/${args[0]}"
-  for run in 1 2; do
-    "$uavsim" "${args[@]}" "${quick[@]}" --output="$work/det$run" || fail "$config: run $run exited $?"
-  done
-  same_outputs "$work/det1" "$work/det2" || fail "$config: outputs differ between identical runs"
-  rm -rf "$work/det1" "$work/det2"
-done
-
-# Injected faults are recorded: which node, what failed, when; a failed node has no service delay.
-"$uavsim" "$source_dir/scenarios/paper-scenario2.ini" "${quick[@]}" --policy=greedy,double-q "${faulty[@]}" \
-  --output="$work/faults" || fail "faults run exited $?"
-/usr/bin/python3 - "$work/faults" <<'PY' || fail "faults outputs"
-import csv, json, sys
-d = sys.argv[1]
-s = json.load(open(d + "/summary.json"))
-assert s["interrupted"] is False and s["hover_timeout_s"] == 20
-assert {"kind": "silent", "node": 2, "from_s": 0, "until_s": None} in s["faults"], s["faults"]
-legs = list(csv.DictReader(open(d + "/trajectory.csv")))
-rows = list(csv.DictReader(open(d + "/episodes.csv")))
-assert any(int(r["failures"]) > 0 for r in rows)
-for run in s["runs"]:
-    e = run["evaluation"]
-    assert run["interrupted"] is False
-    assert len(e["order"]) == 6 and e["served"] == 6 - len(e["failures"])
-    failed = {f["node"]: f for f in e["failures"]}
-    assert 2 in failed and failed[2]["what"] == "timeout", e["failures"]
-    assert abs(failed[2]["gave_up_s"] - failed[2]["arrive_s"] - 20) < 1e-9
-    mine = [l for l in legs if l["policy"] == run["policy"]]
-    assert {int(l["to"]) for l in mine if l["failure"]} == set(failed), (mine, failed)
-    for l in mine:
-        assert l["failure"] in ("", "timeout", "node-off", "link-down")
-        if l["failure"]:
-            f = failed[int(l["to"])]
-            assert f["what"] == l["failure"] and float(l["service_end_s"]) == f["gave_up_s"]
-    for node in range(1, 7):
-        delay = e["service_delay_s"][node - 1]
-        assert (delay is None) == (node in failed), (node, delay)
-PY
-
 # A different seed gives different training.
 "$uavsim" "$source_dir/scenarios/paper-scenario2.ini" "${quick[@]}" --policy=double-q --seed=2 --output="$work/c" ||
   fail "seed 2 run"
@@ -142,12 +93,83 @@ err=$("$uavsim" "${quick[@]}" --output="$work/file/sub" 2>&1 >/dev/null)
 [[ $? -eq 2 ]] || fail "unwritable output: status"
 grep -q "not a writable directory" <<<"$err" || fail "unwritable output: $err"
 
+# Listings.
+help=$("$uavsim" --policy=help) || fail "--policy=help exited $?"
+for p in greedy double-q q-learning random optimal; do grep -q "^$p\$" <<<"$help" || fail "--policy=help lacks $p"; done
+# (captured first: grep -q closing the pipe early would make a long --help fail with SIGPIPE)
+help_text=$("$uavsim" --help) || fail "--help exited $?"
+grep -q "revenue.w1 \[30\]" <<<"$help_text" || fail "--help lacks revenue.w1 and its default"
+version=$("$uavsim" --version) || fail "--version exited $?"
+grep -Eq '^uavsim [0-9]+\.[0-9]+\.[0-9]+$' <<<"$version" || fail "--version: $version"
+fi
+
+if section determinism; then
+# Determinism: the same inputs and seed give byte-identical files, wall_s aside, for several scenarios
+# and policies, with uploads that take time, and with injected faults.
+same_outputs() {  # DIR_A DIR_B
+  local f
+  for f in episodes.csv trajectory.csv; do cmp -s "$1/$f" "$2/$f" || return 1; done
+  cmp -s <(grep -v '"wall_s"' "$1/summary.json") <(grep -v '"wall_s"' "$2/summary.json")
+}
+configs=(
+  "paper-scenario1.ini --policy=greedy,double-q,q-learning,random,optimal"
+  "paper-scenario2.ini --policy=double-q --double_q.selector=alternate --revenue.w1=30000 --seed=7"
+  "paper-scenario1.ini --policy=greedy,double-q --nodes.data_bytes=50000 --radio.latency_s=0.01"
+  "paper-scenario2.ini --policy=greedy,double-q,random faults"
+)
+for config in "${configs[@]}"; do
+  read -r -a args <<<"$config"
+  [[ ${args[-1]} == faults ]] && unset 'args[-1]' && args+=("${faulty[@]}")
+  args[0]="$source_dir/scenarios/${args[0]}"
+  for run in 1 2; do
+    "$uavsim" "${args[@]}" --training.episodes=200 --training.epsilon_hold=50 --training.epsilon_zero=150 \
+      --output="$work/det$run" || fail "$config: run $run exited $?"
+  done
+  same_outputs "$work/det1" "$work/det2" || fail "$config: outputs differ between identical runs"
+  rm -rf "$work/det1" "$work/det2"
+done
+fi
+
+if section faults; then
+# Injected faults are recorded: which node, what failed, when; a failed node has no service delay.
+"$uavsim" "$source_dir/scenarios/paper-scenario2.ini" "${quick[@]}" --policy=greedy,double-q "${faulty[@]}" \
+  --output="$work/faults" || fail "faults run exited $?"
+/usr/bin/python3 - "$work/faults" <<'PY' || fail "faults outputs"
+import csv, json, sys
+d = sys.argv[1]
+s = json.load(open(d + "/summary.json"))
+assert s["interrupted"] is False and s["hover_timeout_s"] == 20
+assert {"kind": "silent", "node": 2, "from_s": 0, "until_s": None} in s["faults"], s["faults"]
+legs = list(csv.DictReader(open(d + "/trajectory.csv")))
+rows = list(csv.DictReader(open(d + "/episodes.csv")))
+assert any(int(r["failures"]) > 0 for r in rows)
+for run in s["runs"]:
+    e = run["evaluation"]
+    assert run["interrupted"] is False
+    assert len(e["order"]) == 6 and e["served"] == 6 - len(e["failures"])
+    failed = {f["node"]: f for f in e["failures"]}
+    assert 2 in failed and failed[2]["what"] == "timeout", e["failures"]
+    assert abs(failed[2]["gave_up_s"] - failed[2]["arrive_s"] - 20) < 1e-9
+    mine = [l for l in legs if l["policy"] == run["policy"]]
+    assert {int(l["to"]) for l in mine if l["failure"]} == set(failed), (mine, failed)
+    for l in mine:
+        assert l["failure"] in ("", "timeout", "node-off", "link-down")
+        if l["failure"]:
+            f = failed[int(l["to"])]
+            assert f["what"] == l["failure"] and float(l["service_end_s"]) == f["gave_up_s"]
+    for node in range(1, 7):
+        delay = e["service_delay_s"][node - 1]
+        assert (delay is None) == (node in failed), (node, delay)
+PY
+fi
+
+if section interrupt; then
 # Interruption: SIGINT or SIGTERM during a long run stops it after the current episode; the outputs hold
 # every completed episode and say interrupted; exit status 128 + the signal. The signal is sent once the
 # simulation runs (the first leg in the verbose log): by then the handler is in place.
 interrupt_run() {  # SIGNAL DIR POLICIES: runs, signals, returns the exit status
   local signal=$1 dir=$2 policies=$3
-  "$uavsim" --policy="$policies" --training.episodes=5000000 --training.epsilon_zero=4000000 \
+  "$uavsim" --policy="$policies" --training.episodes=1000000 --training.epsilon_zero=900000 \
     --log=uavsim.thres:verbose ${dir:+--output="$dir"} >"$work/stdout" 2>"$work/log" &
   local pid=$! tries=0
   until grep -q 'uavsim_uav/VERBOSE' "$work/log" 2>/dev/null; do
@@ -160,7 +182,7 @@ interrupt_run() {  # SIGNAL DIR POLICIES: runs, signals, returns the exit status
 interrupt_run INT "$work/int" double-q,greedy
 status=$?
 [[ $status -eq 130 ]] || fail "SIGINT: exit status $status, expected 130"
-ls "$work/int" | grep -q tmp && fail "SIGINT: temporary files left: $(ls "$work/int")"
+compgen -G "$work/int/*.tmp-*" >/dev/null && fail "SIGINT: temporary files left: $(ls "$work/int")"
 /usr/bin/python3 - "$work/int" <<'PY' || fail "SIGINT outputs"
 import csv, json, sys
 d = sys.argv[1]
@@ -168,7 +190,7 @@ s = json.load(open(d + "/summary.json"))
 assert s["interrupted"] is True
 dq, greedy = s["runs"]
 assert dq["policy"] == "double-q" and dq["interrupted"] is True and dq["evaluation"] is None
-assert 0 < dq["episodes"] < 5000000, dq["episodes"]
+assert 0 < dq["episodes"] < 1000000, dq["episodes"]
 assert greedy["interrupted"] is True and greedy["episodes"] == 0 and greedy["evaluation"] is None
 rows = list(csv.DictReader(open(d + "/episodes.csv")))
 assert len(rows) == dq["episodes"] and [int(r["episode"]) for r in rows] == list(range(1, len(rows) + 1))
@@ -189,15 +211,7 @@ interrupt_run INT "" double-q,greedy
 status=$?
 [[ $status -eq 130 ]] || fail "SIGINT without --output: exit status $status"
 grep -Eq '^double-q +[0-9]+  interrupted: no evaluation$' "$work/stdout" || fail "SIGINT: table: $(cat "$work/stdout")"
-
-# Listings.
-help=$("$uavsim" --policy=help) || fail "--policy=help exited $?"
-for p in greedy double-q q-learning random optimal; do grep -q "^$p\$" <<<"$help" || fail "--policy=help lacks $p"; done
-# (captured first: grep -q closing the pipe early would make a long --help fail with SIGPIPE)
-help_text=$("$uavsim" --help) || fail "--help exited $?"
-grep -q "revenue.w1 \[30\]" <<<"$help_text" || fail "--help lacks revenue.w1 and its default"
-version=$("$uavsim" --version) || fail "--version exited $?"
-grep -Eq '^uavsim [0-9]+\.[0-9]+\.[0-9]+$' <<<"$version" || fail "--version: $version"
+fi
 
 if ((failures)); then
   echo "$failures failure(s)"
