@@ -301,3 +301,13 @@ TEST(Faults, WithoutDataEveryFaultStillCounts) {
   for (const LegRecord& leg : legs) failed += leg.failure != ServiceFailure::none;
   EXPECT_EQ(failed, 2);
 }
+
+TEST(Faults, OnAPlatformFileTheNodesRouteGoesDown) {
+  // With platforms/paper-field.xml, node i's link is radio-i of the file: down during the second upload.
+  const std::string platform = "platform=" UAVSIM_SOURCE_DIR "/platforms/paper-field.xml";
+  const LegRecord second = greedy_legs({})[1];
+  const std::vector<LegRecord> legs =
+      simulate({platform, "faults.link_down=" + fault(second.node, second.arrive_s + 2.0, second.arrive_s + 30.0)});
+  EXPECT_EQ(legs[1].failure, ServiceFailure::link_down);
+  EXPECT_NEAR(legs[1].service_end_s - legs[1].arrive_s, 2.0, 1e-9);
+}
