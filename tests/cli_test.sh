@@ -128,6 +128,21 @@ for config in "${configs[@]}"; do
   same_outputs "$work/det1" "$work/det2" || fail "$config: outputs differ between identical runs"
   rm -rf "$work/det1" "$work/det2"
 done
+# ... whatever the sweep's --jobs: every run's files and the gathered CSVs, with faults.
+for jobs in 1 2; do
+  "$uavsim" sweep "$source_dir/scenarios/paper-scenario2.ini" --vary revenue.w1=30,30000 --seeds 1-2 --jobs "$jobs" \
+    --policy=greedy,double-q --training.episodes=200 --training.epsilon_hold=50 --training.epsilon_zero=150 \
+    "${faulty[@]}" --quiet --output="$work/jobs$jobs" >/dev/null || fail "sweep --jobs $jobs exited $?"
+done
+for f in runs.csv summary.csv; do
+  cmp -s "$work/jobs1/$f" "$work/jobs2/$f" || fail "sweep: $f differs between --jobs 1 and --jobs 2"
+done
+runs=0
+for dir in "$work"/jobs1/runs/*/seed-*; do
+  same_outputs "$dir" "$work/jobs2/${dir#"$work"/jobs1/}" || fail "sweep: ${dir#"$work"/jobs1/} differs with --jobs"
+  runs=$((runs + 1))
+done
+[[ $runs -eq 4 ]] || fail "sweep: $runs runs, expected 4"
 fi
 
 if section faults; then

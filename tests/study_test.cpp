@@ -176,7 +176,12 @@ TEST(SweepPlan, ResumeRuleAndFailureReport) {
   const SweepRun run = plan_sweep(spec).front();
   EXPECT_FALSE(run_complete(run));
   prepare_run(run);
-  for (const char* f : {"summary.json", "episodes.csv", "trajectory.csv"}) std::ofstream(run.dir / f) << "x";
+  for (const char* f : {"episodes.csv", "trajectory.csv"}) std::ofstream(run.dir / f) << "x";
+  std::ofstream(run.dir / "summary.json") << "x";
+  EXPECT_FALSE(run_complete(run));  // not a summary: a file uavsim did not write
+  std::ofstream(run.dir / "summary.json") << R"({"interrupted": true, "runs": []})";
+  EXPECT_FALSE(run_complete(run));  // stopped by a signal: to be redone
+  std::ofstream(run.dir / "summary.json") << R"({"interrupted": false, "runs": []})";
   EXPECT_TRUE(run_complete(run));
   // Another command (here: another binary) for the same directory is not the same run.
   SweepSpec other = spec;

@@ -76,6 +76,18 @@ grep -qF "$victim" "$work/s/jobs.txt" || fail "resume: jobs.txt does not run $vi
 after=$(stamp)
 [[ $(diff <(echo "$before") <(echo "$after") | grep -c '^>') -eq 1 ]] || fail "resume: other runs were rewritten"
 cmp -s "$work/runs-before.csv" "$work/s/runs.csv" || fail "resume: runs.csv changed"
+# A run stopped by SIGINT wrote its outputs, saying interrupted: it runs again.
+interrupted="$work/s/runs/revenue.w1=30/seed-2"
+/usr/bin/python3 - "$interrupted/summary.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+s["interrupted"] = True
+json.dump(s, open(sys.argv[1], "w"))
+PY
+"$uavsim" "${sweep[@]}" >/dev/null 2>"$work/err.txt" || fail "sweep after an interruption exited $?"
+grep -q '8 runs, 7 complete; running 1 ' "$work/err.txt" || fail "interrupted run: $(cat "$work/err.txt")"
+grep -qF "$interrupted" "$work/s/jobs.txt" || fail "interrupted run: jobs.txt does not run $interrupted"
+grep -q '"interrupted": false' "$interrupted/summary.json" || fail "interrupted run: not redone"
 # Nothing to do: nothing runs, the results are gathered again.
 "$uavsim" "${sweep[@]}" --quiet >/dev/null 2>"$work/err.txt" || fail "complete sweep exited $?"
 [[ -s "$work/err.txt" ]] && fail "--quiet sweep wrote to stderr: $(cat "$work/err.txt")"

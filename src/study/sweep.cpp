@@ -250,7 +250,10 @@ bool run_complete(const SweepRun& run) {
     std::error_code ec;
     if (!fs::is_regular_file(run.dir / output, ec)) return false;
   }
-  return read_text(run.dir / "command.txt") == run.spec;
+  if (read_text(run.dir / "command.txt") != run.spec) return false;
+  // A run stopped by SIGINT or SIGTERM writes its outputs too, and says so (docs/reliability.md).
+  const nlohmann::json summary = nlohmann::json::parse(read_text(run.dir / "summary.json"), nullptr, false);
+  return summary.is_object() && !summary.value("interrupted", false);
 }
 
 void prepare_run(const SweepRun& run) {

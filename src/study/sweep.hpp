@@ -67,7 +67,8 @@ SweepCase parse_case(const std::string& text);
 /// line as uavsim would: bad keys or values are InputErrors naming the run, before anything runs.
 std::vector<SweepRun> plan_sweep(const SweepSpec& spec);
 
-/// True if `run` has its outputs and its command.txt matches (the resume rule).
+/// True if `run` has its outputs, its command.txt matches and its summary.json does not say it was
+/// interrupted (the resume rule).
 bool run_complete(const SweepRun& run);
 
 /// Clears what an earlier attempt left in the run's directory and writes its command.txt.

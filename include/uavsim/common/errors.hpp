@@ -35,7 +35,9 @@ inline std::string one_line(const std::string& text) {
 /// is one line: control characters from the input are escaped.
 class InputError : public std::runtime_error {
  public:
+  /// The error `what`, its control characters escaped.
   explicit InputError(const std::string& what) : std::runtime_error(one_line(what)) {}
+  /// The error `what`, its control characters escaped.
   explicit InputError(const char* what) : InputError(std::string(what)) {}
 };
 

@@ -105,7 +105,7 @@ class DecisionProblem {
   double speed_mps() const { return config_.speed_mps; }  ///< V
   double flight_power_w() const { return flight_power_w_; }  ///< P(V) at the cruise speed
   double hover_power_w() const { return hover_power_w_; }    ///< P(0)
-  double hover_timeout_s() const { return config_.hover_timeout_s; }
+  double hover_timeout_s() const { return config_.hover_timeout_s; }  ///< the longest hover for an upload
   /// The UAV's energy over `flight_s` at speed V and `hover_s` in hover: P(V) flight_s + P(0) hover_s.
   double energy_j(double flight_s, double hover_s) const { return flight_power_w_ * flight_s + hover_power_w_ * hover_s; }
 

@@ -34,33 +34,40 @@ enum class ServiceFailure : std::uint8_t {
 /// "timeout", "node-off", "link-down"; "" for none. The name used in the outputs.
 const char* failure_name(ServiceFailure failure);
 
-enum class FaultKind : std::uint8_t { node_off, link_down, silent };
+/// The kinds of outage, each a key of the scenario's [faults] section.
+enum class FaultKind : std::uint8_t {
+  node_off,   ///< the node's host is turned off
+  link_down,  ///< the node's radio link (its route to the UAV) is down
+  silent,     ///< the node does not answer the UAV
+};
 
 /// "node_off", "link_down", "silent": the scenario key of the kind.
 const char* fault_key(FaultKind kind);
 
 /// One outage: `kind` on node `node` (0-based) over [from_s, until_s) of episode time.
 struct Fault {
-  FaultKind kind = FaultKind::silent;
-  int node = 0;
-  double from_s = 0.0;
+  FaultKind kind = FaultKind::silent;  ///< what fails
+  int node = 0;                        ///< 0-based node it fails
+  double from_s = 0.0;                 ///< start, seconds from the start of the episode
   double until_s = std::numeric_limits<double>::infinity();  ///< infinity: for the rest of the episode
 };
 
 /// What one visit's upload gives: the hover (from arrival to completion or giving up) and how it ended.
 struct UploadOutcome {
-  double hover_s = 0.0;
-  ServiceFailure failure = ServiceFailure::none;
+  double hover_s = 0.0;                           ///< from arrival to completion, or until the UAV gave up
+  ServiceFailure failure = ServiceFailure::none;  ///< none: completed
 };
 
+/// The outages of a scenario ([faults]), and the analytic outcome of a visit under them.
 class FaultPlan {
  public:
-  FaultPlan() = default;
+  FaultPlan() = default;  ///< no faults
+  /// The outages `faults`, in any order; overlaps nest.
   explicit FaultPlan(std::vector<Fault> faults) : faults_(std::move(faults)) {}
 
-  bool empty() const { return faults_.empty(); }
-  const std::vector<Fault>& faults() const { return faults_; }
-  void add(const Fault& fault) { faults_.push_back(fault); }
+  bool empty() const { return faults_.empty(); }                   ///< no outage at all
+  const std::vector<Fault>& faults() const { return faults_; }     ///< every outage, in the plan's order
+  void add(const Fault& fault) { faults_.push_back(fault); }       ///< one more outage
 
   /// Whether an outage of `kind` covers node `node` at episode time `t_s`.
   bool covers(FaultKind kind, int node, double t_s) const;

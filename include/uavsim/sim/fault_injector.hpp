@@ -20,6 +20,7 @@
 
 namespace uavsim {
 
+/// The actor that switches hosts, links and nodes off and on as a FaultPlan says, in every episode.
 class FaultInjector {
  public:
   /// The plan's outages on `nodes` (node i's link: every link of its route to `uav`). Does not start yet.
