@@ -311,3 +311,14 @@ TEST(Faults, OnAPlatformFileTheNodesRouteGoesDown) {
   EXPECT_EQ(legs[1].failure, ServiceFailure::link_down);
   EXPECT_NEAR(legs[1].service_end_s - legs[1].arrive_s, 2.0, 1e-9);
 }
+
+TEST(Faults, TheModelEngineTrainsWithTheSameFaults) {
+  // [training] engine = model: learners train in the model world, which meets the scenario's faults as the
+  // simulation does; the evaluation round in the simulation then matches the model world's.
+  const LegRecord second = greedy_legs({})[1];
+  const std::vector<LegRecord> legs = simulate({"training.engine=model", "faults.silent=" + fault(second.node, 0.0),
+                                                "faults.node_off=" + fault(second.node == 0 ? 1 : 0, 20.0)});
+  int failed = 0;
+  for (const LegRecord& leg : legs) failed += leg.failure != ServiceFailure::none;
+  EXPECT_GE(failed, 1);
+}
