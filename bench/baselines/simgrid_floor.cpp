@@ -1,6 +1,6 @@
 // Baseline: SimGrid's own cost for what one decision does in uavsim's simulation, with nothing of uavsim
 // in it: the UAV actor sleeps for the flight (this_actor::sleep_for), polls the node (a zero-time
-// Semaphore release, as SensorNode::poll) and gets its upload from the node's mailbox (Mailbox get; the
+// Semaphore release, as SensorNode::request_upload) and gets its upload from the node's mailbox (Mailbox get; the
 // node's daemon actor acquires the semaphore and puts a report of 0 bytes, as SensorNode::run). Same
 // platform as uavsim's default (a star zone, one dedicated link per node), same network configuration
 // (CM02, no crosstraffic, TCP-gamma 0). One SimGrid engine per process: the benchmark runs it again at
