@@ -48,3 +48,9 @@ add_test(NAME reproduce_paper COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce
 # uavsim sweep --engine=slurm against a single-node Slurm that the test starts (skips without root or Slurm).
 add_test(NAME slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400)
+
+# Saving and loading learned tables.
+add_executable(policy_file_tests policy_file_test.cpp)
+target_link_libraries(policy_file_tests PRIVATE uavsim_io GTest::gtest_main uavsim_warnings)
+target_compile_definitions(policy_file_tests PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(policy_file_tests DISCOVERY_TIMEOUT 30)

@@ -33,7 +33,8 @@ QTable::ZeroPages::~ZeroPages() {
   if (data_ != nullptr) ::munmap(data_, count_ * sizeof(double));
 }
 
-QTable::QTable(std::uint64_t state_count, int width, std::size_t dense_limit_bytes) : width_(width) {
+QTable::QTable(std::uint64_t state_count, int width, std::size_t dense_limit_bytes)
+    : state_count_(state_count), width_(width) {
   const long double dense_bytes = static_cast<long double>(state_count) * width * sizeof(double);
   dense_ = dense_bytes <= static_cast<long double>(dense_limit_bytes);
   if (dense_) {
@@ -56,6 +57,14 @@ QTable::Row QTable::hashed_row(std::uint64_t key) {
 const double* QTable::hashed_find(std::uint64_t key) const {
   auto slot = index_->rows.find(key);
   return slot == index_->rows.end() ? nullptr : values_.data() + slot->second;
+}
+
+void QTable::for_each_row(const std::function<void(std::uint64_t, const double*)>& f) const {
+  if (dense_) {
+    for (std::uint64_t key = 0; key < state_count_; ++key) f(key, dense_values_.data() + key * width_);
+  } else {
+    for (const auto& [key, row] : index_->rows) f(key, values_.data() + row);
+  }
 }
 
 std::size_t QTable::stored_states() const {

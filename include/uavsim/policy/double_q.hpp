@@ -47,6 +47,8 @@ class DoubleQPolicy final : public Policy {
     return row == nullptr ? nullptr : row + n_;
   }
   const QTable& table() const { return table_; }  ///< both tables: a row is Q_A's n values, then Q_B's
+  /// The table to save and load: "Q_A,Q_B", a row of Q_A's n values then Q_B's.
+  std::vector<std::pair<std::string, QTable*>> learned_tables() override { return {{"Q_A,Q_B", &table_}}; }
   Selector selector() const { return selector_; }  ///< as constructed
 
  private:

@@ -3,7 +3,12 @@
 // get learn() with each transition. Policies never print and never touch SimGrid: metrics flow out
 // through the run's Recorder, and the same policy runs in the simulation and in the offline trainer.
 
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "uavsim/model/decision_problem.hpp"
+#include "uavsim/policy/q_table.hpp"
 
 namespace uavsim {
 
@@ -41,6 +46,10 @@ class Policy {
 
   /// Called after the last step of every episode.
   virtual void end_episode() {}
+
+  /// The tables the policy has learned, by name, for saving and loading (--policy-out, --policy-in). A
+  /// policy that learns nothing worth keeping returns none.
+  virtual std::vector<std::pair<std::string, QTable*>> learned_tables() { return {}; }
 };
 
 }  // namespace uavsim

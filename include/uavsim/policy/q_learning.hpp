@@ -22,6 +22,9 @@ class QLearningPolicy final : public Policy {
   int choose(const State& state) override;
   void learn(const Transition& transition) override;
 
+  /// The table to save and load: Q.
+  std::vector<std::pair<std::string, QTable*>> learned_tables() override { return {{"Q", &table_}}; }
+
   const QTable& table() const { return table_; }  ///< Q
 
  private:

@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -47,7 +48,11 @@ class QTable {
   /// The values at `key`, or nullptr for a state never stored (all its values are zero).
   const double* find(std::uint64_t key) const { return dense_ ? dense_values_.data() + key * width_ : hashed_find(key); }
 
+  /// Calls `f(key, values)` for every stored row (every key when dense), in no particular order.
+  void for_each_row(const std::function<void(std::uint64_t key, const double* values)>& f) const;
+
   int width() const { return width_; }  ///< values per row
+  std::uint64_t state_count() const { return state_count_; }  ///< keys are in [0, state_count())
   bool dense() const { return dense_; }  ///< whether every key has a row in one flat array
   /// States that have a row: all of them when dense, the stored ones when hashed.
   std::size_t stored_states() const;
@@ -78,6 +83,7 @@ class QTable {
   Row hashed_row(std::uint64_t key);
   const double* hashed_find(std::uint64_t key) const;
 
+  std::uint64_t state_count_;
   int width_;
   bool dense_;
   ZeroPages dense_values_;            // dense: the row of key k at k * width_
