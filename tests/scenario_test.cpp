@@ -115,7 +115,7 @@ TEST(ScenarioReader, ErrorsNameTheLineTheKeyAndTheValue) {
       {"[uav\nspeed_mps = 5\n" + kMinimal, "test.ini:1: malformed line '[uav'"},
       {"seed = 1\nseed = 2\n" + kMinimal, "test.ini:2: seed is given more than once (first at line 1)"},
       {"[nodes]\nnode = 25 25 5\n", "test.ini:2: nodes.node = '25 25 5': priority must be 1..4"},
-      {"[nodes]\nnode = 25 25\n", "test.ini:2: nodes.node = '25 25': expected 'x_m y_m priority'"},
+      {"[nodes]\nnode = 25 25\n", "test.ini:2: nodes.node = '25 25': expected 'x_m y_m priority [key=value ...]'"},
       {"[nodes]\nnode = 25 25 0\n", "priority must be 1..4"},
       {"[uav]\nspeed_mps = 5\n", "nodes.node = '': the scenario needs at least one node"},
       {"[training]\nalpha = 0\n" + kMinimal, "test.ini:2: training.alpha = '0': must be in (0, 1]"},
@@ -245,4 +245,40 @@ TEST(CommandLine, PlatformPathsAreRelativeToTheScenarioFile) {
   std::ofstream(dir + "/s.ini") << "platform = field.xml\n" << kMinimal;
   EXPECT_EQ(parse_command_line({dir + "/s.ini"}).scenario.platform_file, dir + "/field.xml");
   EXPECT_EQ(parse_command_line({dir + "/s.ini", "--platform=other.xml"}).scenario.platform_file, "other.xml");
+}
+
+TEST(ScenarioReader, NodeLinesOverrideTheNodeDefaults) {
+  const Scenario s = read_text("[nodes]\nbattery_j = 500\nnode = 1 1 1 battery_j=100 idle_power_w=0.2\nnode = 2 2 2\n");
+  EXPECT_EQ(node_params(s, 0).energy.capacity_j, 100.0);
+  EXPECT_EQ(node_params(s, 0).energy.idle_power_w, 0.2);
+  EXPECT_EQ(node_params(s, 1).energy.capacity_j, 500.0);
+  EXPECT_EQ(node_params(s, 1).energy.idle_power_w, NodeEnergyParams{}.idle_power_w);
+  EXPECT_EQ(node_params(s, 0).data.buffer_bytes, 1048576.0);
+}
+
+TEST(ScenarioReader, DynamicsKeysAndTheirErrors) {
+  const Scenario s = read_text("[mission]\nmode = rounds\nrounds = 7\nlearning = false\npriorities = fixed\n"
+                               "[nodes]\npriority_thresholds = 0.9 0.6 0.3\ninitial_j = 100\n" +
+                               kMinimal.substr(8));
+  EXPECT_EQ(s.mission.mode, Scenario::Mission::Mode::rounds);
+  EXPECT_EQ(s.mission.rounds, 7);
+  EXPECT_FALSE(s.mission.learning);
+  EXPECT_EQ(s.mission.priorities, Scenario::Mission::Priorities::fixed);
+  EXPECT_EQ(s.node_settings.priority_thresholds.medium_above, 0.6);
+  EXPECT_EQ(node_params(s, 0).energy.initial_charge_j(), 100.0);
+
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"[nodes]\nnode = 1 1 1 wings=2\n", "'wings=2' is not key=value with a key among data_bytes"},
+      {"[nodes]\nnode = 1 1 1 battery_j=-3\n", "nodes.node = '1 1 1 battery_j=-3': battery_j: must be > 0"},
+      {"[nodes]\nnode = 1 1 1 battery_j=10 initial_j=20\n", "node-1 would start with more than its battery holds (10 J)"},
+      {"[mission]\nmode = forever\n" + kMinimal, "mission.mode = 'forever': must be one of episodes, rounds"},
+      {"[mission]\nlearning = yes\n" + kMinimal, "mission.learning = 'yes': must be one of true, false"},
+      {"[mission]\nepsilon = 2\n" + kMinimal, "mission.epsilon = '2': must be in [0, 1]"},
+      {"[nodes]\npriority_thresholds = 0.2 0.5 0.7\nnode = 1 1 1\n", "must satisfy 1 >= low > medium > high >= 0"},
+      {"[uav]\nbattery_j = 0\n" + kMinimal, "uav.battery_j = '0': must be > 0"},
+  };
+  for (const auto& [text, expected] : cases) {
+    const std::string message = error_of(text);
+    EXPECT_NE(message.find(expected), std::string::npos) << "got: " << message << "\nexpected: " << expected;
+  }
 }

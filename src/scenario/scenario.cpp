@@ -20,8 +20,53 @@ DecisionProblem::Config problem_config(const Scenario& scenario, std::span<const
 }
 
 std::vector<double> radio_service_times_s(const Scenario& scenario) {
-  return std::vector<double>(scenario.nodes.size(), upload_time_s(scenario.node_settings.data_bytes,
-                                                                  scenario.radio.rate_bps, scenario.radio.latency_s));
+  std::vector<double> times;
+  for (std::size_t i = 0; i < scenario.nodes.size(); ++i) {
+    times.push_back(upload_time_s(node_params(scenario, static_cast<int>(i)).data.initial_bytes, scenario.radio.rate_bps,
+                                  scenario.radio.latency_s));
+  }
+  return times;
+}
+
+namespace {
+
+// The [nodes] keys a node line may set for itself, and where each lands.
+struct NodeField {
+  const char* key;
+  double& (*field)(NodeParams&);
+};
+const NodeField kNodeFields[] = {
+    {"data_bytes", [](NodeParams& p) -> double& { return p.data.initial_bytes; }},
+    {"generation_bps", [](NodeParams& p) -> double& { return p.data.generation_bps; }},
+    {"buffer_bytes", [](NodeParams& p) -> double& { return p.data.buffer_bytes; }},
+    {"battery_j", [](NodeParams& p) -> double& { return p.energy.capacity_j; }},
+    {"initial_j", [](NodeParams& p) -> double& { return p.energy.initial_j; }},
+    {"idle_power_w", [](NodeParams& p) -> double& { return p.energy.idle_power_w; }},
+    {"tx_power_w", [](NodeParams& p) -> double& { return p.energy.tx_power_w; }},
+};
+
+}  // namespace
+
+const std::vector<std::string>& node_override_keys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> k;
+    for (const NodeField& f : kNodeFields) k.emplace_back(f.key);
+    return k;
+  }();
+  return keys;
+}
+
+NodeParams node_params(const Scenario& scenario, int index) {
+  const Scenario::Nodes& defaults = scenario.node_settings;
+  NodeParams p;
+  p.energy = defaults.energy;
+  p.data = {defaults.data_bytes, defaults.generation_bps, defaults.buffer_bytes};
+  for (const auto& [key, value] : scenario.nodes.at(index).overrides) {
+    for (const NodeField& f : kNodeFields) {
+      if (key == f.key) f.field(p) = value;
+    }
+  }
+  return p;
 }
 
 }  // namespace uavsim

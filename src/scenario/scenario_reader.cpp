@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
 #include <functional>
 #include <set>
 #include <sstream>
@@ -126,6 +127,34 @@ Setting integer(std::string key, std::string help, Access access, long long min,
   return {std::move(key), std::move(help), show, apply};
 }
 
+/// A key whose value is one of `names`, each naming a value of an enum.
+template <class Access, class Enum>
+Setting choice(std::string key, std::string help, Access access, std::vector<std::pair<std::string, Enum>> names) {
+  auto show = [access, names](const Scenario& s) {
+    for (const auto& [name, value] : names) {
+      if (value == access(s)) return name;
+    }
+    return std::string();
+  };
+  auto apply = [access, names, key](Scenario& s, const std::vector<std::string>& values) {
+    std::string listed;
+    for (const auto& [name, value] : names) {
+      if (name == values.back()) {
+        access(s) = value;
+        return;
+      }
+      listed += (listed.empty() ? "" : ", ") + name;
+    }
+    throw SettingError(key, values.back(), "must be one of " + listed);
+  };
+  return {std::move(key), std::move(help), show, apply};
+}
+
+template <class Access>
+Setting flag(std::string key, std::string help, Access access) {
+  return choice(std::move(key), std::move(help), access, std::vector<std::pair<std::string, bool>>{{"true", true}, {"false", false}});
+}
+
 Position parse_position(const std::string& key, const std::string& text) {
   const auto parts = split(text, ' ');
   if (parts.size() != 2) throw SettingError(key, text, "expected 'x y' in metres");
@@ -165,6 +194,47 @@ Setting fault_setting(FaultKind kind, const std::string& what) {
           [](const Scenario&) { return std::string(); }, apply, true};
 }
 
+const std::vector<Setting>& settings();
+const Setting& setting(const std::string& key);
+
+/// A node line: 'x_m y_m priority [key=value ...]'. Each key=value is checked as the [nodes] key of the
+/// same name would be.
+NodeSpec parse_node(const std::string& text) {
+  const auto parts = split(text, ' ');
+  if (parts.size() < 3) throw SettingError("nodes.node", text, "expected 'x_m y_m priority [key=value ...]'");
+  NodeSpec spec;
+  spec.position_m = {parse_real("nodes.node", parts[0]), parse_real("nodes.node", parts[1])};
+  const long long priority = parse_integer("nodes.node", parts[2]);
+  if (priority < 1 || priority > kMaxPriority) throw SettingError("nodes.node", text, "priority must be 1..4");
+  spec.priority = static_cast<int>(priority);
+  const auto& keys = node_override_keys();
+  for (std::size_t i = 3; i < parts.size(); ++i) {
+    const auto equals = parts[i].find('=');
+    const std::string key = parts[i].substr(0, equals);
+    if (equals == std::string::npos || std::find(keys.begin(), keys.end(), key) == keys.end()) {
+      std::string listed;
+      for (const auto& k : keys) listed += (listed.empty() ? "" : ", ") + k;
+      throw SettingError("nodes.node", text, "'" + parts[i] + "' is not key=value with a key among " + listed);
+    }
+    const std::string value = parts[i].substr(equals + 1);
+    try {
+      Scenario scratch;
+      setting("nodes." + key).apply(scratch, {value});
+    } catch (const SettingError& e) {
+      throw SettingError("nodes.node", text, key + ": " + e.problem());
+    }
+    spec.overrides[key] = parse_real("nodes.node", value);
+  }
+  return spec;
+}
+
+const Setting& setting(const std::string& key) {
+  for (const Setting& s : settings()) {
+    if (s.key == key) return s;
+  }
+  throw std::logic_error("no setting " + key);
+}
+
 const std::vector<Setting>& settings() {
   static const std::vector<Setting> table = [] {
     std::vector<Setting> t;
@@ -196,6 +266,12 @@ const std::vector<Setting>& settings() {
                  [](const Scenario& s) { return format_number(s.uav.start_m.x()) + " " + format_number(s.uav.start_m.y()); },
                  [](Scenario& s, const std::vector<std::string>& v) { s.uav.start_m = parse_position("uav.start_m", v.back()); }});
     t.push_back(real("uav.speed_mps", "cruise speed V, m/s", [](auto& s) -> auto& { return s.uav.speed_mps; }, kPositive));
+    t.push_back(real("uav.battery_j", "UAV battery capacity, J (P(0) x 18 min)",
+                     [](auto& s) -> auto& { return s.uav.battery.capacity_j; }, kPositive));
+    t.push_back(real("uav.reserve_j", "UAV energy never planned into, J",
+                     [](auto& s) -> auto& { return s.uav.battery.reserve_j; }, kNonNegative));
+    t.push_back(real("uav.swap_time_s", "on the ground at the base to swap the UAV's battery, s",
+                     [](auto& s) -> auto& { return s.uav.battery.swap_time_s; }, kNonNegative));
     t.push_back(real("uav.blade_profile_power_w", "P0, blade profile power in hover, W",
                      [](auto& s) -> auto& { return s.uav.rotor.blade_profile_power_w; }, kNonNegative));
     t.push_back(real("uav.induced_power_w", "Pi, induced power in hover, W",
@@ -216,27 +292,21 @@ const std::vector<Setting>& settings() {
     t.push_back(real("uav.hover_timeout_s", "longest hover over a node for its upload before giving up, s",
                      [](auto& s) -> auto& { return s.uav.hover_timeout_s; }, kPositive));
 
-    Setting node{"nodes.node", "a node: 'x_m y_m priority' (priority 1..4); one line per node, node-1 first",
+    Setting node{"nodes.node",
+                 "a node: 'x_m y_m priority [key=value ...]' (priority 1..4; keys: any of [nodes] data_bytes, "
+                 "generation_bps, buffer_bytes, battery_j, initial_j, idle_power_w, tx_power_w for this node); one line "
+                 "per node, node-1 first",
                  [](const Scenario&) { return std::string(); },
                  [](Scenario& s, const std::vector<std::string>& values) {
                    s.nodes.clear();
-                   for (const std::string& text : values) {
-                     const auto parts = split(text, ' ');
-                     if (parts.size() != 3) throw SettingError("nodes.node", text, "expected 'x_m y_m priority'");
-                     NodeSpec spec;
-                     spec.position_m = {parse_real("nodes.node", parts[0]), parse_real("nodes.node", parts[1])};
-                     const long long priority = parse_integer("nodes.node", parts[2]);
-                     if (priority < 1 || priority > kMaxPriority) throw SettingError("nodes.node", text, "priority must be 1..4");
-                     spec.priority = static_cast<int>(priority);
-                     s.nodes.push_back(spec);
-                   }
+                   for (const std::string& text : values) s.nodes.push_back(parse_node(text));
                    if (s.nodes.size() > static_cast<std::size_t>(kMaxNodes)) {
                      throw SettingError("nodes.node", values.back(), "at most " + std::to_string(kMaxNodes) + " nodes");
                    }
                  },
                  true};
     t.push_back(node);
-    t.push_back(real("nodes.data_bytes", "data each node uploads per visit, bytes (0: negligible service time)",
+    t.push_back(real("nodes.data_bytes", "data in each node's buffer at the start, bytes (0: the paper's negligible service time)",
                      [](auto& s) -> auto& { return s.node_settings.data_bytes; }, kNonNegative));
     t.push_back(real("nodes.battery_j", "node battery capacity, J",
                      [](auto& s) -> auto& { return s.node_settings.energy.capacity_j; }, kPositive));
@@ -244,6 +314,34 @@ const std::vector<Setting>& settings() {
                      [](auto& s) -> auto& { return s.node_settings.energy.idle_power_w; }, kNonNegative));
     t.push_back(real("nodes.tx_power_w", "node power while uploading, W",
                      [](auto& s) -> auto& { return s.node_settings.energy.tx_power_w; }, kNonNegative));
+
+    t.push_back(real("nodes.generation_bps", "sensing data generated into the buffer, bit/s (0: fixed data)",
+                     [](auto& s) -> auto& { return s.node_settings.generation_bps; }, kNonNegative));
+    t.push_back(real("nodes.buffer_bytes", "node buffer; what does not fit is lost, bytes",
+                     [](auto& s) -> auto& { return s.node_settings.buffer_bytes; }, kPositive));
+    t.push_back({"nodes.initial_j", "node charge at the start, J (default: full)",
+                 [](const Scenario& s) {
+                   return std::isnan(s.node_settings.energy.initial_j) ? std::string() : format_number(s.node_settings.energy.initial_j);
+                 },
+                 [](Scenario& s, const std::vector<std::string>& v) {
+                   const double j = parse_real("nodes.initial_j", v.back());
+                   if (j < 0.0) throw SettingError("nodes.initial_j", v.back(), "must be >= 0");
+                   s.node_settings.energy.initial_j = j;
+                 }});
+    t.push_back({"nodes.priority_thresholds",
+                 "residual fractions above which a node's priority is 1, 2, 3 (else 4): 'low medium high'",
+                 [](const Scenario& s) {
+                   const PriorityThresholds& p = s.node_settings.priority_thresholds;
+                   return format_number(p.low_above) + " " + format_number(p.medium_above) + " " + format_number(p.high_above);
+                 },
+                 [](Scenario& s, const std::vector<std::string>& v) {
+                   const auto parts = split(v.back(), ' ');
+                   const std::string key = "nodes.priority_thresholds";
+                   if (parts.size() != 3) throw SettingError(key, v.back(), "expected three fractions 'low medium high'");
+                   const PriorityThresholds p{parse_real(key, parts[0]), parse_real(key, parts[1]), parse_real(key, parts[2])};
+                   if (!p.valid()) throw SettingError(key, v.back(), "must satisfy 1 >= low > medium > high >= 0");
+                   s.node_settings.priority_thresholds = p;
+                 }});
 
     t.push_back(real("radio.rate_bps", "rate of each node's radio link, bit/s",
                      [](auto& s) -> auto& { return s.radio.rate_bps; }, kPositive));
@@ -254,6 +352,27 @@ const std::vector<Setting>& settings() {
     t.push_back(real("revenue.w2", "w2, delay penalty per waiting priority level and second, 1/s",
                      [](auto& s) -> auto& { return s.revenue.w2; }, kAny));
     t.push_back(real("revenue.w3", "w3, energy penalty per joule, 1/J", [](auto& s) -> auto& { return s.revenue.w3; }, kAny));
+
+    using Mission = Scenario::Mission;
+    t.push_back(choice("mission.mode", "episodes: independent episodes from the initial state; rounds: continuous operation",
+                       [](auto& s) -> auto& { return s.mission.mode; },
+                       std::vector<std::pair<std::string, Mission::Mode>>{{"episodes", Mission::Mode::episodes},
+                                                                          {"rounds", Mission::Mode::rounds}}));
+    t.push_back(integer("mission.rounds", "rounds mode: rounds after training", [](auto& s) -> auto& { return s.mission.rounds; },
+                        1, 100000000));
+    t.push_back(real("mission.round_interval_s", "rounds mode: landed at the base between rounds, s",
+                     [](auto& s) -> auto& { return s.mission.round_interval_s; }, kNonNegative));
+    t.push_back(real("mission.epsilon", "rounds mode: learners' exploration rate, in [0, 1]",
+                     [](auto& s) -> auto& { return s.mission.epsilon; }, Bounds{0.0, 1.0, false, false}));
+    t.push_back(flag("mission.learning", "rounds mode: learners go on learning (true) or are frozen (false)",
+                     [](auto& s) -> auto& { return s.mission.learning; }));
+    t.push_back(choice("mission.priorities",
+                       "rounds mode: residual: from the residual energy each node last reported; fixed: the scenario's",
+                       [](auto& s) -> auto& { return s.mission.priorities; },
+                       std::vector<std::pair<std::string, Mission::Priorities>>{{"residual", Mission::Priorities::residual},
+                                                                                {"fixed", Mission::Priorities::fixed}}));
+    t.push_back(integer("mission.drop_after_failures", "rounds mode: consecutive failed visits before a node counts as dead",
+                        [](auto& s) -> auto& { return s.mission.drop_after_failures; }, 1, 1000000));
 
     t.push_back(integer("training.episodes", "training episodes of each learning policy (0: evaluate only)",
                         [](auto& s) -> auto& { return s.training.schedule.episodes; }, 0, 100000000));
@@ -431,6 +550,15 @@ Scenario read(const std::string& text, const std::string& source, const std::str
       scenario.policy_options[section] = PolicyOptions(section, std::move(values));
     }
     if (scenario.nodes.empty()) throw SettingError("nodes.node", "", "the scenario needs at least one node");
+    for (std::size_t i = 0; i < scenario.nodes.size(); ++i) {
+      const NodeEnergyParams energy = node_params(scenario, static_cast<int>(i)).energy;
+      if (energy.initial_charge_j() > energy.capacity_j) {
+        throw SettingError(scenario.nodes[i].overrides.count("initial_j") ? "nodes.node" : "nodes.initial_j",
+                           format_number(energy.initial_charge_j()),
+                           "node-" + std::to_string(i + 1) + " would start with more than its battery holds (" +
+                               format_number(energy.capacity_j) + " J)");
+      }
+    }
     const EpsilonSchedule& epsilon = scenario.training.schedule.epsilon;
     if (epsilon.hold_episodes > epsilon.zero_episode) {
       throw SettingError("training.epsilon_hold", std::to_string(epsilon.hold_episodes),

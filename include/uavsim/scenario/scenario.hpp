@@ -10,6 +10,9 @@
 #include <vector>
 
 #include "uavsim/model/battery.hpp"
+#include "uavsim/model/data_buffer.hpp"
+#include "uavsim/model/priority.hpp"
+#include "uavsim/model/uav_battery.hpp"
 #include "uavsim/model/decision_problem.hpp"
 #include "uavsim/model/faults.hpp"
 #include "uavsim/model/propulsion.hpp"
@@ -20,10 +23,18 @@
 
 namespace uavsim {
 
-/// A node line of the scenario: where it stands and its service priority.
+/// A node line of the scenario: where it stands, its service priority, and what it sets apart from the
+/// [nodes] defaults (`node = 125 75 3 battery_j=5000 idle_power_w=0.01`).
 struct NodeSpec {
   Position position_m{0.0, 0.0};  ///< x, y in metres
-  int priority = 1;  ///< 1 low .. 4 very high
+  int priority = 1;                          ///< 1 low .. 4 very high: what the UAV knows at the start
+  std::map<std::string, double> overrides;  ///< [nodes] key -> value, for this node only
+};
+
+/// Everything about one node's energy and data, [nodes] defaults with its own overrides applied.
+struct NodeParams {
+  NodeEnergyParams energy;  ///< battery
+  NodeDataParams data;      ///< buffer and generation
 };
 
 /// Everything a run needs; every default is the paper's (Table I, Sec. IV-A) or documented.
@@ -42,15 +53,19 @@ struct Scenario {
     /// paper (its service time is negligible): twice the time to upload a TelosB-class mote's whole 1 MB
     /// flash at 250 kbit/s (32 s), so that it never cuts a real upload short.
     double hover_timeout_s = 60.0;
+    UavBatteryParams battery;    ///< 18 minutes of hover (docs/dynamics.md)
   } uav;  ///< [uav]
 
   std::vector<NodeSpec> nodes;  ///< node-1 .. node-n in file order
 
   /// [nodes]: what every node holds, apart from its position and priority.
   struct Nodes {
-    double data_bytes = 0.0;  ///< buffered data per node at the start of an episode (0: the paper's negligible service)
-    NodeEnergyParams energy;  ///< every node's battery
-  } node_settings;  ///< [nodes] data_bytes, battery_j, idle_power_w, tx_power_w
+    double data_bytes = 0.0;  ///< buffered data per node at the start (0: the paper's negligible service)
+    double generation_bps = 0.0;       ///< sensing data generated, bit/s (0: the paper's fixed data)
+    double buffer_bytes = 1048576.0;   ///< node storage: a TelosB's 1 MB serial flash (ST M25P80)
+    NodeEnergyParams energy;           ///< every node's battery
+    PriorityThresholds priority_thresholds;  ///< residual fraction -> priority (quartiles)
+  } node_settings;  ///< [nodes]
 
   /// [radio]: each node's dedicated link when the platform is built in code.
   struct Radio {
@@ -61,6 +76,22 @@ struct Scenario {
   RevenueWeights revenue;  ///< [revenue] w1, w2, w3 (eq. 5)
 
   FaultPlan faults;  ///< [faults]: injected outages, in episode time; none by default
+
+  /// [mission]: what a run is: independent episodes (the paper's experiments) or rounds of continuous
+  /// operation (the paper's system model).
+  struct Mission {
+    /// Independent episodes from the initial state, or rounds of continuous operation.
+    enum class Mode { episodes, rounds };
+    /// Where the priorities of a round come from.
+    enum class Priorities { residual, fixed };
+    Mode mode = Mode::episodes;      ///< mission.mode
+    int rounds = 10;                 ///< rounds mode: how many
+    double round_interval_s = 600.0;  ///< rounds mode: landed at the base between rounds
+    double epsilon = 0.0;            ///< rounds mode: learners' exploration
+    bool learning = true;            ///< rounds mode: learners go on learning ("updated ... continuously")
+    Priorities priorities = Priorities::residual;  ///< from the residual energy the nodes reported, or fixed
+    int drop_after_failures = 2;     ///< rounds mode: consecutive failed visits before a node counts as dead
+  } mission;  ///< [mission]
 
   /// [training]: the schedule and the learning parameters.
   struct Training {
@@ -76,7 +107,13 @@ struct Scenario {
 /// The decision problem of a scenario, with node i's service time `service_time_s[i]`.
 DecisionProblem::Config problem_config(const Scenario& scenario, std::span<const double> service_time_s);
 
-/// Every node's service time when it uploads [nodes] data_bytes over the [radio] link.
+/// Every node's service time when it uploads its data_bytes over the [radio] link.
 std::vector<double> radio_service_times_s(const Scenario& scenario);
+
+/// Node `index`'s energy and data parameters: the [nodes] defaults with its own overrides applied.
+NodeParams node_params(const Scenario& scenario, int index);
+
+/// The [nodes] keys a node line may override for itself (data_bytes, battery_j, ...).
+const std::vector<std::string>& node_override_keys();
 
 }  // namespace uavsim
