@@ -35,7 +35,7 @@ struct Field {
     argv.push_back(nullptr);
     int argc = static_cast<int>(args.size());
     engine = std::make_unique<sg4::Engine>(&argc, argv.data());
-    scenario.nodes = {{{50, 0}, 1}, {{50, 50}, 4}, {{0, 100}, 2}, {{150, 150}, 3}};
+    scenario.nodes = {{{50, 0}, 1, {}}, {{50, 50}, 4, {}}, {{0, 100}, 2, {}}, {{150, 150}, 3, {}}};
     scenario.node_settings.data_bytes = 5000;
     hosts = build_field_platform(scenario);
     problem = std::make_unique<DecisionProblem>(

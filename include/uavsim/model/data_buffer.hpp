@@ -18,8 +18,10 @@ struct NodeDataParams {
   double buffer_bytes = std::numeric_limits<double>::infinity();  ///< buffer size
 };
 
+/// A node's data buffer: generation at a constant rate, overflow lost, emptied by uploads.
 class DataBuffer {
  public:
+  /// Holding `params.initial_bytes` (as much as fits) at `now_s`.
   explicit DataBuffer(const NodeDataParams& params, double now_s = 0.0)
       : rate_bytes_per_s_(params.generation_bps / 8.0), capacity_bytes_(params.buffer_bytes),
         buffered_bytes_(std::min(params.initial_bytes, params.buffer_bytes)),

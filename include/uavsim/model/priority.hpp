@@ -8,6 +8,7 @@
 
 namespace uavsim {
 
+/// Thresholds on the residual fraction that set a node's priority.
 struct PriorityThresholds {
   double low_above = 0.75;     ///< above this fraction: priority 1
   double medium_above = 0.50;  ///< above this (and not above low_above): priority 2

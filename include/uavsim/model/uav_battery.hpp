@@ -13,24 +13,27 @@
 
 namespace uavsim {
 
+/// The UAV battery's capacity, reserve and swap time.
 struct UavBatteryParams {
   double capacity_j = 254772.0;  ///< P(0) x 18 minutes with Table I
   double reserve_j = 0.0;        ///< never planned into: the margin kept on landing
   double swap_time_s = 300.0;    ///< on the ground at the base to swap a battery
 };
 
+/// The UAV's battery: what is left of it, and whether a leg still fits.
 class UavBattery {
  public:
+  /// A full battery.
   explicit UavBattery(const UavBatteryParams& params) : params_(params), remaining_j_(params.capacity_j) {}
 
   /// Whether `energy_j` more can be spent and still leave the reserve.
   bool can_spend(double energy_j) const { return remaining_j_ - energy_j >= params_.reserve_j; }
-  void spend(double energy_j) { remaining_j_ -= energy_j; }
+  void spend(double energy_j) { remaining_j_ -= energy_j; }  ///< takes `energy_j` out
   /// A fresh battery.
   void swap() { remaining_j_ = params_.capacity_j; }
 
-  double remaining_j() const { return remaining_j_; }
-  const UavBatteryParams& params() const { return params_; }
+  double remaining_j() const { return remaining_j_; }              ///< what is left, J
+  const UavBatteryParams& params() const { return params_; }  ///< as constructed
 
  private:
   UavBatteryParams params_;

@@ -22,7 +22,7 @@
 
 namespace uavsim {
 
-inline constexpr int kPolicyFileVersion = 1;
+inline constexpr int kPolicyFileVersion = 1;  ///< the format version this uavsim writes and reads
 
 /// The policy file's text for every run of `runs` that has learned tables.
 std::string policy_file_text(const Scenario& scenario, std::vector<PolicyRun>& runs);
