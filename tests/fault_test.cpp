@@ -24,6 +24,7 @@ DecisionProblem three_nodes(double service_time_s = 0.0, double hover_timeout_s 
   DecisionProblem::Config c;
   c.nodes = {{{30.0, 40.0}, 3, service_time_s}, {{30.0, 0.0}, 1, service_time_s}, {{0.0, 80.0}, 4, service_time_s}};
   c.hover_timeout_s = hover_timeout_s;
+  c.uav_battery.capacity_j = 1e15;  // these tests are about timeouts, not about the UAV's battery
   return DecisionProblem(c);
 }
 
@@ -59,6 +60,23 @@ TEST(FailedStep, HoverTimeoutMustExceedEveryUpload) {
   EXPECT_THROW(three_nodes(0.0, 0.0), SettingError);
   EXPECT_THROW(three_nodes(0.0, -1.0), SettingError);
   EXPECT_NO_THROW(three_nodes(1e9, kInf));
+}
+
+TEST(UavBatteryReach, EveryNodeMustBeReachableAndLeftOnAFullBattery) {
+  DecisionProblem::Config c;
+  c.nodes = {{{300.0, 400.0}, 1, 0.0}};  // 500 m out: 100 s of flight each way at 5 m/s
+  c.hover_timeout_s = 10.0;
+  const double needed_j = 215.836 * 200.0 + 235.9 * 10.0;
+  c.uav_battery.capacity_j = needed_j + 1.0;
+  EXPECT_NO_THROW(DecisionProblem{c});
+  c.uav_battery.capacity_j = needed_j - 1.0;
+  try {
+    DecisionProblem{c};
+    FAIL() << "no error";
+  } catch (const SettingError& e) {
+    EXPECT_EQ(e.key(), "uav.battery_j");
+    EXPECT_NE(std::string(e.what()).find("node-1 is out of reach"), std::string::npos) << e.what();
+  }
 }
 
 TEST(FaultPlan, NothingFailsWithoutFaults) {

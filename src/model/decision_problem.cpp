@@ -54,6 +54,13 @@ DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
                        "the propulsion power P(V) = " + format_seconds(flight_power_w_) + " W, P(0) = " +
                            format_seconds(hover_power_w_) + " W is not finite with the rotor parameters of [uav]");
   }
+  home_legs_.resize(n + 1);
+  for (int from = 0; from <= n; ++from) {
+    Leg& home = home_legs_[from];
+    home.distance_m = distance_m(position_of(from), config_.start_m);
+    home.flight_s = home.distance_m / config_.speed_mps;
+    home.energy_j = energy_j(home.flight_s, 0.0);
+  }
   legs_.resize(static_cast<std::size_t>(n + 1) * n);
   for (int from = 0; from <= n; ++from) {
     for (int to = 0; to < n; ++to) {
@@ -74,6 +81,28 @@ DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
                            "the leg from " + leg() + " takes " + format_seconds(l.flight_s) + " s and " +
                                format_seconds(l.energy_j) + " J: they must be finite");
       }
+    }
+  }
+
+  // What the battery must hold before each step, and whether a full one reaches every node and back.
+  serve_and_return_j_.resize(legs_.size());
+  const UavBatteryParams& battery = config_.uav_battery;
+  for (int from = 0; from <= n; ++from) {
+    for (int to = 0; to < n; ++to) {
+      const double hover_budget_s =
+          std::isinf(config_.hover_timeout_s) ? config_.nodes[to].service_time_s : config_.hover_timeout_s;
+      serve_and_return_j_[from * n + to] = energy_j(leg(from, to).flight_s, hover_budget_s) + home_legs_[to + 1].energy_j;
+    }
+  }
+  for (int to = 0; to < n; ++to) {
+    const double needed_j = energy_to_serve_and_return_j(0, to);
+    if (needed_j > battery.capacity_j - battery.reserve_j) {
+      throw SettingError("uav.battery_j", format_seconds(battery.capacity_j),
+                         "node-" + std::to_string(to + 1) + " is out of reach: the flight there, the longest hover (" +
+                             format_seconds(std::isinf(config_.hover_timeout_s) ? config_.nodes[to].service_time_s
+                                                                                : config_.hover_timeout_s) +
+                             " s) and the flight back take " + format_seconds(needed_j) + " J, more than the battery's " +
+                             format_seconds(battery.capacity_j - battery.reserve_j) + " J above its reserve");
     }
   }
 

@@ -10,6 +10,7 @@ const char* failure_name(ServiceFailure failure) {
     case ServiceFailure::timeout: return "timeout";
     case ServiceFailure::node_off: return "node-off";
     case ServiceFailure::link_down: return "link-down";
+    case ServiceFailure::node_dead: return "node-dead";
   }
   return "?";
 }

@@ -28,7 +28,7 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
     }
     const double depart_s = record_legs ? world.now_s() - start_s : 0.0;
     const Visit visit = world.visit(state.location, node);
-    const double elapsed_s = visit.flight_s + visit.hover_s;
+    const double elapsed_s = visit.elapsed_s();
     const bool served = visit.failure == ServiceFailure::none;
     const double revenue =
         problem_.revenue(state, node, elapsed_s, visit.energy_j, served ? ServiceEnd::served : ServiceEnd::failed);
@@ -45,6 +45,7 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
     out.order[t.decisions] = node;
     ++t.decisions;
     if (!served) ++t.failures;
+    t.battery_swaps += visit.battery_swaps;
     if (record_legs) {
       LegRecord& leg = out.legs.emplace_back();
       leg.leg = t.decisions;
@@ -52,13 +53,15 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
       leg.node = node;
       leg.to_m = problem_.node(node).position_m;
       leg.depart_s = depart_s;
-      leg.arrive_s = depart_s + visit.flight_s;
+      leg.arrive_s = depart_s + visit.flight_s + visit.ground_s;
       leg.service_end_s = leg.arrive_s + visit.hover_s;
       leg.distance_m = visit.distance_m;
       leg.energy_j = visit.energy_j;
       leg.revenue = revenue;
       leg.reported_residual_j = visit.reported_residual_j;
       leg.failure = visit.failure;
+      leg.battery_swaps = visit.battery_swaps;
+      leg.uploaded_bytes = visit.uploaded_bytes;
     }
     state = next;
   }

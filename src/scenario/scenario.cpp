@@ -10,6 +10,7 @@ DecisionProblem::Config problem_config(const Scenario& scenario, std::span<const
   config.speed_mps = scenario.uav.speed_mps;
   config.rotor = scenario.uav.rotor;
   config.weights = scenario.revenue;
+  config.uav_battery = scenario.uav.battery;
   config.hover_timeout_s = scenario.uav.hover_timeout_s;
   config.nodes.reserve(scenario.nodes.size());
   for (std::size_t i = 0; i < scenario.nodes.size(); ++i) {

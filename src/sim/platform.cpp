@@ -50,14 +50,20 @@ FieldHosts load_field_platform(sg4::Engine& engine, const std::string& file, int
 }
 
 std::vector<double> route_service_times_s(const FieldHosts& hosts, double data_bytes) {
+  return route_service_times_s(hosts, std::vector<double>(hosts.nodes.size(), data_bytes));
+}
+
+std::vector<double> route_service_times_s(const FieldHosts& hosts, const std::vector<double>& data_bytes) {
   std::vector<double> times;
-  for (const sg4::Host* node : hosts.nodes) {
+  for (std::size_t i = 0; i < hosts.nodes.size(); ++i) {
+    const sg4::Host* node = hosts.nodes[i];
+    const double bytes = data_bytes.at(i);
     std::vector<sg4::Link*> links;
     double latency_s = 0.0;
     node->route_to(hosts.uav, links, &latency_s);
     double bandwidth_bytes_per_s = std::numeric_limits<double>::infinity();
     for (const sg4::Link* link : links) bandwidth_bytes_per_s = std::min(bandwidth_bytes_per_s, link->get_bandwidth());
-    times.push_back(latency_s + (data_bytes > 0.0 ? data_bytes / bandwidth_bytes_per_s : 0.0));
+    times.push_back(latency_s + (bytes > 0.0 ? bytes / bandwidth_bytes_per_s : 0.0));
   }
   return times;
 }

@@ -3,25 +3,50 @@
 #include <simgrid/Exception.hpp>
 #include <simgrid/s4u.hpp>
 
+#include <cmath>
+#include <limits>
 #include <utility>
 
 namespace sg4 = simgrid::s4u;
 
 namespace uavsim {
 
-SensorNode::SensorNode(int index, sg4::Host* host, double data_bytes, const NodeEnergyParams& energy)
-    : index_(index), host_(host), data_bytes_(data_bytes), energy_(energy), battery_(energy), buffered_bytes_(data_bytes),
+SensorNode::SensorNode(int index, sg4::Host* host, const NodeEnergyParams& energy, const NodeDataParams& data)
+    : index_(index), host_(host), energy_(energy), data_(data), battery_(energy), buffer_(data),
       wake_(sg4::Semaphore::create(0)), uplink_(sg4::Mailbox::by_name(host->get_name() + "/uplink")) {}
+
+SensorNode::SensorNode(int index, sg4::Host* host, double data_bytes, const NodeEnergyParams& energy)
+    : SensorNode(index, host, energy, NodeDataParams{data_bytes, 0.0, std::numeric_limits<double>::infinity()}) {}
 
 void SensorNode::start() {
   sg4::Actor::create(host_->get_name(), host_, [this] { run(); });
 }
 
 void SensorNode::reset() {
-  battery_ = NodeBattery(energy_, sg4::Engine::get_clock());
-  buffered_bytes_ = data_bytes_;
+  const double now_s = sg4::Engine::get_clock();
+  battery_ = NodeBattery(energy_, now_s);
+  buffer_ = DataBuffer(data_, now_s);
+  buried_ = false;
   requested_visit_ = 0;
   answering_ = true;
+}
+
+void SensorNode::settle(double now_s) {
+  if (buried_ || battery_.alive(now_s)) return;
+  buffer_.lose_all(battery_.death_time_s());
+  buried_ = true;
+}
+
+NodeReading SensorNode::read(double now_s) {
+  settle(now_s);
+  NodeReading r;
+  r.alive = battery_.alive(now_s);
+  r.residual_j = battery_.residual_j(now_s);
+  r.buffered_bytes = buffer_.buffered_bytes(now_s);
+  r.lost_bytes = buffer_.lost_bytes(now_s);
+  r.generated_bytes = buffer_.generated_bytes(now_s);
+  r.died_at_s = r.alive ? std::numeric_limits<double>::infinity() : battery_.death_time_s();
+  return r;
 }
 
 void SensorNode::set_answering(bool answering) {
@@ -53,16 +78,27 @@ void SensorNode::run() {
 
 void SensorNode::upload(std::uint64_t visit) {
   const double start_s = sg4::Engine::get_clock();
-  report_ = {index_, visit, battery_.residual_j(start_s), buffered_bytes_};
+  settle(start_s);
+  if (!battery_.alive(start_s)) return;  // dead: it never answers, and the UAV gives up after its timeout
+  const double bytes = buffer_.take(start_s);
+  report_ = {index_, visit, battery_.residual_j(start_s), bytes};
   battery_.set_power(start_s, energy_.tx_power_w);
+  const double death_s = battery_.death_time_s();  // at the transmit power
   try {
-    uplink_->put(&report_, static_cast<std::uint64_t>(buffered_bytes_));
-    buffered_bytes_ = 0.0;
+    if (std::isinf(death_s)) {
+      uplink_->put(&report_, static_cast<std::uint64_t>(bytes));
+    } else {
+      uplink_->put(&report_, static_cast<std::uint64_t>(bytes), death_s - start_s);  // fails when the battery empties
+    }
   } catch (const simgrid::Exception&) {
-    // The link went down, or the UAV gave up during the upload: the data stays buffered. (When the host is
-    // turned off, SimGrid kills this actor with an exception that is not a simgrid::Exception: it unwinds.)
+    // The link went down, the UAV gave up, or the battery emptied during the upload: the data stays
+    // buffered (and is lost with the node if it died). (When the host is turned off, SimGrid kills this
+    // actor with an exception that is not a simgrid::Exception: it unwinds.)
+    buffer_.put_back(sg4::Engine::get_clock(), bytes);
   }
-  battery_.set_power(sg4::Engine::get_clock(), energy_.idle_power_w);
+  const double end_s = sg4::Engine::get_clock();
+  settle(end_s);
+  battery_.set_power(end_s, energy_.idle_power_w);
 }
 
 }  // namespace uavsim

@@ -47,11 +47,16 @@ Simulation::Simulation(const Scenario& scenario, const std::vector<std::string>&
   const int n = static_cast<int>(scenario.nodes.size());
   hosts_ = scenario.platform_file.empty() ? build_field_platform(scenario)
                                           : load_field_platform(*engine_, scenario.platform_file, n);
-  const std::vector<double> service_times_s = route_service_times_s(hosts_, scenario.node_settings.data_bytes);
+  std::vector<NodeParams> params;
+  std::vector<double> initial_bytes;
+  for (int i = 0; i < n; ++i) {
+    params.push_back(node_params(scenario, i));
+    initial_bytes.push_back(params.back().data.initial_bytes);
+  }
+  const std::vector<double> service_times_s = route_service_times_s(hosts_, initial_bytes);
   problem_ = std::make_unique<DecisionProblem>(problem_config(scenario, service_times_s));
   for (int i = 0; i < n; ++i) {
-    nodes_.push_back(std::make_unique<SensorNode>(i, hosts_.nodes[i], scenario.node_settings.data_bytes,
-                                                  scenario.node_settings.energy));
+    nodes_.push_back(std::make_unique<SensorNode>(i, hosts_.nodes[i], params[i].energy, params[i].data));
   }
 }
 

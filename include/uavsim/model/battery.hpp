@@ -69,6 +69,7 @@ class NodeBattery {
 
  private:
   void update(double now_s) {
+    if (now_s < last_update_s_) now_s = last_update_s_;  // clock rounding: time never runs back
     if (died_at_s_ == kNever) {
       const double death_s = death_time_s();
       if (now_s >= death_s) {

@@ -71,6 +71,7 @@ class DataBuffer {
 
  private:
   void update(double now_s) {
+    if (now_s < last_update_s_) now_s = last_update_s_;  // clock rounding: time never runs back
     const double generated = rate_bytes_per_s_ * (now_s - last_update_s_);
     generated_bytes_ += generated;
     const double filled = buffered_bytes_ + generated;

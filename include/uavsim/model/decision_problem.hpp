@@ -17,6 +17,7 @@
 // energy penalty of the flight and the hover apply in full.
 
 #include <array>
+#include <cmath>
 #include <bit>
 #include <cstdint>
 #include <limits>
@@ -26,6 +27,7 @@
 #include "uavsim/model/geometry.hpp"
 #include "uavsim/model/propulsion.hpp"
 #include "uavsim/model/revenue.hpp"
+#include "uavsim/model/uav_battery.hpp"
 
 namespace uavsim {
 
@@ -91,6 +93,8 @@ class DecisionProblem {
     /// The longest the UAV hovers over a node for its upload before it gives up (a failed step); every
     /// node's service time must fit in it. Infinity: it never gives up.
     double hover_timeout_s = std::numeric_limits<double>::infinity();
+    /// The UAV's battery: every node must be reachable from the base and back on a full one.
+    UavBatteryParams uav_battery;
   };
 
   /// Checks the configuration (at least one node, at most kMaxNodes, priorities 1..4, speed > 0, hover
@@ -142,6 +146,19 @@ class DecisionProblem {
   /// The analytic leg from `from_location` to `node`.
   const Leg& leg(int from_location, int node) const { return legs_[from_location * node_count() + node]; }
 
+  /// The flight from `location` back to the base (the start): no hover. Rounds end with it, and the UAV
+  /// takes it when its battery would not see it through the next step.
+  const Leg& home_leg(int location) const { return home_legs_[location]; }
+
+  /// What the UAV's battery must still hold before it flies from `from_location` to `node`: the flight
+  /// there, the longest hover it may need (the hover timeout, or the node's service time when the UAV never
+  /// gives up) and the flight home from the node. The UAV never takes a step that could strand it.
+  double energy_to_serve_and_return_j(int from_location, int node) const {
+    return serve_and_return_j_[from_location * node_count() + node];
+  }
+  /// The UAV's battery.
+  const UavBatteryParams& uav_battery() const { return config_.uav_battery; }
+
   /// Eq. 5 for the step to `node` from `state`, given the elapsed time and energy of the step (measured by
   /// the simulation, or predicted by leg()). A failed step earns it with served priority 0.
   double revenue(const State& state, int node, double elapsed_s, double energy_j,
@@ -167,6 +184,8 @@ class DecisionProblem {
   double flight_power_w_;
   double hover_power_w_;
   std::vector<Leg> legs_;                 // (n + 1) x n, row = from location
+  std::vector<Leg> home_legs_;            // n + 1: from each location to the base
+  std::vector<double> serve_and_return_j_;  // (n + 1) x n, as legs_
   bool keyed_;
   std::uint64_t location_stride_ = 0;     // 5^n
   std::vector<std::uint64_t> power_of_5_; // 5^i

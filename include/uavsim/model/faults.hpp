@@ -29,6 +29,7 @@ enum class ServiceFailure : std::uint8_t {
   timeout,    ///< no complete upload within hover_timeout_s (node silent, off, or too slow)
   node_off,   ///< the node's host went off during its upload
   link_down,  ///< the radio link was down when the upload started, or went down during it
+  node_dead,  ///< the node's battery was empty when the UAV arrived, or emptied during the upload
 };
 
 /// "timeout", "node-off", "link-down"; "" for none. The name used in the outputs.

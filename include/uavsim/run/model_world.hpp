@@ -2,9 +2,13 @@
 // The decision problem as a world: every visit takes exactly the analytic leg. No SimGrid: this is the
 // offline trainer's world and the reference the simulation is tested against. Given a fault plan, a visit
 // meets the plan's faults as FaultPlan::upload() predicts them (times from the start of each episode).
+// The UAV's battery is accounted as in the simulation: a step that could strand the UAV starts with a
+// flight home and a battery swap. Nodes are not modelled beyond their service time (read_node() knows
+// nothing of their batteries or buffers).
 
 #include "uavsim/model/decision_problem.hpp"
 #include "uavsim/model/faults.hpp"
+#include "uavsim/model/uav_battery.hpp"
 #include "uavsim/run/world.hpp"
 
 namespace uavsim {
@@ -14,30 +18,63 @@ class ModelWorld final : public World {
  public:
   /// The world of `problem`, its clock at 0. Given `faults` (not empty), visits meet them (not owned).
   explicit ModelWorld(const DecisionProblem& problem, const FaultPlan* faults = nullptr)
-      : problem_(problem), faults_(faults != nullptr && !faults->empty() ? faults : nullptr) {}
-  void reset() override { episode_start_s_ = clock_s_; }
+      : problem_(problem), faults_(faults != nullptr && !faults->empty() ? faults : nullptr),
+        battery_(problem.uav_battery()) {}
+
+  void reset() override {
+    episode_start_s_ = clock_s_;
+    battery_.swap();
+  }
   double now_s() const override { return clock_s_; }
+
   Visit visit(int from_location, int node) override {
-    const Leg& leg = problem_.leg(from_location, node);
     Visit v;
-    v.distance_m = leg.distance_m;
-    v.flight_s = leg.flight_s;
+    if (!battery_.can_spend(problem_.energy_to_serve_and_return_j(from_location, node))) {
+      const Leg& home = problem_.home_leg(from_location);
+      v.distance_m = home.distance_m;
+      v.flight_s = home.flight_s;
+      v.ground_s = problem_.uav_battery().swap_time_s;
+      v.battery_swaps = 1;
+      battery_.swap();  // the flight home drew on the old battery, which the previous step kept enough for
+      from_location = 0;
+    }
+    const Leg& leg = problem_.leg(from_location, node);
+    v.distance_m += leg.distance_m;
+    v.flight_s += leg.flight_s;
     v.hover_s = leg.hover_s;
-    v.energy_j = leg.energy_j;
     if (faults_ != nullptr) {
-      const double arrive_s = clock_s_ - episode_start_s_ + leg.flight_s;
+      const double arrive_s = clock_s_ - episode_start_s_ + v.flight_s + v.ground_s;
       const UploadOutcome upload = faults_->upload(node, arrive_s, leg.hover_s, problem_.hover_timeout_s());
       v.hover_s = upload.hover_s;
       v.failure = upload.failure;
-      v.energy_j = problem_.energy_j(v.flight_s, v.hover_s);
     }
-    clock_s_ += v.flight_s + v.hover_s;
+    v.energy_j = problem_.energy_j(v.flight_s, v.hover_s);
+    battery_.spend(problem_.energy_j(leg.flight_s, v.hover_s));
+    clock_s_ += v.elapsed_s();
     return v;
   }
+
+  Visit fly_home(int location) override {
+    const Leg& home = problem_.home_leg(location);
+    Visit v;
+    v.distance_m = home.distance_m;
+    v.flight_s = home.flight_s;
+    v.energy_j = home.energy_j;
+    battery_.spend(home.energy_j);
+    clock_s_ += home.flight_s;
+    return v;
+  }
+
+  void wait_s(double duration_s) override { clock_s_ += duration_s; }
+  NodeReading read_node(int) override { return {}; }
+
+  /// What is left in the UAV's battery.
+  double battery_remaining_j() const { return battery_.remaining_j(); }
 
  private:
   const DecisionProblem& problem_;
   const FaultPlan* faults_;  // null: no faults
+  UavBattery battery_;
   double clock_s_ = 0.0;
   double episode_start_s_ = 0.0;
 };

@@ -28,6 +28,8 @@ struct LegRecord {
   double revenue = 0.0;  ///< R of the step, eq. 5
   double reported_residual_j = 0.0;  ///< the node's residual energy in its report (NaN: none)
   ServiceFailure failure = ServiceFailure::none;  ///< none: served; else why the UAV gave up (a failed step)
+  int battery_swaps = 0;        ///< 1: the UAV first flew home to swap its battery (counted in the leg)
+  double uploaded_bytes = 0.0;  ///< data the node uploaded
 };
 
 /// Totals of one episode.
@@ -39,6 +41,7 @@ struct EpisodeTotals {
   double duration_s = 0.0;  ///< flight plus hover over the episode
   int decisions = 0;  ///< nodes visited
   int failures = 0;  ///< failed steps: visits whose upload failed or timed out
+  int battery_swaps = 0;  ///< returns to the base to swap the UAV's battery
 };
 
 /// One training episode: a row of episodes.csv.

@@ -15,23 +15,48 @@ struct Visit {
   double distance_m = 0.0;  ///< flown
   double flight_s = 0.0;    ///< from departure to arrival over the node
   double hover_s = 0.0;     ///< from arrival to the end of the node's upload, or until the UAV gave up
+  double ground_s = 0.0;    ///< landed at the base on the way, to swap the UAV's battery
   double energy_j = 0.0;    ///< the UAV's energy over flight and hover
   double reported_residual_j = std::numeric_limits<double>::quiet_NaN();  ///< the node's report (NaN: none)
   double uploaded_bytes = 0.0;  ///< data the node uploaded in the hover (the model world carries none)
   ServiceFailure failure = ServiceFailure::none;  ///< why the upload failed; none: the node was served
+  int battery_swaps = 0;  ///< 1 if the UAV flew home first to swap its battery (the leg would have stranded it)
+
+  /// Everything the step took: flight (with any detour home), time landed, hover.
+  double elapsed_s() const { return flight_s + ground_s + hover_s; }
+};
+
+/// What a node holds at some instant: the world's ground truth, for the metrics (the UAV knows only what
+/// the nodes report).
+struct NodeReading {
+  bool alive = true;  ///< its battery still holds energy
+  double residual_j = std::numeric_limits<double>::quiet_NaN();  ///< battery (NaN: the world does not model it)
+  double buffered_bytes = 0.0;   ///< data waiting for the UAV
+  double lost_bytes = 0.0;       ///< data lost so far: buffer overflow, and the buffer of a dead node
+  double generated_bytes = 0.0;  ///< data generated so far
+  double died_at_s = std::numeric_limits<double>::infinity();  ///< when its battery emptied (infinity: alive)
 };
 
 /// Where decisions are carried out and measured: the simulation or the analytic model.
 class World {
  public:
   virtual ~World() = default;
-  /// Puts the world back in the scenario's initial state: the UAV at its start, nodes refilled.
+  /// Puts the world back in the scenario's initial state: the UAV at its start with a full battery, nodes
+  /// with their initial data and charge.
   virtual void reset() = 0;
   /// The world's clock, in seconds.
   virtual double now_s() const = 0;
   /// Flies from `from_location` (0: start, i + 1: node i) to node `node`, hovers while it uploads (at most
   /// the problem's hover_timeout_s; a visit whose upload fails says why in Visit::failure).
+  /// Before the flight it checks the UAV's battery (DecisionProblem::energy_to_serve_and_return_j): if the
+  /// step could strand it, the UAV flies home, swaps its battery, and flies from the base instead.
   virtual Visit visit(int from_location, int node) = 0;
+  /// Flies from `location` back to the base, without a visit (the end of a round).
+  virtual Visit fly_home(int location) = 0;
+  /// Stays landed at the base for `duration_s` (between rounds): time passes, the UAV spends nothing.
+  virtual void wait_s(double duration_s) = 0;
+  /// What node `node` holds now: ground truth for the metrics.
+  virtual NodeReading read_node(int node) = 0;
 };
 
 }  // namespace uavsim

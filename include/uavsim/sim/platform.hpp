@@ -29,5 +29,7 @@ FieldHosts load_field_platform(simgrid::s4u::Engine& engine, const std::string& 
 /// The time of node i's upload of `data_bytes` over its route to the UAV: latency + bytes / bandwidth of
 /// the narrowest link (what CM02 gives a lone transfer).
 std::vector<double> route_service_times_s(const FieldHosts& hosts, double data_bytes);
+/// The same with node i uploading `data_bytes[i]`.
+std::vector<double> route_service_times_s(const FieldHosts& hosts, const std::vector<double>& data_bytes);
 
 }  // namespace uavsim

@@ -1,8 +1,11 @@
 #pragma once
-// A sensor node as a SimGrid actor (a daemon on its host). It holds its buffered data and its battery;
-// when the UAV arrives overhead and asks, it uploads the buffer to the UAV through SimGrid's network, and
-// the upload carries a report of its residual energy. The battery drains at the idle power between uploads
-// and at the transmit power during one, brought up to date at each change (NodeBattery).
+// A sensor node as a SimGrid actor (a daemon on its host). It holds its data buffer (DataBuffer: sensing
+// fills it at a constant rate, what overflows is lost) and its battery (NodeBattery); when the UAV arrives
+// overhead and asks, it uploads the whole buffer to the UAV through SimGrid's network, and the upload
+// carries a report of its residual energy. The battery drains at the idle power between uploads and at the
+// transmit power during one, brought up to date at each change, so its death time is exact: a node whose
+// battery empties dies at that instant (an upload in progress fails then: the put is bounded by it), never
+// answers again, and its unsent data counts as lost.
 //
 // Faults (fault_injector.hpp) act through three switches: a node that does not answer (silent, or dead)
 // ignores the UAV's requests; a node powered off loses its actor (SimGrid kills the actors of a host
@@ -19,6 +22,8 @@
 #include <cstdint>
 
 #include "uavsim/model/battery.hpp"
+#include "uavsim/model/data_buffer.hpp"
+#include "uavsim/run/world.hpp"
 
 namespace uavsim {
 
@@ -33,13 +38,21 @@ struct UploadReport {
 /// A sensor node's actor: its buffer and battery, and an upload each time the UAV polls it.
 class SensorNode {
  public:
-  /// Node `index` (0-based) on `host`; it uploads `data_bytes` per visit.
+  /// Node `index` (0-based) on `host`, with its battery and its data buffer.
+  SensorNode(int index, simgrid::s4u::Host* host, const NodeEnergyParams& energy, const NodeDataParams& data);
+  /// Node `index` on `host` holding `data_bytes` at the start and generating none (the paper's fixed data).
   SensorNode(int index, simgrid::s4u::Host* host, double data_bytes, const NodeEnergyParams& energy);
 
   /// Starts the node's actor on its host.
   void start();
-  /// Back to the initial state (full buffer, full battery, answering) at the current simulated time.
+  /// Back to the initial state (initial buffer and charge, answering) at the current simulated time.
   void reset();
+
+  /// What the node holds at `now_s` (not before the last change): ground truth for the metrics, which the
+  /// UAV does not see (it knows only what the nodes report).
+  NodeReading read(double now_s);
+  /// Whether the battery still holds energy at `now_s`.
+  bool alive(double now_s) const { return battery_.alive(now_s); }
 
   /// The UAV is overhead and waits for visit `visit` (> 0): the node starts its upload now if it answers
   /// (no simulated time passes), or as soon as it answers again.
@@ -71,13 +84,16 @@ class SensorNode {
  private:
   void run();
   void upload(std::uint64_t visit);
+  /// Once the battery has emptied (before `now_s`): the buffer is lost at that instant, once.
+  void settle(double now_s);
 
   int index_;
   simgrid::s4u::Host* host_;
-  double data_bytes_;
   NodeEnergyParams energy_;
+  NodeDataParams data_;
   NodeBattery battery_;
-  double buffered_bytes_;
+  DataBuffer buffer_;
+  bool buried_ = false;  // settle() has written off a dead node's buffer
   bool answering_ = true;
   std::uint64_t requested_visit_ = 0;  // 0: no request pending
   simgrid::s4u::SemaphorePtr wake_;    // released on a request, and when the node answers again
