@@ -20,7 +20,7 @@ target_compile_definitions(scenario_tests PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_S
 gtest_discover_tests(scenario_tests DISCOVERY_TIMEOUT 30)
 
 # The command end to end: outputs, reproducibility, exit statuses.
-foreach(section basic determinism faults interrupt)
+foreach(section basic determinism faults interrupt dynamics)
   add_test(NAME cli.${section}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR} ${section})
 endforeach()
@@ -54,3 +54,11 @@ add_executable(policy_file_tests policy_file_test.cpp)
 target_link_libraries(policy_file_tests PRIVATE uavsim_io GTest::gtest_main uavsim_warnings)
 target_compile_definitions(policy_file_tests PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(policy_file_tests DISCOVERY_TIMEOUT 30)
+
+# The dynamic system in the simulation: death, priorities from residual energy, rounds, battery, learning.
+add_executable(dynamics_sim_tests dynamics_sim_test.cpp)
+target_link_libraries(dynamics_sim_tests PRIVATE uavsim_sim uavsim_io GTest::gtest_main uavsim_warnings)
+target_compile_definitions(dynamics_sim_tests PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                      UAVSIM_BINARY="$<TARGET_FILE:uavsim>")
+add_dependencies(dynamics_sim_tests uavsim)
+gtest_discover_tests(dynamics_sim_tests DISCOVERY_TIMEOUT 30)

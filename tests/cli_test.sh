@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end tests of the uavsim command: outputs, reproducibility, exit statuses, nothing written on
 # failure, faults in the outputs, interruption. Usage: cli_test.sh BUILD/uavsim SOURCE_DIR [SECTION], where
-# SECTION is basic, determinism, faults or interrupt (default: all); ctest runs each as its own test.
+# SECTION is basic, determinism, faults, interrupt or dynamics (default: all); ctest runs each as its own test.
 # (Sections are not indented: their here-documents must start at the beginning of the line.)
 set -uo pipefail
 uavsim=$1
@@ -16,6 +16,19 @@ quick=(--training.episodes=600 --training.epsilon_hold=100 --training.epsilon_ze
 
 faulty=(--nodes.data_bytes=100000 --uav.hover_timeout_s=20 --faults.silent=2 "--faults.node_off=4 30 90"
         "--faults.link_down=6 0 120" "--faults.link_down=1 50")
+
+# Bad input: exit status 2, one line on stderr, nothing written.
+check_bad() {
+  local expect=$1
+  shift
+  local err status
+  err=$("$uavsim" "$@" --output="$work/bad" 2>&1 >/dev/null)
+  status=$?
+  [[ $status -eq 2 ]] || fail "$* exited $status, expected 2"
+  [[ $(wc -l <<<"$err") -eq 1 ]] || fail "$*: stderr is not one line: $err"
+  grep -qF -- "$expect" <<<"$err" || fail "$*: '$err' lacks '$expect'"
+  [[ ! -e "$work/bad" ]] || fail "$*: wrote $work/bad"
+}
 
 if section basic; then
 # The default run: the paper's scenario 1 with greedy and double-q, a table on stdout.
@@ -57,7 +70,7 @@ lines=$(wc -l < "$work/a/episodes.csv")
 head -1 "$work/a/episodes.csv" | grep -qx 'policy,episode,epsilon,revenue,energy_j,distance_m,duration_s,order,failures' ||
   fail "episodes.csv header"
 head -1 "$work/a/trajectory.csv" |
-  grep -qx 'policy,leg,from,to,x,y,depart_s,arrive_s,energy_j,service_end_s,distance_m,revenue,failure' ||
+  grep -qx 'policy,leg,from,to,x,y,depart_s,arrive_s,energy_j,service_end_s,distance_m,revenue,failure,round,battery_swap,uploaded_bytes' ||
   fail "trajectory.csv header"
 [[ $(grep -c '^optimal,' "$work/a/trajectory.csv") -eq 6 ]] || fail "trajectory.csv: optimal should have 6 legs"
 
@@ -66,18 +79,6 @@ head -1 "$work/a/trajectory.csv" |
   fail "seed 2 run"
 cmp -s <(grep '^double-q' "$work/a/episodes.csv") "$work/c/episodes.csv" && fail "seed 2 gave the same episodes"
 
-# Bad input: exit status 2, one line on stderr, nothing written.
-check_bad() {
-  local expect=$1
-  shift
-  local err status
-  err=$("$uavsim" "$@" --output="$work/bad" 2>&1 >/dev/null)
-  status=$?
-  [[ $status -eq 2 ]] || fail "$* exited $status, expected 2"
-  [[ $(wc -l <<<"$err") -eq 1 ]] || fail "$*: stderr is not one line: $err"
-  grep -qF -- "$expect" <<<"$err" || fail "$*: '$err' lacks '$expect'"
-  [[ ! -e "$work/bad" ]] || fail "$*: wrote $work/bad"
-}
 printf '[uav]\nspeed_mps = 5\nwings = 4\n[nodes]\nnode = 1 1 1\n' > "$work/unknown.ini"
 check_bad "unknown.ini:3: unknown key 'uav.wings'" "$work/unknown.ini"
 check_bad "uav.speed_mps = '-5': must be > 0" --uav.speed_mps=-5
@@ -230,6 +231,43 @@ interrupt_run INT "" double-q,greedy
 status=$?
 [[ $status -eq 130 ]] || fail "SIGINT without --output: exit status $status"
 grep -Eq '^double-q +[0-9]+  interrupted: no evaluation$' "$work/stdout" || fail "SIGINT: table: $(cat "$work/stdout")"
+fi
+
+if section dynamics; then
+# The rounds mode's outputs, and a policy trained offline, saved, loaded and deployed.
+"$uavsim" "${quick[@]}" --policy=greedy,double-q --mission.mode=rounds --mission.rounds=4 --output="$work/rounds" ||
+  fail "rounds run exited $?"
+[[ -s "$work/rounds/rounds.csv" ]] || fail "rounds mode: no rounds.csv"
+[[ $(grep -c '^double-q,' "$work/rounds/rounds.csv") -eq 4 ]] || fail "rounds.csv: double-q should have 4 rounds"
+/usr/bin/python3 - "$work/rounds/summary.json" <<'PY' || fail "rounds summary check"
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["mission"] == "rounds", s["mission"]
+for run in s["runs"]:
+    assert run["evaluation"] is None
+    assert len(run["rounds"]) == 4 and len(run["nodes_at_end"]) == 6
+    assert run["mission_totals"]["rounds"] == 4
+    assert abs(run["mission_totals"]["energy_j"] - sum(r["energy_j"] for r in run["rounds"])) < 1e-6
+    for r in run["rounds"]:
+        assert sorted(r["order"]) == [1, 2, 3, 4, 5, 6] and r["nodes_alive"] == 6
+PY
+
+"$uavsim" "${quick[@]}" --policy=double-q,q-learning --policy-out="$work/tables.json" --output="$work/trained" ||
+  fail "--policy-out run exited $?"
+"$uavsim" --policy=double-q,q-learning --training.episodes=0 --policy-in="$work/tables.json" --output="$work/loaded" ||
+  fail "--policy-in run exited $?"
+/usr/bin/python3 - "$work/trained/summary.json" "$work/loaded/summary.json" <<'PY' || fail "loaded tables give another evaluation"
+import json, sys
+trained, loaded = (json.load(open(p)) for p in sys.argv[1:3])
+for a, b in zip(trained["runs"], loaded["runs"]):
+    assert a["evaluation"]["order"] == b["evaluation"]["order"], (a["policy"], a["evaluation"]["order"], b["evaluation"]["order"])
+    # The same tour, at another simulated time (after training, or at once): the same revenue but for
+    # the clock's rounding.
+    assert abs(a["evaluation"]["revenue"] - b["evaluation"]["revenue"]) <= 1e-9 * abs(a["evaluation"]["revenue"])
+    assert b["episodes"] == 0
+PY
+check_bad "--policy-in=$work/none.json: cannot read the file" --policy-in="$work/none.json"
+check_bad "saved for another layout" --policy-in="$work/tables.json" --uav.start_m="5 5"
 fi
 
 if ((failures)); then

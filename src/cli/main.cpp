@@ -9,6 +9,7 @@
 #include "progress.hpp"
 #include "uavsim/common/errors.hpp"
 #include "uavsim/output/outputs.hpp"
+#include "uavsim/persistence/policy_file.hpp"
 #include "uavsim/run/monitor_chain.hpp"
 #include "uavsim/scenario/scenario_reader.hpp"
 #include "uavsim/sim/simulation.hpp"
@@ -37,8 +38,13 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (!options.output_dir.empty()) uavsim::check_output_dir(options.output_dir, "--output=" + options.output_dir);
+    if (!options.policy_out.empty()) {
+      const std::filesystem::path parent = std::filesystem::path(options.policy_out).parent_path();
+      uavsim::check_output_dir(parent.empty() ? "." : parent, "--policy-out=" + options.policy_out);
+    }
 
     uavsim::Simulation simulation(invocation.scenario, options.simgrid_args);
+    if (!options.policy_in.empty()) uavsim::load_policies(options.policy_in, invocation.scenario, simulation.policy_runs());
     uavsim::MonitorChain monitors;
     uavsim::TrainingProgress progress(std::cerr);
     if (uavsim::progress_wanted(options.quiet)) monitors.add(progress);
@@ -50,6 +56,7 @@ int main(int argc, char** argv) {
     } else {
       uavsim::write_outputs(options.output_dir, invocation.scenario, recorder);
     }
+    if (!options.policy_out.empty()) uavsim::save_policies(options.policy_out, invocation.scenario, simulation.policy_runs());
     return uavsim::InterruptMonitor::exit_status();
   } catch (const uavsim::SettingError& e) {
     std::cerr << "uavsim: " << invocation.sources.describe(e) << "\n";

@@ -30,34 +30,156 @@ std::string order_text(const Nodes& nodes) {
   return out;
 }
 
-nlohmann::json evaluation_json(const Scenario& scenario, const Evaluation& e) {
-  nlohmann::json order = nlohmann::json::array();
-  for (int node : e.order) order.push_back(node + 1);
-  nlohmann::json delays = nlohmann::json::array();
-  for (double d : e.service_delay_s) delays.push_back(std::isnan(d) ? nlohmann::json() : nlohmann::json(d));
+/// A number, or null for NaN and infinities (JSON has neither).
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
-  // Mean delay per priority class, over the nodes of that class that were served.
+nlohmann::json nodes_json(const std::vector<int>& order) {
+  nlohmann::json out = nlohmann::json::array();
+  for (int node : order) out.push_back(node + 1);
+  return out;
+}
+
+nlohmann::json values_json(const std::vector<double>& values) {
+  nlohmann::json out = nlohmann::json::array();
+  for (double v : values) out.push_back(number_or_null(v));
+  return out;
+}
+
+/// Mean delay per priority class ("1".."4", the classes present), over the nodes of that class served.
+nlohmann::json mean_delay_by_priority(const std::vector<double>& delay_s, const std::vector<int>& priority) {
   double sum_s[kMaxPriority + 1] = {};
   int count[kMaxPriority + 1] = {};
-  for (std::size_t i = 0; i < scenario.nodes.size() && i < e.service_delay_s.size(); ++i) {
-    if (std::isnan(e.service_delay_s[i])) continue;
-    sum_s[scenario.nodes[i].priority] += e.service_delay_s[i];
-    ++count[scenario.nodes[i].priority];
+  for (std::size_t i = 0; i < priority.size() && i < delay_s.size(); ++i) {
+    if (std::isnan(delay_s[i]) || priority[i] < 1) continue;
+    sum_s[priority[i]] += delay_s[i];
+    ++count[priority[i]];
   }
   nlohmann::json by_priority = nlohmann::json::object();
   for (int p = 1; p <= kMaxPriority; ++p) {
     if (count[p] > 0) by_priority[std::to_string(p)] = sum_s[p] / count[p];
   }
-  // The failed steps: which node, what failed, when (from the start of the round).
+  return by_priority;
+}
+
+/// The failed steps: which node, what failed, when (from the start of the round).
+nlohmann::json failures_json(const std::vector<LegRecord>& legs) {
   nlohmann::json failures = nlohmann::json::array();
-  for (const LegRecord& leg : e.legs) {
+  for (const LegRecord& leg : legs) {
     if (leg.failure == ServiceFailure::none) continue;
     failures.push_back({{"node", leg.node + 1},
                         {"what", failure_name(leg.failure)},
                         {"arrive_s", leg.arrive_s},
                         {"gave_up_s", leg.service_end_s}});
   }
-  return {{"order", order},
+  return failures;
+}
+
+std::vector<int> scenario_priorities(const Scenario& scenario) {
+  std::vector<int> p;
+  for (const NodeSpec& n : scenario.nodes) p.push_back(n.priority);
+  return p;
+}
+
+nlohmann::json round_json(const RoundRecord& r) {
+  double aoi_sum_s = 0.0;
+  for (double a : r.age_of_information_s) aoi_sum_s += a;
+  const nlohmann::json failures = failures_json(r.legs);
+  return {{"round", r.round},
+          {"start_s", r.start_s},
+          {"planned_priority", r.planned_priority},
+          {"order", nodes_json(r.order)},
+          {"served", static_cast<int>(r.order.size() - failures.size())},
+          {"failures", failures},
+          {"revenue", r.totals.revenue},
+          {"discounted_return", r.totals.discounted_return},
+          {"energy_j", r.totals.energy_j + r.home_energy_j},
+          {"distance_m", r.totals.distance_m + r.home_distance_m},
+          {"duration_s", r.totals.duration_s + r.home_s},
+          {"home_energy_j", r.home_energy_j},
+          {"battery_swaps", r.totals.battery_swaps},
+          {"collected_bytes", r.collected_bytes},
+          {"lost_bytes", r.lost_bytes},
+          {"nodes_alive", r.nodes_alive},
+          {"nodes_given_up", r.nodes_given_up},
+          {"service_delay_s", values_json(r.service_delay_s)},
+          {"mean_delay_s_by_priority", mean_delay_by_priority(r.service_delay_s, r.planned_priority)},
+          {"age_of_information_s", values_json(r.age_of_information_s)},
+          {"mean_age_of_information_s",
+           r.age_of_information_s.empty() ? nlohmann::json() : nlohmann::json(aoi_sum_s / r.age_of_information_s.size())}};
+}
+
+/// The rounds mode's totals over every round, with the keys of an evaluation where they mean the same:
+/// sums of revenue, return, energy, distance and duration (flights home included), each node's mean
+/// service delay over the rounds it was served in, and mean delays by planned priority.
+nlohmann::json mission_totals_json(const PolicyRecord& record, int node_count) {
+  double revenue = 0.0, discounted = 0.0, energy_j = 0.0, distance_m = 0.0, duration_s = 0.0;
+  double collected = 0.0, lost = 0.0;
+  int served = 0, failures = 0, swaps = 0;
+  std::vector<double> delay_sum_s(node_count, 0.0);
+  std::vector<int> delay_count(node_count, 0);
+  double class_sum_s[kMaxPriority + 1] = {};
+  int class_count[kMaxPriority + 1] = {};
+  for (const RoundRecord& r : record.rounds) {
+    revenue += r.totals.revenue;
+    discounted += r.totals.discounted_return;
+    energy_j += r.totals.energy_j + r.home_energy_j;
+    distance_m += r.totals.distance_m + r.home_distance_m;
+    duration_s += r.totals.duration_s + r.home_s;
+    served += r.totals.decisions - r.totals.failures;
+    failures += r.totals.failures;
+    swaps += r.totals.battery_swaps;
+    collected += r.collected_bytes;
+    lost += r.lost_bytes;
+    for (int i = 0; i < node_count && i < static_cast<int>(r.service_delay_s.size()); ++i) {
+      if (std::isnan(r.service_delay_s[i])) continue;
+      delay_sum_s[i] += r.service_delay_s[i];
+      ++delay_count[i];
+      const int p = r.planned_priority[i];
+      if (p >= 1 && p <= kMaxPriority) {
+        class_sum_s[p] += r.service_delay_s[i];
+        ++class_count[p];
+      }
+    }
+  }
+  nlohmann::json delays = nlohmann::json::array();
+  for (int i = 0; i < node_count; ++i) {
+    delays.push_back(delay_count[i] > 0 ? nlohmann::json(delay_sum_s[i] / delay_count[i]) : nlohmann::json());
+  }
+  nlohmann::json by_priority = nlohmann::json::object();
+  for (int p = 1; p <= kMaxPriority; ++p) {
+    if (class_count[p] > 0) by_priority[std::to_string(p)] = class_sum_s[p] / class_count[p];
+  }
+  int alive = 0;
+  for (const NodeReading& n : record.nodes_at_end) alive += n.alive;
+  return {{"rounds", record.rounds.size()},
+          {"order", nlohmann::json::array()},
+          {"revenue", revenue},
+          {"discounted_return", discounted},
+          {"energy_j", energy_j},
+          {"distance_m", distance_m},
+          {"duration_s", duration_s},
+          {"served", served},
+          {"failures", failures},
+          {"battery_swaps", swaps},
+          {"collected_bytes", collected},
+          {"lost_bytes", lost},
+          {"nodes_alive", alive},
+          {"service_delay_s", delays},
+          {"mean_delay_s_by_priority", by_priority}};
+}
+
+nlohmann::json node_end_json(const NodeReading& n) {
+  return {{"alive", n.alive},
+          {"residual_j", number_or_null(n.residual_j)},
+          {"died_at_s", number_or_null(n.died_at_s)},
+          {"buffered_bytes", n.buffered_bytes},
+          {"lost_bytes", n.lost_bytes},
+          {"generated_bytes", n.generated_bytes}};
+}
+
+nlohmann::json evaluation_json(const Scenario& scenario, const Evaluation& e) {
+  const nlohmann::json failures = failures_json(e.legs);
+  return {{"order", nodes_json(e.order)},
           {"served", static_cast<int>(e.order.size() - failures.size())},
           {"failures", failures},
           {"revenue", e.totals.revenue},
@@ -65,9 +187,11 @@ nlohmann::json evaluation_json(const Scenario& scenario, const Evaluation& e) {
           {"energy_j", e.totals.energy_j},
           {"distance_m", e.totals.distance_m},
           {"duration_s", e.totals.duration_s},
-          {"service_delay_s", delays},
-          {"mean_delay_s_by_priority", by_priority}};
+          {"service_delay_s", values_json(e.service_delay_s)},
+          {"mean_delay_s_by_priority", mean_delay_by_priority(e.service_delay_s, scenario_priorities(scenario))}};
 }
+
+bool rounds_mode(const Scenario& scenario) { return scenario.mission.mode == Scenario::Mission::Mode::rounds; }
 
 }  // namespace
 
@@ -87,16 +211,28 @@ std::string summary_json(const Scenario& scenario, const Recorder& recorder) {
   bool interrupted = false;
   for (const PolicyRecord& record : recorder.policies()) {
     interrupted = interrupted || record.interrupted;
-    runs.push_back({{"policy", record.policy},
+    nlohmann::json run = {{"policy", record.policy},
                     {"interrupted", record.interrupted},
                     {"episodes", record.episodes.size()},
                     {"training",
                      {{"engine", training_engine_name(record.training_engine)},
                       {"wall_s", record.training_wall_s},
                       {"decisions", record.training_decisions}}},
-                    {"evaluation", record.interrupted ? nlohmann::json() : evaluation_json(scenario, record.evaluation)}});
+                    {"evaluation", record.interrupted || rounds_mode(scenario) ? nlohmann::json()
+                                                                                 : evaluation_json(scenario, record.evaluation)}};
+    if (rounds_mode(scenario)) {
+      nlohmann::json rounds = nlohmann::json::array();
+      for (const RoundRecord& r : record.rounds) rounds.push_back(round_json(r));
+      nlohmann::json nodes_end = nlohmann::json::array();
+      for (const NodeReading& n : record.nodes_at_end) nodes_end.push_back(node_end_json(n));
+      run["mission_totals"] = mission_totals_json(record, static_cast<int>(scenario.nodes.size()));
+      run["rounds"] = rounds;
+      run["nodes_at_end"] = nodes_end;
+    }
+    runs.push_back(run);
   }
   nlohmann::json summary = {{"scenario", scenario.name},
+                            {"mission", rounds_mode(scenario) ? "rounds" : "episodes"},
                             {"interrupted", interrupted},
                             {"seed", scenario.seed},
                             {"start_m", {scenario.uav.start_m.x(), scenario.uav.start_m.y()}},
@@ -123,20 +259,92 @@ std::string episodes_csv(const Recorder& recorder) {
 }
 
 std::string trajectory_csv(const Scenario&, const Recorder& recorder) {
-  std::string out = "policy,leg,from,to,x,y,depart_s,arrive_s,energy_j,service_end_s,distance_m,revenue,failure\n";
+  std::string out =
+      "policy,leg,from,to,x,y,depart_s,arrive_s,energy_j,service_end_s,distance_m,revenue,failure,round,battery_swap,"
+      "uploaded_bytes\n";
+  auto write = [&out](const std::string& policy, int round, const LegRecord& leg) {
+    out += policy + "," + std::to_string(leg.leg) + "," + std::to_string(leg.from_location) + "," +
+           std::to_string(leg.node + 1) + "," + number(leg.to_m.x()) + "," + number(leg.to_m.y()) + "," +
+           number(leg.depart_s) + "," + number(leg.arrive_s) + "," + number(leg.energy_j) + "," +
+           number(leg.service_end_s) + "," + number(leg.distance_m) + "," + number(leg.revenue) + "," +
+           failure_name(leg.failure) + "," + std::to_string(round) + "," + std::to_string(leg.battery_swaps) + "," +
+           number(leg.uploaded_bytes) + "\n";
+  };
   for (const PolicyRecord& record : recorder.policies()) {
-    for (const LegRecord& leg : record.evaluation.legs) {
-      out += record.policy + "," + std::to_string(leg.leg) + "," + std::to_string(leg.from_location) + "," +
-             std::to_string(leg.node + 1) + "," + number(leg.to_m.x()) + "," + number(leg.to_m.y()) + "," +
-             number(leg.depart_s) + "," + number(leg.arrive_s) + "," + number(leg.energy_j) + "," +
-             number(leg.service_end_s) + "," + number(leg.distance_m) + "," + number(leg.revenue) + "," +
-             failure_name(leg.failure) + "\n";
+    for (const LegRecord& leg : record.evaluation.legs) write(record.policy, 0, leg);  // round 0: the evaluation
+    for (const RoundRecord& r : record.rounds) {
+      for (const LegRecord& leg : r.legs) write(record.policy, r.round, leg);
     }
   }
   return out;
 }
 
+std::string rounds_csv(const Recorder& recorder) {
+  std::string out =
+      "policy,round,start_s,revenue,discounted_return,energy_j,distance_m,duration_s,served,failures,battery_swaps,"
+      "collected_bytes,lost_bytes,nodes_alive,nodes_given_up,mean_age_of_information_s,order,planned_priority\n";
+  for (const PolicyRecord& record : recorder.policies()) {
+    for (const RoundRecord& r : record.rounds) {
+      double aoi_sum_s = 0.0;
+      for (double a : r.age_of_information_s) aoi_sum_s += a;
+      std::string priorities;
+      for (int p : r.planned_priority) {
+        if (!priorities.empty()) priorities += ' ';
+        priorities += std::to_string(p);
+      }
+      out += record.policy + "," + std::to_string(r.round) + "," + number(r.start_s) + "," + number(r.totals.revenue) +
+             "," + number(r.totals.discounted_return) + "," + number(r.totals.energy_j + r.home_energy_j) + "," +
+             number(r.totals.distance_m + r.home_distance_m) + "," + number(r.totals.duration_s + r.home_s) + "," +
+             std::to_string(r.totals.decisions - r.totals.failures) + "," + std::to_string(r.totals.failures) + "," +
+             std::to_string(r.totals.battery_swaps) + "," + number(r.collected_bytes) + "," + number(r.lost_bytes) + "," +
+             std::to_string(r.nodes_alive) + "," + std::to_string(r.nodes_given_up) + "," +
+             number(r.age_of_information_s.empty() ? 0.0 : aoi_sum_s / r.age_of_information_s.size()) + "," +
+             order_text(r.order) + "," + priorities + "\n";
+    }
+  }
+  return out;
+}
+
+namespace {
+
+/// The stdout table of the rounds mode: the mission's totals per policy.
+std::string rounds_table(const Scenario& scenario, const Recorder& recorder) {
+  std::ostringstream out;
+  out << scenario.name << ": " << scenario.nodes.size() << " nodes, seed " << scenario.seed << ", " << scenario.mission.rounds
+      << " rounds every " << scenario.mission.round_interval_s << " s"
+      << (scenario.training.engine == TrainingEngine::model ? ", learners trained in the model (no SimGrid)" : "") << "\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "%-12s %8s %6s %12s %10s %7s %6s %6s %9s %6s %9s\n", "policy", "episodes", "rounds",
+                "revenue", "energy_kJ", "served", "failed", "swaps", "lost_kB", "alive", "mean_aoi_s");
+  out << line;
+  for (const PolicyRecord& record : recorder.policies()) {
+    double revenue = 0.0, energy_j = 0.0, lost_bytes = 0.0, aoi_sum_s = 0.0;
+    int served = 0, failed = 0, swaps = 0, aoi_count = 0;
+    for (const RoundRecord& r : record.rounds) {
+      revenue += r.totals.revenue;
+      energy_j += r.totals.energy_j + r.home_energy_j;
+      served += r.totals.decisions - r.totals.failures;
+      failed += r.totals.failures;
+      swaps += r.totals.battery_swaps;
+      lost_bytes += r.lost_bytes;
+      for (double a : r.age_of_information_s) aoi_sum_s += a;
+      aoi_count += static_cast<int>(r.age_of_information_s.size());
+    }
+    int alive = 0;
+    for (const NodeReading& n : record.nodes_at_end) alive += n.alive;
+    std::snprintf(line, sizeof line, "%-12s %8zu %6zu %12.1f %10.3f %7d %6d %6d %9.1f %6d %9.1f%s\n", record.policy.c_str(),
+                  record.episodes.size(), record.rounds.size(), revenue, energy_j / 1000.0, served, failed, swaps,
+                  lost_bytes / 1000.0, alive, aoi_count > 0 ? aoi_sum_s / aoi_count : 0.0,
+                  record.interrupted ? "  (interrupted)" : "");
+    out << line;
+  }
+  return out.str();
+}
+
+}  // namespace
+
 std::string comparison_table(const Scenario& scenario, const Recorder& recorder) {
+  if (rounds_mode(scenario)) return rounds_table(scenario, recorder);
   std::ostringstream out;
   out << scenario.name << ": " << scenario.nodes.size() << " nodes, seed " << scenario.seed
       << (scenario.training.engine == TrainingEngine::model ? ", learners trained in the model (no SimGrid)" : "") << "\n";
@@ -173,7 +381,9 @@ void write_outputs(const std::filesystem::path& dir, const Scenario& scenario, c
   const std::string summary = summary_json(scenario, recorder);
   const std::string episodes = episodes_csv(recorder);
   const std::string trajectory = trajectory_csv(scenario, recorder);
+  const std::string rounds = rounds_mode(scenario) ? rounds_csv(recorder) : std::string();
   std::filesystem::create_directories(dir);
+  if (rounds_mode(scenario)) write_file_atomically(dir / "rounds.csv", rounds);
   write_file_atomically(dir / "episodes.csv", episodes);
   write_file_atomically(dir / "trajectory.csv", trajectory);
   write_file_atomically(dir / "summary.json", summary);

@@ -11,14 +11,14 @@ namespace uavsim {
 // and for the ModelWorld, whose final, inline visit() the compiler folds into the loop.
 template <class AnyWorld>
 void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext& context, bool record_legs,
-                           EpisodeResult& out) const {
+                           const State& initial, bool reset, EpisodeResult& out) const {
   out.totals = EpisodeTotals{};
   out.order.resize(n_);  // written by index below, then cut to the decisions made
   out.legs.clear();
 
-  world.reset();
+  if (reset) world.reset();
   const double start_s = record_legs ? world.now_s() : 0.0;
-  State state = initial_;
+  State state = initial;
   double discount = 1.0;
   policy.begin_episode(context);
   while (!DecisionProblem::is_terminal(state)) {
@@ -71,12 +71,22 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
 
 void EpisodeRunner::run(Policy& policy, World& world, const EpisodeContext& context, bool record_legs,
                         EpisodeResult& out) const {
-  run_in(policy, world, context, record_legs, out);
+  run_in(policy, world, context, record_legs, initial_, true, out);
 }
 
 void EpisodeRunner::run(Policy& policy, ModelWorld& world, const EpisodeContext& context, bool record_legs,
                         EpisodeResult& out) const {
-  run_in(policy, world, context, record_legs, out);
+  run_in(policy, world, context, record_legs, initial_, true, out);
+}
+
+void EpisodeRunner::run_from(Policy& policy, ModelWorld& world, const EpisodeContext& context, const State& initial,
+                             EpisodeResult& out) const {
+  run_in(policy, world, context, false, initial, true, out);
+}
+
+void EpisodeRunner::run_round(Policy& policy, World& world, const EpisodeContext& context, const State& initial,
+                              EpisodeResult& out) const {
+  run_in(policy, world, context, true, initial, false, out);
 }
 
 }  // namespace uavsim

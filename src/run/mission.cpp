@@ -1,5 +1,6 @@
 #include "uavsim/run/mission.hpp"
 
+#include "uavsim/run/rounds.hpp"
 #include "uavsim/run/training.hpp"
 
 namespace uavsim {
@@ -31,8 +32,15 @@ void run_policies(const Scenario& scenario, const DecisionProblem& problem, std:
       run.record->interrupted = true;
       continue;
     }
-    train_and_evaluate(problem, scenario.training.learning.gamma, scenario.training.schedule, *run.policy,
-                       training_world, evaluation_world, *run.record, monitor);
+    if (scenario.mission.mode == Scenario::Mission::Mode::rounds) {
+      // Training (offline, episodes from the initial state), then the mission's rounds in the simulation.
+      train(problem, scenario.training.learning.gamma, scenario.training.schedule, *run.policy, training_world,
+            *run.record, monitor);
+      if (!run.record->interrupted) run_rounds(scenario, problem, *run.policy, evaluation_world, *run.record, monitor);
+    } else {
+      train_and_evaluate(problem, scenario.training.learning.gamma, scenario.training.schedule, *run.policy,
+                         training_world, evaluation_world, *run.record, monitor);
+    }
     stopped = run.record->interrupted;
   }
 }

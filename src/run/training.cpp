@@ -44,18 +44,24 @@ void train_in(const EpisodeRunner& runner, const DecisionProblem& problem, const
 
 }  // namespace
 
-void train_and_evaluate(const DecisionProblem& problem, double gamma, const TrainingSchedule& schedule, Policy& policy,
-                        World& training_world, World& evaluation_world, PolicyRecord& record,
-                        TrainingMonitor* monitor) {
+void train(const DecisionProblem& problem, double gamma, const TrainingSchedule& schedule, Policy& policy, World& world,
+           PolicyRecord& record, TrainingMonitor* monitor) {
   const EpisodeRunner runner(problem, gamma);
-  auto* model = dynamic_cast<ModelWorld*>(&training_world);
+  auto* model = dynamic_cast<ModelWorld*>(&world);
   record.training_engine = model != nullptr ? TrainingEngine::model : TrainingEngine::simulation;
   if (model != nullptr) {
     train_in(runner, problem, schedule, policy, *model, record, monitor);
   } else {
-    train_in(runner, problem, schedule, policy, training_world, record, monitor);
+    train_in(runner, problem, schedule, policy, world, record, monitor);
   }
+}
+
+void train_and_evaluate(const DecisionProblem& problem, double gamma, const TrainingSchedule& schedule, Policy& policy,
+                        World& training_world, World& evaluation_world, PolicyRecord& record,
+                        TrainingMonitor* monitor) {
+  train(problem, gamma, schedule, policy, training_world, record, monitor);
   if (record.interrupted) return;
+  const EpisodeRunner runner(problem, gamma);
 
   EpisodeResult result;
   runner.run(policy, evaluation_world, EpisodeContext{0, 0.0, false}, true, result);

@@ -371,6 +371,9 @@ const std::vector<Setting>& settings() {
                        [](auto& s) -> auto& { return s.mission.priorities; },
                        std::vector<std::pair<std::string, Mission::Priorities>>{{"residual", Mission::Priorities::residual},
                                                                                 {"fixed", Mission::Priorities::fixed}}));
+    t.push_back(integer("mission.replan_episodes",
+                        "rounds mode: learners train this many model episodes from the new priorities before each round",
+                        [](auto& s) -> auto& { return s.mission.replan_episodes; }, 0, 100000000));
     t.push_back(integer("mission.drop_after_failures", "rounds mode: consecutive failed visits before a node counts as dead",
                         [](auto& s) -> auto& { return s.mission.drop_after_failures; }, 1, 1000000));
 
@@ -435,6 +438,8 @@ po::options_description key_options() {
 po::options_description run_options() {
   po::options_description run("Run options");
   run.add_options()("output", po::value<std::string>(), "write summary.json, episodes.csv and trajectory.csv into DIR")(
+      "policy-in", po::value<std::string>(), "load the learners' tables from FILE before the run")(
+      "policy-out", po::value<std::string>(), "save the learners' tables to FILE after the run")(
       "quiet", "no progress or informational messages")("help", "this help")("version", "print the version")(
       "scenario", po::value<std::string>(), "scenario file (positional)");
   return run;
@@ -634,6 +639,11 @@ Invocation parse_command_line(const std::vector<std::string>& args) {
     options.output_dir = vm["output"].as<std::string>();
     if (options.output_dir.empty()) throw InputError("command line: --output needs a directory");
   }
+  for (const auto& [name, target] : {std::pair{"policy-in", &options.policy_in}, std::pair{"policy-out", &options.policy_out}}) {
+    if (!vm.count(name)) continue;
+    *target = vm[name].as<std::string>();
+    if (target->empty()) throw InputError(std::string("command line: --") + name + " needs a file");
+  }
   if (options.help || options.version || options.list_policies) return invocation;
 
   if (vm.count("scenario")) {
@@ -660,7 +670,9 @@ std::string help_text() {
          "the next node with a policy (--policy=help lists them). Without SCENARIO, runs the embedded paper\n"
          "scenario 1 with greedy and double-q. Every scenario key is also an option: --section.key=value.\n\n"
          "Run options:\n"
-         "  --output=DIR      write summary.json, episodes.csv and trajectory.csv into DIR\n"
+         "  --output=DIR      write summary.json, episodes.csv and trajectory.csv (and rounds.csv) into DIR\n"
+         "  --policy-in=FILE  load the learners' tables (saved by --policy-out) before the run\n"
+         "  --policy-out=FILE save the learners' tables after the run (docs/dynamics.md: the format)\n"
          "  --quiet           no progress or informational messages\n"
          "  --plugin=PATH.so  load the policies of a plugin (repeatable; docs/module.md)\n"
          "  --cfg=NAME:VALUE  a SimGrid configuration (for example --cfg=network/model:LV08)\n"

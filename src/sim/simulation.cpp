@@ -58,13 +58,12 @@ Simulation::Simulation(const Scenario& scenario, const std::vector<std::string>&
   for (int i = 0; i < n; ++i) {
     nodes_.push_back(std::make_unique<SensorNode>(i, hosts_.nodes[i], params[i].energy, params[i].data));
   }
+  runs_ = make_policy_runs(scenario, *problem_, recorder_);
 }
 
 Simulation::~Simulation() = default;
 
-Recorder Simulation::run(TrainingMonitor* monitor) {
-  Recorder recorder;
-  std::vector<PolicyRun> runs = make_policy_runs(scenario_, *problem_, recorder);
+const Recorder& Simulation::run(TrainingMonitor* monitor) {
 
   std::vector<SensorNode*> nodes;
   for (auto& node : nodes_) {
@@ -81,11 +80,11 @@ Recorder Simulation::run(TrainingMonitor* monitor) {
   ModelWorld model(*problem_, &scenario_.faults);
   uav.start([&](World& world) {
     World& training_world = scenario_.training.engine == TrainingEngine::model ? static_cast<World&>(model) : world;
-    run_policies(scenario_, *problem_, runs, training_world, world, monitor);
+    run_policies(scenario_, *problem_, runs_, training_world, world, monitor);
   });
   engine_->run();
   uav.check_finished();
-  return recorder;
+  return recorder_;
 }
 
 }  // namespace uavsim

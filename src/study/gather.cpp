@@ -78,7 +78,9 @@ std::vector<GatheredRow> gather_runs(const std::vector<SweepRun>& runs) {
     try {
       summary = nlohmann::json::parse(in);
       for (const nlohmann::json& policy_run : summary.at("runs")) {
-        const nlohmann::json& e = policy_run.at("evaluation");
+        // The evaluation round, or in the rounds mode the mission's totals (the same keys).
+        const nlohmann::json& e =
+            policy_run.contains("mission_totals") ? policy_run.at("mission_totals") : policy_run.at("evaluation");
         GatheredRow row;
         row.run = &run;
         row.policy = policy_run.at("policy").get<std::string>();

@@ -17,6 +17,8 @@ std::string summary_json(const Scenario& scenario, const Recorder& recorder);
 std::string episodes_csv(const Recorder& recorder);
 /// trajectory.csv: the legs of each policy's evaluation round.
 std::string trajectory_csv(const Scenario& scenario, const Recorder& recorder);
+/// rounds.csv (the rounds mode): one row per round per policy.
+std::string rounds_csv(const Recorder& recorder);
 /// The stdout table: one line per policy.
 std::string comparison_table(const Scenario& scenario, const Recorder& recorder);
 

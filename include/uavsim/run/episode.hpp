@@ -34,11 +34,19 @@ class EpisodeRunner {
   /// The same loop compiled for the model world, whose visits the compiler inlines: the offline trainer's.
   void run(Policy& policy, ModelWorld& world, const EpisodeContext& context, bool record_legs,
            EpisodeResult& out) const;
+  /// One round of continuous operation (the rounds mode): from `initial`, in the world as it is (no reset),
+  /// with every leg recorded (times from the round's start).
+  void run_round(Policy& policy, World& world, const EpisodeContext& context, const State& initial,
+                 EpisodeResult& out) const;
+  /// A training episode in the model world from `initial` instead of the scenario's initial state (the
+  /// rounds mode's replanning).
+  void run_from(Policy& policy, ModelWorld& world, const EpisodeContext& context, const State& initial,
+                EpisodeResult& out) const;
 
  private:
   template <class AnyWorld>
-  void run_in(Policy& policy, AnyWorld& world, const EpisodeContext& context, bool record_legs,
-              EpisodeResult& out) const;
+  void run_in(Policy& policy, AnyWorld& world, const EpisodeContext& context, bool record_legs, const State& initial,
+              bool reset, EpisodeResult& out) const;
 
   const DecisionProblem& problem_;
   int n_;

@@ -11,6 +11,7 @@
 #include "uavsim/model/faults.hpp"
 #include "uavsim/model/geometry.hpp"
 #include "uavsim/run/training_engine.hpp"
+#include "uavsim/run/world.hpp"
 
 namespace uavsim {
 
@@ -61,6 +62,25 @@ struct Evaluation {
   std::vector<double> service_delay_s;  ///< per node: departure to end of its upload (NaN: not served, or failed)
 };
 
+/// One round of the rounds mode: from the base, every node the UAV still counts on, then home.
+struct RoundRecord {
+  int round = 0;         ///< 1-based
+  double start_s = 0.0;  ///< from the start of the mission (the end of training)
+  EpisodeTotals totals;  ///< the round's steps: revenue, return, energy, distance, duration, failures, swaps
+  double home_energy_j = 0.0;    ///< the flight home that ends the round (not a step: no revenue)
+  double home_distance_m = 0.0;  ///< its length
+  double home_s = 0.0;           ///< its duration
+  std::vector<int> order;             ///< 0-based nodes in service order
+  std::vector<int> planned_priority;  ///< per node: the priority the round was planned with (0: given up)
+  std::vector<LegRecord> legs;        ///< one per node visited; times from the round's start
+  std::vector<double> service_delay_s;       ///< per node: round start to the end of its upload (NaN: not served)
+  std::vector<double> age_of_information_s;  ///< per node at the round's end: since its data was last collected
+  double collected_bytes = 0.0;  ///< uploaded in the round
+  double lost_bytes = 0.0;       ///< lost in the round over all nodes (overflow, dead nodes' buffers)
+  int nodes_alive = 0;           ///< at the round's end (ground truth)
+  int nodes_given_up = 0;        ///< nodes the UAV no longer plans for (mission.drop_after_failures)
+};
+
 /// Everything recorded of one policy's run.
 struct PolicyRecord {
   std::string policy;  ///< its name
@@ -70,7 +90,9 @@ struct PolicyRecord {
   double training_wall_s = 0.0;  ///< wall-clock time of training (the only field that is not reproducible)
   std::uint64_t training_decisions = 0;  ///< decisions over all training episodes
   bool interrupted = false;  ///< stopped (or never started) before its evaluation: episodes cut short, no evaluation
-  Evaluation evaluation;  ///< the evaluation round (empty if interrupted)
+  Evaluation evaluation;  ///< the evaluation round (empty if interrupted, and in the rounds mode)
+  std::vector<RoundRecord> rounds;  ///< the rounds mode's rounds, in order
+  std::vector<NodeReading> nodes_at_end;  ///< the rounds mode: every node at the end of the mission
 
   /// The service order of a training episode, 0-based nodes.
   std::span<const std::uint8_t> order_of(const EpisodeRow& row) const {

@@ -30,6 +30,11 @@ struct TrainingSchedule {
   EpsilonSchedule epsilon;  ///< exploration over those episodes
 };
 
+/// The training episodes alone: `policy` (if it learns) in `world` under `schedule`; fills the record's
+/// episodes and training fields. A monitor that requests a stop ends it after the current episode.
+void train(const DecisionProblem& problem, double gamma, const TrainingSchedule& schedule, Policy& policy, World& world,
+           PolicyRecord& record, TrainingMonitor* monitor = nullptr);
+
 /// Trains `policy` in `training_world` (if it learns) and evaluates it in `evaluation_world`; fills
 /// `record`. A monitor that requests a stop ends training after the current episode and skips the
 /// evaluation.

@@ -91,6 +91,9 @@ struct Scenario {
     bool learning = true;            ///< rounds mode: learners go on learning ("updated ... continuously")
     Priorities priorities = Priorities::residual;  ///< from the residual energy the nodes reported, or fixed
     int drop_after_failures = 2;     ///< rounds mode: consecutive failed visits before a node counts as dead
+    /// Rounds mode: learners' training episodes in the engine-free model, from the next round's state (the
+    /// priorities just learned), before each round (Dyna-style planning; 0: learn from the rounds alone).
+    int replan_episodes = 0;
   } mission;  ///< [mission]
 
   /// [training]: the schedule and the learning parameters.

@@ -38,6 +38,8 @@ class SettingSources {
 /// The options of the uavsim command that are not scenario keys.
 struct RunOptions {
   std::string output_dir;                 ///< --output: write the three files there
+  std::string policy_in;                  ///< --policy-in: load the learners' tables from this file
+  std::string policy_out;                 ///< --policy-out: save the learners' tables to this file
   bool help = false;                      ///< --help
   bool version = false;                   ///< --version
   bool list_policies = false;             ///< --policy=help

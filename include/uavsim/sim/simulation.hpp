@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "uavsim/model/decision_problem.hpp"
+#include "uavsim/run/mission.hpp"
 #include "uavsim/run/recorder.hpp"
 #include "uavsim/run/training.hpp"
 #include "uavsim/scenario/scenario.hpp"
@@ -24,8 +25,8 @@ class Simulation {
   /// The --cfg= options that uavsim sets before the user's.
   static std::vector<std::string> default_simgrid_args();
 
-  /// Creates the engine with uavsim's defaults then `simgrid_args` (--cfg=..., --log=...), and the
-  /// platform. Throws InputError on a bad platform.
+  /// Creates the engine with uavsim's defaults then `simgrid_args` (--cfg=..., --log=...), the platform,
+  /// and the scenario's policies. Throws InputError on a bad platform, SettingError on a bad policy option.
   Simulation(const Scenario& scenario, const std::vector<std::string>& simgrid_args);
   ~Simulation();
 
@@ -34,7 +35,11 @@ class Simulation {
 
   /// Runs every policy of the scenario in the simulation and returns what was recorded. Throws what a
   /// policy threw (InputError, SettingError), or std::runtime_error if the simulation deadlocked.
-  Recorder run(TrainingMonitor* monitor = nullptr);
+  const Recorder& run(TrainingMonitor* monitor = nullptr);
+
+  /// The scenario's policies, built and ready: load learned tables into them before run() (--policy-in),
+  /// save them after (--policy-out).
+  std::vector<PolicyRun>& policy_runs() { return runs_; }
 
  private:
   const Scenario& scenario_;
@@ -42,6 +47,8 @@ class Simulation {
   FieldHosts hosts_;
   std::unique_ptr<DecisionProblem> problem_;
   std::vector<std::unique_ptr<SensorNode>> nodes_;
+  Recorder recorder_;
+  std::vector<PolicyRun> runs_;
 };
 
 }  // namespace uavsim
