@@ -159,47 +159,30 @@ TEST(Rounds, BuffersFillOverflowAndAreCollected) {
 }
 
 TEST(Rounds, OnlineLearningBeatsAFrozenPolicyWhenPrioritiesChange) {
-  // The nodes drain at different rates (100 J batteries), so their priorities climb through the quartiles
-  // over the mission, each at its own pace: states the offline training never saw. A frozen double-q
-  // meets them with its zero rows; an online one goes on learning, from the rounds and from replanning in
-  // the model with the priorities it has just learned (model-free updates from the rounds alone do not
-  // catch up within 150 rounds: docs/dynamics.md).
-  auto mission = [](const std::string& learning) {
-    return scenario({"policy=double-q", "mission.mode=rounds", "mission.rounds=150", "mission.learning=" + learning,
-                     "mission.replan_episodes=2000",
-                     "training.episodes=2000", "training.epsilon_hold=300", "training.epsilon_zero=1600",
-                     "nodes.battery_j=100", "nodes.node=275 125 1 idle_power_w=0.0006",
-                     "nodes.node=225 225 2 idle_power_w=0.0002", "nodes.node=125 225 4 idle_power_w=0.0007",
-                     "nodes.node=275 25 4 idle_power_w=0.0001", "nodes.node=75 175 1 idle_power_w=0.0005",
-                     "nodes.node=25 275 3 idle_power_w=0.0003"});
-  };
-  auto total_revenue = [](const Recorder& recorder) {
-    double total = 0.0;
-    for (const RoundRecord& r : recorder.policies()[0].rounds) total += r.totals.revenue;
-    return total;
-  };
-  // Two engines cannot live in one process: the frozen run's total comes from a child test process.
-  const Scenario online_s = mission("true");
+  // scenarios/dynamic-priorities.ini: the nodes drain at different rates (100 J batteries), so their
+  // priorities climb through the quartiles over the mission, each at its own pace: states the offline
+  // training never saw. A frozen double-q meets them with its zero rows; an online one goes on learning,
+  // from the rounds and from replanning in the model with the priorities it has just learned (model-free
+  // updates from the rounds alone do not catch up within 150 rounds: docs/dynamics.md).
+  std::ifstream file(UAVSIM_SOURCE_DIR "/scenarios/dynamic-priorities.ini");
+  const Scenario online_s = read_scenario(file, "dynamic-priorities.ini", {"policy=double-q"});
   Simulation online(online_s, {});
   const Recorder& recorder = online.run();
-  const double online_revenue = total_revenue(recorder);
+  double online_revenue = 0.0;
+  for (const RoundRecord& r : recorder.policies()[0].rounds) online_revenue += r.totals.revenue;
   ASSERT_EQ(recorder.policies()[0].rounds.size(), 150u);
   std::set<std::vector<int>> configurations;
   for (const RoundRecord& r : recorder.policies()[0].rounds) configurations.insert(r.planned_priority);
   EXPECT_GE(configurations.size(), 5u) << "the priorities should change several times";
 
+  // Two engines cannot live in one process: the frozen run is a uavsim process of its own.
   const std::string out = ::testing::TempDir() + "uavsim-frozen";
-  const std::string command = std::string(UAVSIM_BINARY) + " " UAVSIM_SOURCE_DIR "/scenarios/paper-scenario1.ini" +
-                              " --policy=double-q --mission.mode=rounds --mission.rounds=150 --mission.learning=false --mission.replan_episodes=2000"
-                              " --training.episodes=2000 --training.epsilon_hold=300 --training.epsilon_zero=1600"
-                              " --nodes.battery_j=100 '--nodes.node=275 125 1 idle_power_w=0.0006'"
-                              " '--nodes.node=225 225 2 idle_power_w=0.0002' '--nodes.node=125 225 4 idle_power_w=0.0007'"
-                              " '--nodes.node=275 25 4 idle_power_w=0.0001' '--nodes.node=75 175 1 idle_power_w=0.0005'"
-                              " '--nodes.node=25 275 3 idle_power_w=0.0003' --quiet --output=" + out;
+  const std::string command = std::string(UAVSIM_BINARY) + " " UAVSIM_SOURCE_DIR "/scenarios/dynamic-priorities.ini" +
+                              " --policy=double-q --mission.learning=false --quiet --output=" + out;
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
   std::ifstream rounds_csv(out + "/rounds.csv");
   std::string line;
-  std::getline(rounds_csv, line);  // header
+  std::getline(rounds_csv, line);  // header: policy,round,start_s,revenue,...
   double frozen_revenue = 0.0;
   int frozen_rounds = 0;
   while (std::getline(rounds_csv, line)) {
