@@ -8,10 +8,7 @@ uavsim=$1
 source_dir=$2
 only=${3:-all}
 section() { [[ $only == all || $only == "$1" ]]; }
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "$0")/test_support.sh"
 quick=(--training.episodes=600 --training.epsilon_hold=100 --training.epsilon_zero=500)
 
 faulty=(--nodes.data_bytes=100000 --uav.hover_timeout_s=20 --faults.silent=2 "--faults.node_off=4 30 90"
@@ -21,13 +18,7 @@ faulty=(--nodes.data_bytes=100000 --uav.hover_timeout_s=20 --faults.silent=2 "--
 check_bad() {
   local expect=$1
   shift
-  local err status
-  err=$("$uavsim" "$@" --output="$work/bad" 2>&1 >/dev/null)
-  status=$?
-  [[ $status -eq 2 ]] || fail "$* exited $status, expected 2"
-  [[ $(wc -l <<<"$err") -eq 1 ]] || fail "$*: stderr is not one line: $err"
-  grep -qF -- "$expect" <<<"$err" || fail "$*: '$err' lacks '$expect'"
-  [[ ! -e "$work/bad" ]] || fail "$*: wrote $work/bad"
+  expect_bad "$expect" "$work/bad" "$uavsim" "$@" --output="$work/bad"
 }
 
 if section basic; then
@@ -270,8 +261,4 @@ check_bad "--policy-in=$work/none.json: cannot read the file" --policy-in="$work
 check_bad "saved for another layout" --policy-in="$work/tables.json" --uav.start_m="5 5"
 fi
 
-if ((failures)); then
-  echo "$failures failure(s)"
-  exit 1
-fi
-echo "all CLI checks passed"
+finish "CLI"

@@ -117,12 +117,7 @@ grep -q '2 of 4 runs incomplete; nothing gathered' "$work/err.txt" || fail "fail
 check_bad() {
   local expect=$1
   shift
-  local err status
-  err=$("$uavsim" sweep "$@" 2>&1 >/dev/null)
-  status=$?
-  [[ $status -eq 2 ]] || fail "sweep $* exited $status, expected 2"
-  [[ $(wc -l <<<"$err") -eq 1 ]] || fail "sweep $*: stderr is not one line: $err"
-  grep -qF -- "$expect" <<<"$err" || fail "sweep $*: '$err' lacks '$expect'"
+  expect_bad "$expect" "" "$uavsim" sweep "$@"
 }
 check_bad "--output=DIR is required" --vary revenue.w1=1,2
 check_bad "run revenue.w1=abc seed 1: command line: revenue.w1 = 'abc': not a number" --output="$work/b" --vary revenue.w1=1,abc --seeds 1-2

@@ -1,20 +1,12 @@
 #include "uavsim/model/decision_problem.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <string>
 
+#include "uavsim/common/number_text.hpp"
 #include "uavsim/common/errors.hpp"
 
 namespace uavsim {
-
-namespace {
-std::string format_seconds(double s) {
-  char buffer[32];
-  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, s);
-  return std::string(buffer, end);
-}
-}  // namespace
 
 DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
   const int n = node_count();
@@ -26,7 +18,7 @@ DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
     throw InputError("the UAV speed must be finite and > 0 m/s, not " + std::to_string(config_.speed_mps));
   }
   if (!(config_.hover_timeout_s > 0.0)) {
-    throw SettingError("uav.hover_timeout_s", format_seconds(config_.hover_timeout_s), "must be > 0");
+    throw SettingError("uav.hover_timeout_s", shortest_text(config_.hover_timeout_s), "must be > 0");
   }
   for (int i = 0; i < n; ++i) {
     const NodeSite& site = config_.nodes[i];
@@ -36,12 +28,12 @@ DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
     }
     if (!(site.service_time_s >= 0.0) || !std::isfinite(site.service_time_s)) {
       throw SettingError("nodes.data_bytes", "node-" + std::to_string(i + 1),
-                         "its upload would take " + format_seconds(site.service_time_s) + " s: it must be finite and >= 0");
+                         "its upload would take " + shortest_text(site.service_time_s) + " s: it must be finite and >= 0");
     }
     if (!(site.service_time_s < config_.hover_timeout_s)) {
-      throw SettingError("uav.hover_timeout_s", format_seconds(config_.hover_timeout_s),
+      throw SettingError("uav.hover_timeout_s", shortest_text(config_.hover_timeout_s),
                          "must be longer than node-" + std::to_string(i + 1) + "'s upload (" +
-                             format_seconds(site.service_time_s) + " s), or every visit to it times out");
+                             shortest_text(site.service_time_s) + " s), or every visit to it times out");
     }
   }
 
@@ -50,9 +42,9 @@ DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
 
   // Everything the simulation will wait for or add up must be a number: named after the setting to change.
   if (!std::isfinite(flight_power_w_) || !std::isfinite(hover_power_w_)) {
-    throw SettingError("uav.speed_mps", format_seconds(config_.speed_mps),
-                       "the propulsion power P(V) = " + format_seconds(flight_power_w_) + " W, P(0) = " +
-                           format_seconds(hover_power_w_) + " W is not finite with the rotor parameters of [uav]");
+    throw SettingError("uav.speed_mps", shortest_text(config_.speed_mps),
+                       "the propulsion power P(V) = " + shortest_text(flight_power_w_) + " W, P(0) = " +
+                           shortest_text(hover_power_w_) + " W is not finite with the rotor parameters of [uav]");
   }
   home_legs_.resize(n + 1);
   for (int from = 0; from <= n; ++from) {
@@ -77,9 +69,9 @@ DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
         throw SettingError("nodes.node", "node-" + std::to_string(to + 1), "the distance from " + leg() + " is not finite");
       }
       if (!std::isfinite(l.energy_j)) {
-        throw SettingError("uav.speed_mps", format_seconds(config_.speed_mps),
-                           "the leg from " + leg() + " takes " + format_seconds(l.flight_s) + " s and " +
-                               format_seconds(l.energy_j) + " J: they must be finite");
+        throw SettingError("uav.speed_mps", shortest_text(config_.speed_mps),
+                           "the leg from " + leg() + " takes " + shortest_text(l.flight_s) + " s and " +
+                               shortest_text(l.energy_j) + " J: they must be finite");
       }
     }
   }
@@ -97,12 +89,12 @@ DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
   for (int to = 0; to < n; ++to) {
     const double needed_j = energy_to_serve_and_return_j(0, to);
     if (needed_j > battery.capacity_j - battery.reserve_j) {
-      throw SettingError("uav.battery_j", format_seconds(battery.capacity_j),
+      throw SettingError("uav.battery_j", shortest_text(battery.capacity_j),
                          "node-" + std::to_string(to + 1) + " is out of reach: the flight there, the longest hover (" +
-                             format_seconds(std::isinf(config_.hover_timeout_s) ? config_.nodes[to].service_time_s
+                             shortest_text(std::isinf(config_.hover_timeout_s) ? config_.nodes[to].service_time_s
                                                                                 : config_.hover_timeout_s) +
-                             " s) and the flight back take " + format_seconds(needed_j) + " J, more than the battery's " +
-                             format_seconds(battery.capacity_j - battery.reserve_j) + " J above its reserve");
+                             " s) and the flight back take " + shortest_text(needed_j) + " J, more than the battery's " +
+                             shortest_text(battery.capacity_j - battery.reserve_j) + " J above its reserve");
     }
   }
 

@@ -1,24 +1,17 @@
 #include "uavsim/output/outputs.hpp"
 
-#include <charconv>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "uavsim/common/number_text.hpp"
 #include "uavsim/output/atomic_file.hpp"
 
 namespace uavsim {
 
 namespace {
-
-/// Shortest text that reads back as the same double; "nan" for NaN.
-std::string number(double v) {
-  if (std::isnan(v)) return "nan";
-  char buffer[32];
-  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, end);
-}
 
 template <class Nodes>
 std::string order_text(const Nodes& nodes) {
@@ -249,9 +242,9 @@ std::string episodes_csv(const Recorder& recorder) {
   std::string out = "policy,episode,epsilon,revenue,energy_j,distance_m,duration_s,order,failures\n";
   for (const PolicyRecord& record : recorder.policies()) {
     for (const EpisodeRow& row : record.episodes) {
-      out += record.policy + "," + std::to_string(row.episode) + "," + number(row.epsilon) + "," +
-             number(row.totals.revenue) + "," + number(row.totals.energy_j) + "," + number(row.totals.distance_m) + "," +
-             number(row.totals.duration_s) + "," + order_text(record.order_of(row)) + "," +
+      out += record.policy + "," + std::to_string(row.episode) + "," + shortest_text(row.epsilon) + "," +
+             shortest_text(row.totals.revenue) + "," + shortest_text(row.totals.energy_j) + "," + shortest_text(row.totals.distance_m) + "," +
+             shortest_text(row.totals.duration_s) + "," + order_text(record.order_of(row)) + "," +
              std::to_string(row.totals.failures) + "\n";
     }
   }
@@ -264,11 +257,11 @@ std::string trajectory_csv(const Scenario&, const Recorder& recorder) {
       "uploaded_bytes\n";
   auto write = [&out](const std::string& policy, int round, const LegRecord& leg) {
     out += policy + "," + std::to_string(leg.leg) + "," + std::to_string(leg.from_location) + "," +
-           std::to_string(leg.node + 1) + "," + number(leg.to_m.x()) + "," + number(leg.to_m.y()) + "," +
-           number(leg.depart_s) + "," + number(leg.arrive_s) + "," + number(leg.energy_j) + "," +
-           number(leg.service_end_s) + "," + number(leg.distance_m) + "," + number(leg.revenue) + "," +
+           std::to_string(leg.node + 1) + "," + shortest_text(leg.to_m.x()) + "," + shortest_text(leg.to_m.y()) + "," +
+           shortest_text(leg.depart_s) + "," + shortest_text(leg.arrive_s) + "," + shortest_text(leg.energy_j) + "," +
+           shortest_text(leg.service_end_s) + "," + shortest_text(leg.distance_m) + "," + shortest_text(leg.revenue) + "," +
            failure_name(leg.failure) + "," + std::to_string(round) + "," + std::to_string(leg.battery_swaps) + "," +
-           number(leg.uploaded_bytes) + "\n";
+           shortest_text(leg.uploaded_bytes) + "\n";
   };
   for (const PolicyRecord& record : recorder.policies()) {
     for (const LegRecord& leg : record.evaluation.legs) write(record.policy, 0, leg);  // round 0: the evaluation
@@ -292,13 +285,13 @@ std::string rounds_csv(const Recorder& recorder) {
         if (!priorities.empty()) priorities += ' ';
         priorities += std::to_string(p);
       }
-      out += record.policy + "," + std::to_string(r.round) + "," + number(r.start_s) + "," + number(r.totals.revenue) +
-             "," + number(r.totals.discounted_return) + "," + number(r.totals.energy_j + r.home_energy_j) + "," +
-             number(r.totals.distance_m + r.home_distance_m) + "," + number(r.totals.duration_s + r.home_s) + "," +
+      out += record.policy + "," + std::to_string(r.round) + "," + shortest_text(r.start_s) + "," + shortest_text(r.totals.revenue) +
+             "," + shortest_text(r.totals.discounted_return) + "," + shortest_text(r.totals.energy_j + r.home_energy_j) + "," +
+             shortest_text(r.totals.distance_m + r.home_distance_m) + "," + shortest_text(r.totals.duration_s + r.home_s) + "," +
              std::to_string(r.totals.decisions - r.totals.failures) + "," + std::to_string(r.totals.failures) + "," +
-             std::to_string(r.totals.battery_swaps) + "," + number(r.collected_bytes) + "," + number(r.lost_bytes) + "," +
+             std::to_string(r.totals.battery_swaps) + "," + shortest_text(r.collected_bytes) + "," + shortest_text(r.lost_bytes) + "," +
              std::to_string(r.nodes_alive) + "," + std::to_string(r.nodes_given_up) + "," +
-             number(r.age_of_information_s.empty() ? 0.0 : aoi_sum_s / r.age_of_information_s.size()) + "," +
+             shortest_text(r.age_of_information_s.empty() ? 0.0 : aoi_sum_s / r.age_of_information_s.size()) + "," +
              order_text(r.order) + "," + priorities + "\n";
     }
   }
@@ -307,16 +300,31 @@ std::string rounds_csv(const Recorder& recorder) {
 
 namespace {
 
+/// printf-style formatting into a string of whatever length the values need.
+template <class... Args>
+std::string format_line(const char* format, Args... args) {
+  const int size = std::snprintf(nullptr, 0, format, args...);
+  std::string text(static_cast<std::size_t>(size), '\0');
+  std::snprintf(text.data(), text.size() + 1, format, args...);
+  return text;
+}
+
+/// Width of the tables' policy column: the longest policy name, at least 12 (plugins may register long names).
+int policy_column_width(const Recorder& recorder) {
+  std::size_t width = 12;
+  for (const PolicyRecord& record : recorder.policies()) width = std::max(width, record.policy.size());
+  return static_cast<int>(width);
+}
+
 /// The stdout table of the rounds mode: the mission's totals per policy.
 std::string rounds_table(const Scenario& scenario, const Recorder& recorder) {
   std::ostringstream out;
   out << scenario.name << ": " << scenario.nodes.size() << " nodes, seed " << scenario.seed << ", " << scenario.mission.rounds
       << " rounds every " << scenario.mission.round_interval_s << " s"
       << (scenario.training.engine == TrainingEngine::model ? ", learners trained in the model (no SimGrid)" : "") << "\n";
-  char line[256];
-  std::snprintf(line, sizeof line, "%-12s %8s %6s %12s %10s %7s %6s %6s %9s %6s %9s\n", "policy", "episodes", "rounds",
-                "revenue", "energy_kJ", "served", "failed", "swaps", "lost_kB", "alive", "mean_aoi_s");
-  out << line;
+  const int name_width = policy_column_width(recorder);
+  out << format_line("%-*s %8s %6s %12s %10s %7s %6s %6s %9s %6s %9s\n", name_width, "policy", "episodes", "rounds",
+      "revenue", "energy_kJ", "served", "failed", "swaps", "lost_kB", "alive", "mean_aoi_s");
   for (const PolicyRecord& record : recorder.policies()) {
     double revenue = 0.0, energy_j = 0.0, lost_bytes = 0.0, aoi_sum_s = 0.0;
     int served = 0, failed = 0, swaps = 0, aoi_count = 0;
@@ -332,11 +340,10 @@ std::string rounds_table(const Scenario& scenario, const Recorder& recorder) {
     }
     int alive = 0;
     for (const NodeReading& n : record.nodes_at_end) alive += n.alive;
-    std::snprintf(line, sizeof line, "%-12s %8zu %6zu %12.1f %10.3f %7d %6d %6d %9.1f %6d %9.1f%s\n", record.policy.c_str(),
-                  record.episodes.size(), record.rounds.size(), revenue, energy_j / 1000.0, served, failed, swaps,
-                  lost_bytes / 1000.0, alive, aoi_count > 0 ? aoi_sum_s / aoi_count : 0.0,
-                  record.interrupted ? "  (interrupted)" : "");
-    out << line;
+    out << format_line("%-*s %8zu %6zu %12.1f %10.3f %7d %6d %6d %9.1f %6d %9.1f%s\n", name_width, record.policy.c_str(),
+        record.episodes.size(), record.rounds.size(), revenue, energy_j / 1000.0, served, failed, swaps,
+        lost_bytes / 1000.0, alive, aoi_count > 0 ? aoi_sum_s / aoi_count : 0.0,
+        record.interrupted ? "  (interrupted)" : "");
   }
   return out.str();
 }
@@ -348,29 +355,25 @@ std::string comparison_table(const Scenario& scenario, const Recorder& recorder)
   std::ostringstream out;
   out << scenario.name << ": " << scenario.nodes.size() << " nodes, seed " << scenario.seed
       << (scenario.training.engine == TrainingEngine::model ? ", learners trained in the model (no SimGrid)" : "") << "\n";
-  char line[256];
-  std::snprintf(line, sizeof line, "%-12s %8s %12s %12s %10s %10s %10s  %s\n", "policy", "episodes", "revenue",
-                "disc_return", "energy_kJ", "distance_m", "duration_s", "order");
-  out << line;
+  const int name_width = policy_column_width(recorder);
+  out << format_line("%-*s %8s %12s %12s %10s %10s %10s  %s\n", name_width, "policy", "episodes", "revenue",
+      "disc_return", "energy_kJ", "distance_m", "duration_s", "order");
   std::string notes;
   for (const PolicyRecord& record : recorder.policies()) {
     if (record.interrupted) {
-      std::snprintf(line, sizeof line, "%-12s %8zu  interrupted: no evaluation\n", record.policy.c_str(),
-                    record.episodes.size());
-      out << line;
+      out << format_line("%-*s %8zu  interrupted: no evaluation\n", name_width, record.policy.c_str(),
+          record.episodes.size());
       continue;
     }
     for (const LegRecord& leg : record.evaluation.legs) {
       if (leg.failure == ServiceFailure::none) continue;
-      std::snprintf(line, sizeof line, "%s: node %d failed (%s), gave up at %.3f s\n", record.policy.c_str(), leg.node + 1,
-                    failure_name(leg.failure), leg.service_end_s);
-      notes += line;
+      notes += format_line("%s: node %d failed (%s), gave up at %.3f s\n", record.policy.c_str(), leg.node + 1,
+          failure_name(leg.failure), leg.service_end_s);
     }
     const EpisodeTotals& t = record.evaluation.totals;
-    std::snprintf(line, sizeof line, "%-12s %8zu %12.1f %12.1f %10.3f %10.1f %10.1f  %s\n", record.policy.c_str(),
-                  record.episodes.size(), t.revenue, t.discounted_return, t.energy_j / 1000.0, t.distance_m,
-                  t.duration_s, order_text(record.evaluation.order).c_str());
-    out << line;
+    out << format_line("%-*s %8zu %12.1f %12.1f %10.3f %10.1f %10.1f  %s\n", name_width, record.policy.c_str(),
+        record.episodes.size(), t.revenue, t.discounted_return, t.energy_j / 1000.0, t.distance_m,
+        t.duration_s, order_text(record.evaluation.order).c_str());
   }
   out << notes;
   return out.str();

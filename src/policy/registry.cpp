@@ -1,8 +1,8 @@
 #include "uavsim/policy/registry.hpp"
 
-#include <charconv>
 #include <cmath>
 
+#include "uavsim/common/number_text.hpp"
 #include "uavsim/common/errors.hpp"
 
 namespace uavsim {
@@ -10,13 +10,7 @@ namespace uavsim {
 namespace {
 
 std::string format_range(double min, double max) {
-  auto text = [](double v) {
-    if (std::isinf(v)) return std::string(v < 0 ? "-inf" : "inf");
-    char buffer[32];
-    auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
-    return std::string(buffer, end);
-  };
-  return "[" + text(min) + ", " + text(max) + "]";
+  return "[" + shortest_text(min) + ", " + shortest_text(max) + "]";
 }
 
 }  // namespace

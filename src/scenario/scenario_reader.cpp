@@ -5,7 +5,6 @@
 #include "uavsim/scenario/scenario_reader.hpp"
 
 #include <boost/program_options.hpp>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "uavsim/common/number_text.hpp"
 #include "default_scenario.hpp"
 
 namespace uavsim {
@@ -23,12 +23,6 @@ namespace po = boost::program_options;
 namespace {
 
 // ---- values -----------------------------------------------------------------------------------------
-
-std::string format_number(double v) {
-  char buffer[32];
-  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, end);
-}
 
 std::string trim(const std::string& s) {
   const auto first = s.find_first_not_of(" \t\r\n");
@@ -82,9 +76,9 @@ struct Bounds {
     return (min_open ? v > min : v >= min) && (max_open ? v < max : v <= max);
   }
   std::string describe() const {
-    if (std::isinf(max)) return std::string(min_open ? "> " : ">= ") + format_number(min);
-    if (std::isinf(min)) return std::string(max_open ? "< " : "<= ") + format_number(max);
-    return std::string("in ") + (min_open ? "(" : "[") + format_number(min) + ", " + format_number(max) +
+    if (std::isinf(max)) return std::string(min_open ? "> " : ">= ") + shortest_text(min);
+    if (std::isinf(min)) return std::string(max_open ? "< " : "<= ") + shortest_text(max);
+    return std::string("in ") + (min_open ? "(" : "[") + shortest_text(min) + ", " + shortest_text(max) +
            (max_open ? ")" : "]");
   }
 };
@@ -105,7 +99,7 @@ struct Setting {
 
 template <class Access>
 Setting real(std::string key, std::string help, Access access, Bounds bounds) {
-  auto show = [access](const Scenario& s) { return format_number(access(s)); };
+  auto show = [access](const Scenario& s) { return shortest_text(access(s)); };
   auto apply = [access, bounds, key](Scenario& s, const std::vector<std::string>& values) {
     const double v = parse_real(key, values.back());
     if (!bounds.contains(v)) throw SettingError(key, values.back(), "must be " + bounds.describe());
@@ -263,7 +257,7 @@ const std::vector<Setting>& settings() {
                  [](Scenario& s, const std::vector<std::string>& v) { s.platform_file = v.back(); }});
 
     t.push_back({"uav.start_m", "start and base of the UAV, 'x y' in metres",
-                 [](const Scenario& s) { return format_number(s.uav.start_m.x()) + " " + format_number(s.uav.start_m.y()); },
+                 [](const Scenario& s) { return shortest_text(s.uav.start_m.x()) + " " + shortest_text(s.uav.start_m.y()); },
                  [](Scenario& s, const std::vector<std::string>& v) { s.uav.start_m = parse_position("uav.start_m", v.back()); }});
     t.push_back(real("uav.speed_mps", "cruise speed V, m/s", [](auto& s) -> auto& { return s.uav.speed_mps; }, kPositive));
     t.push_back(real("uav.battery_j", "UAV battery capacity, J (P(0) x 18 min)",
@@ -321,7 +315,7 @@ const std::vector<Setting>& settings() {
                      [](auto& s) -> auto& { return s.node_settings.buffer_bytes; }, kPositive));
     t.push_back({"nodes.initial_j", "node charge at the start, J (default: full)",
                  [](const Scenario& s) {
-                   return std::isnan(s.node_settings.energy.initial_j) ? std::string() : format_number(s.node_settings.energy.initial_j);
+                   return std::isnan(s.node_settings.energy.initial_j) ? std::string() : shortest_text(s.node_settings.energy.initial_j);
                  },
                  [](Scenario& s, const std::vector<std::string>& v) {
                    const double j = parse_real("nodes.initial_j", v.back());
@@ -332,7 +326,7 @@ const std::vector<Setting>& settings() {
                  "residual fractions above which a node's priority is 1, 2, 3 (else 4): 'low medium high'",
                  [](const Scenario& s) {
                    const PriorityThresholds& p = s.node_settings.priority_thresholds;
-                   return format_number(p.low_above) + " " + format_number(p.medium_above) + " " + format_number(p.high_above);
+                   return shortest_text(p.low_above) + " " + shortest_text(p.medium_above) + " " + shortest_text(p.high_above);
                  },
                  [](Scenario& s, const std::vector<std::string>& v) {
                    const auto parts = split(v.back(), ' ');
@@ -559,9 +553,9 @@ Scenario read(const std::string& text, const std::string& source, const std::str
       const NodeEnergyParams energy = node_params(scenario, static_cast<int>(i)).energy;
       if (energy.initial_charge_j() > energy.capacity_j) {
         throw SettingError(scenario.nodes[i].overrides.count("initial_j") ? "nodes.node" : "nodes.initial_j",
-                           format_number(energy.initial_charge_j()),
+                           shortest_text(energy.initial_charge_j()),
                            "node-" + std::to_string(i + 1) + " would start with more than its battery holds (" +
-                               format_number(energy.capacity_j) + " J)");
+                               shortest_text(energy.capacity_j) + " J)");
       }
     }
     const EpsilonSchedule& epsilon = scenario.training.schedule.epsilon;

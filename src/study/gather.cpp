@@ -17,7 +17,7 @@ namespace uavsim {
 
 namespace fs = std::filesystem;
 using study_text::csv_field;
-using study_text::number;
+using study_text::shortest_text;
 
 namespace {
 
@@ -121,7 +121,7 @@ std::string runs_csv(const SweepSpec& spec, const std::vector<GatheredRow>& rows
   for (const GatheredRow& row : rows) {
     out += combination_columns(*row.run) + "," + std::to_string(row.run->effective_seed) + "," + csv_field(row.policy) +
            "," + std::to_string(row.episodes);
-    for (double v : row.metrics) out.append(",").append(number(v));
+    for (double v : row.metrics) out.append(",").append(shortest_text(v));
     out.append(",").append(csv_field(row.order)).append(",");
     out.append(csv_field(row.run->dir.lexically_relative(root).string())).append("\n");
   }
@@ -136,8 +136,8 @@ std::string summary_csv(const SweepSpec& spec, const std::vector<GatheredRow>& r
       const SampleSummary s = summarize_metric(group, m);
       if (s.n == 0) continue;  // a priority class that the scenario does not have
       out += combination_columns(*first.run) + "," + csv_field(first.policy) + "," + gathered_metrics()[m] + "," +
-             std::to_string(s.n) + "," + number(s.mean) + "," + number(s.stddev) + "," + number(s.ci_half_width) + "," +
-             number(s.ci_low()) + "," + number(s.ci_high()) + "\n";
+             std::to_string(s.n) + "," + shortest_text(s.mean) + "," + shortest_text(s.stddev) + "," + shortest_text(s.ci_half_width) + "," +
+             shortest_text(s.ci_low()) + "," + shortest_text(s.ci_high()) + "\n";
     }
   }
   return out;

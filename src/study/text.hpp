@@ -1,21 +1,16 @@
 #pragma once
 // Text helpers of the study tools: numbers that read back exactly, CSV fields, shell words.
 
-#include <charconv>
-#include <cmath>
+#include "uavsim/common/number_text.hpp"
+
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace uavsim::study_text {
 
-/// Shortest text that reads back as the same double; "nan" for NaN (as in episodes.csv).
-inline std::string number(double v) {
-  if (std::isnan(v)) return "nan";
-  char buffer[32];
-  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, end);
-}
+/// Numbers as everywhere else in uavsim: the shortest text that reads back as the same double.
+using uavsim::shortest_text;
 
 /// A CSV field (RFC 4180): quoted when it holds a comma, a quote or a line break.
 inline std::string csv_field(std::string_view text) {

@@ -6,10 +6,7 @@ set -uo pipefail
 uavsim=$1
 fixtures=$2
 source_dir=$3
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "$0")/../test_support.sh"
 good=$fixtures/fixture-good.so
 
 # The order of a policy's evaluation round in a summary.json, as "1 2 3".
@@ -29,6 +26,13 @@ grep -q 'fixture_index.order \[descending\]' <<<"$help_text" || fail "--help lac
 err=$("$uavsim" --policy=fixture-index 2>&1 >/dev/null)
 [[ $? -eq 2 ]] && grep -q "unknown policy 'fixture-index'" <<<"$err" || fail "without the plugin: $err"
 
+
+# The stdout table keeps its columns when a plugin's name is longer than the built-ins' (13 characters).
+table=$("$uavsim" --plugin="$good" --policy=greedy,fixture-index) || fail "table run exited $?"
+revenue_end=$(sed -n 2p <<<"$table" | awk '{print index($0, "revenue") + 5}')  # 0-based, last character
+while read -r row; do
+  [[ ${row:revenue_end:1} =~ [0-9] && ${row:revenue_end+1:1} == " " ]] || fail "column 'revenue' misaligned in: $row"
+done < <(tail -n +3 <<<"$table")
 # It runs, and its option is a key on the command line (both --plugin forms) and in a scenario file.
 "$uavsim" --plugin="$good" --policy=greedy,fixture-index --output="$work/default" || fail "run exited $?"
 [[ $(order_of "$work/default/summary.json" fixture-index) == "6 5 4 3 2 1" ]] ||
@@ -51,13 +55,7 @@ cp "$good" "$work/copy.so"
 check_bad() {
   local expect=$1
   shift
-  local err status
-  err=$("$uavsim" "$@" --policy=greedy --output="$work/bad" 2>&1 >/dev/null)
-  status=$?
-  [[ $status -eq 2 ]] || fail "$* exited $status, expected 2 ($err)"
-  [[ $(wc -l <<<"$err") -eq 1 ]] || fail "$*: stderr is not one line: $err"
-  grep -qF -- "$expect" <<<"$err" || fail "$*: '$err' lacks '$expect'"
-  [[ ! -e "$work/bad" ]] || fail "$*: wrote $work/bad"
+  expect_bad "$expect" "$work/bad" "$uavsim" "$@" --policy=greedy --output="$work/bad"
 }
 echo 'not a library' > "$work/text.so"
 check_bad "plugin '$work/none.so': no such file" --plugin="$work/none.so"
@@ -72,8 +70,4 @@ check_bad "registers no policy" --plugin="$fixtures/fixture-empty.so"
 check_bad "--plugin needs a path" --plugin=
 check_bad "--plugin needs a path" --plugin
 
-if ((failures)); then
-  echo "$failures failure(s)"
-  exit 1
-fi
-echo "all plugin checks passed"
+finish "plugin"
