@@ -44,6 +44,9 @@ add_test(NAME sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TAR
 
 # scripts/reproduce-paper, reduced, and the committed results in sync with their data.
 add_test(NAME reproduce_paper COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})
+# scripts/reproduce-dynamics, reduced, and docs/dynamics.md in sync with its data.
+add_test(NAME reproduce_dynamics COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_dynamics_test.sh $<TARGET_FILE:uavsim>
+         ${PROJECT_SOURCE_DIR})
 
 # uavsim sweep --engine=slurm against a single-node Slurm that the test starts (skips without root or Slurm).
 add_test(NAME slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})

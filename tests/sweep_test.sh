@@ -60,6 +60,29 @@ assert {(s["combination"], s["policy"]) for s in summary} == {
     (f"revenue.w1={w}", p) for w in ("30", "30000") for p in ("greedy", "double-q")}
 sweep = json.load(open(f"{work}/s/sweep.json"))
 assert len(sweep["runs"]) == 8 and sweep["vary"] == [{"key": "revenue.w1", "values": ["30", "30000"]}]
+assert "nodes_alive" not in rows[0], "an episodes-mode sweep has mission columns"
+PY
+
+# ---- a rounds-mode sweep gathers the mission's totals, the rounds' own metrics included -------------------
+mission=(sweep "$source_dir/scenarios/dynamic-priorities.ini" --output="$work/m" --seeds 1-2 --jobs 2
+         --policy=greedy,double-q "${quick[@]}" --mission.rounds=12 --mission.replan_episodes=200
+         --nodes.generation_bps=8 --nodes.buffer_bytes=400)
+"$uavsim" "${mission[@]}" >/dev/null 2>"$work/err.txt" || fail "rounds sweep exited $?: $(cat "$work/err.txt")"
+/usr/bin/python3 - "$work" <<'PY' || fail "the rounds sweep's gathered numbers differ from its runs' mission_totals"
+import csv, json, sys
+work = sys.argv[1]
+rows = list(csv.DictReader(open(f"{work}/m/runs.csv")))
+assert len(rows) == 4, len(rows)
+for row in rows:
+    run = next(r for r in json.load(open(f"{work}/m/{row['run_dir']}/summary.json"))["runs"] if r["policy"] == row["policy"])
+    t = run["mission_totals"]
+    for m in ("revenue", "energy_j", "served", "failures", "battery_swaps", "collected_bytes", "lost_bytes",
+              "nodes_alive", "mean_age_of_information_s"):
+        assert float(row[m]) == t[m], (row["policy"], row["seed"], m, row[m], t[m])
+    assert t["rounds"] == 12 and t["served"] + t["failures"] == sum(len(r["order"]) for r in run["rounds"])
+    assert t["lost_bytes"] > 0, "the 400-byte buffers should overflow between rounds"
+metrics = {s["metric"] for s in csv.DictReader(open(f"{work}/m/summary.csv"))}
+assert {"nodes_alive", "lost_bytes", "mean_age_of_information_s", "battery_swaps"} <= metrics, metrics
 PY
 
 # ---- resume: only the run whose output is gone runs again -------------------------------------------------

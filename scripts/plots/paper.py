@@ -12,8 +12,6 @@ paper's; every other number comes from uavsim's outputs.
 """
 
 import argparse
-import csv
-import math
 import os
 import shutil
 import statistics
@@ -25,6 +23,7 @@ import delay_energy
 import learning_curves
 import trajectories
 import uavsim_results as ur
+from uavsim_results import ci, write_csv, write_or_check
 
 # Quoted from the paper (Sec. IV-B), for comparison only: energies of scenario 2, on its unpublished layout.
 PAPER_ENERGY_KJ = {"DQL1": 33.5, "DQL2": 24.3, "DQL3": 22.6}
@@ -36,12 +35,6 @@ README_END = "<!-- results:end -->"
 
 
 # ---- figures and data ---------------------------------------------------------------------------------
-
-def write_csv(path, header, rows):
-    with open(path, "w", newline="") as f:
-        w = csv.writer(f, lineterminator="\n")
-        w.writerow(header)
-        w.writerows(rows)
 
 
 def layout_rows(run_dir):
@@ -111,15 +104,6 @@ class Data:
         self.layout = {name: {int(r["node"]): int(r["priority"]) for r in ur.read_csv(os.path.join(d, f"{name}-layout.csv"))}
                        for name in ("scenario1", "scenario2")}
 
-
-def ci(stat, scale=1.0, digits=1):
-    if stat is None:
-        return "—"
-    mean = stat["mean"] * scale
-    half = stat["ci95_half_width"] * scale
-    if math.isnan(half):
-        return f"{mean:.{digits}f}"
-    return f"{mean:.{digits}f} ± {half:.{digits}f}"
 
 
 def common_order(rows):
@@ -339,25 +323,10 @@ def render(args):
     target = os.path.join(args.results, "results.md")
     failures += write_or_check(target, results_md, args.check)
     if args.readme:
-        with open(args.readme) as f:
-            readme = f.read()
-        if README_BEGIN not in readme or README_END not in readme:
-            raise SystemExit(f"{args.readme}: no results block ({README_BEGIN} ... {README_END})")
-        before, rest = readme.split(README_BEGIN, 1)
-        _, after = rest.split(README_END, 1)
-        failures += write_or_check(args.readme, before + block + after, args.check)
+        failures += write_or_check(args.readme, ur.replace_block(args.readme, README_BEGIN, README_END, block),
+                                   args.check)
     if failures:
         raise SystemExit("out of date (run scripts/reproduce-paper): " + ", ".join(failures))
-
-
-def write_or_check(path, text, check):
-    if check:
-        with open(path) as f:
-            return [] if f.read() == text else [path]
-    with open(path, "w") as f:
-        f.write(text)
-    print(path)
-    return []
 
 
 def main():

@@ -7,6 +7,7 @@ knows a result.
 
 import csv
 import json
+import math
 import os
 
 import matplotlib
@@ -139,3 +140,46 @@ def moving_average(values, window):
         if i >= window - 1:
             out.append(total / window)
     return out
+
+
+# ---- tables and generated documents -------------------------------------------------------------------
+
+def write_csv(path, header, rows):
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f, lineterminator="\n")
+        w.writerow(header)
+        w.writerows(rows)
+
+
+def ci(stat, scale=1.0, digits=1):
+    """A summary.csv row as "mean ± half-width" (the 95% CI), "—" for none, the mean alone for n = 1."""
+    if stat is None:
+        return "—"
+    mean = stat["mean"] * scale
+    half = stat["ci95_half_width"] * scale
+    if math.isnan(half):
+        return f"{mean:.{digits}f}"
+    return f"{mean:.{digits}f} ± {half:.{digits}f}"
+
+
+def write_or_check(path, text, check):
+    """Writes TEXT to PATH, or with check compares them; returns [PATH] if they differ."""
+    if check:
+        with open(path) as f:
+            return [] if f.read() == text else [path]
+    with open(path, "w") as f:
+        f.write(text)
+    print(path)
+    return []
+
+
+def replace_block(path, begin, end, block):
+    """The text of PATH with everything from the line BEGIN to the line END replaced by BLOCK (which holds
+    both markers)."""
+    with open(path) as f:
+        text = f.read()
+    if begin not in text or end not in text:
+        raise SystemExit(f"{path}: no generated block ({begin} ... {end})")
+    before, rest = text.split(begin, 1)
+    _, after = rest.split(end, 1)
+    return before + block + after

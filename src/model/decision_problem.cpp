@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include "uavsim/common/number_text.hpp"
+#include "uavsim/common/text.hpp"
 #include "uavsim/common/errors.hpp"
 
 namespace uavsim {

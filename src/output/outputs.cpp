@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "uavsim/common/number_text.hpp"
+#include "uavsim/common/text.hpp"
 #include "uavsim/output/atomic_file.hpp"
 
 namespace uavsim {
@@ -103,60 +103,75 @@ nlohmann::json round_json(const RoundRecord& r) {
 
 /// The rounds mode's totals over every round, with the keys of an evaluation where they mean the same:
 /// sums of revenue, return, energy, distance and duration (flights home included), each node's mean
-/// service delay over the rounds it was served in, and mean delays by planned priority.
-nlohmann::json mission_totals_json(const PolicyRecord& record, int node_count) {
-  double revenue = 0.0, discounted = 0.0, energy_j = 0.0, distance_m = 0.0, duration_s = 0.0;
-  double collected = 0.0, lost = 0.0;
-  int served = 0, failures = 0, swaps = 0;
-  std::vector<double> delay_sum_s(node_count, 0.0);
-  std::vector<int> delay_count(node_count, 0);
+/// service delay over the rounds it was served in, mean delays by planned priority, and the age of
+/// information averaged over every node of every round. One computation for summary.json and the table.
+struct MissionTotals {
+  double revenue = 0.0, discounted_return = 0.0, energy_j = 0.0, distance_m = 0.0, duration_s = 0.0;
+  double collected_bytes = 0.0, lost_bytes = 0.0;
+  int served = 0, failures = 0, battery_swaps = 0, nodes_alive = 0;
+  double age_sum_s = 0.0;
+  int age_count = 0;
+  std::vector<double> delay_sum_s;
+  std::vector<int> delay_count;
   double class_sum_s[kMaxPriority + 1] = {};
   int class_count[kMaxPriority + 1] = {};
-  for (const RoundRecord& r : record.rounds) {
-    revenue += r.totals.revenue;
-    discounted += r.totals.discounted_return;
-    energy_j += r.totals.energy_j + r.home_energy_j;
-    distance_m += r.totals.distance_m + r.home_distance_m;
-    duration_s += r.totals.duration_s + r.home_s;
-    served += r.totals.decisions - r.totals.failures;
-    failures += r.totals.failures;
-    swaps += r.totals.battery_swaps;
-    collected += r.collected_bytes;
-    lost += r.lost_bytes;
-    for (int i = 0; i < node_count && i < static_cast<int>(r.service_delay_s.size()); ++i) {
-      if (std::isnan(r.service_delay_s[i])) continue;
-      delay_sum_s[i] += r.service_delay_s[i];
-      ++delay_count[i];
-      const int p = r.planned_priority[i];
-      if (p >= 1 && p <= kMaxPriority) {
-        class_sum_s[p] += r.service_delay_s[i];
-        ++class_count[p];
+
+  MissionTotals(const PolicyRecord& record, int node_count) : delay_sum_s(node_count, 0.0), delay_count(node_count, 0) {
+    for (const RoundRecord& r : record.rounds) {
+      revenue += r.totals.revenue;
+      discounted_return += r.totals.discounted_return;
+      energy_j += r.totals.energy_j + r.home_energy_j;
+      distance_m += r.totals.distance_m + r.home_distance_m;
+      duration_s += r.totals.duration_s + r.home_s;
+      served += r.totals.decisions - r.totals.failures;
+      failures += r.totals.failures;
+      battery_swaps += r.totals.battery_swaps;
+      collected_bytes += r.collected_bytes;
+      lost_bytes += r.lost_bytes;
+      for (double a : r.age_of_information_s) age_sum_s += a;
+      age_count += static_cast<int>(r.age_of_information_s.size());
+      for (int i = 0; i < node_count && i < static_cast<int>(r.service_delay_s.size()); ++i) {
+        if (std::isnan(r.service_delay_s[i])) continue;
+        delay_sum_s[i] += r.service_delay_s[i];
+        ++delay_count[i];
+        const int p = r.planned_priority[i];
+        if (p >= 1 && p <= kMaxPriority) {
+          class_sum_s[p] += r.service_delay_s[i];
+          ++class_count[p];
+        }
       }
     }
+    for (const NodeReading& n : record.nodes_at_end) nodes_alive += n.alive;
   }
+
+  /// Mean age of information over every node of every round (0 without rounds).
+  double mean_age_of_information_s() const { return age_count > 0 ? age_sum_s / age_count : 0.0; }
+};
+
+nlohmann::json mission_totals_json(const PolicyRecord& record, int node_count) {
+  const MissionTotals t(record, node_count);
   nlohmann::json delays = nlohmann::json::array();
   for (int i = 0; i < node_count; ++i) {
-    delays.push_back(delay_count[i] > 0 ? nlohmann::json(delay_sum_s[i] / delay_count[i]) : nlohmann::json());
+    delays.push_back(t.delay_count[i] > 0 ? nlohmann::json(t.delay_sum_s[i] / t.delay_count[i]) : nlohmann::json());
   }
   nlohmann::json by_priority = nlohmann::json::object();
   for (int p = 1; p <= kMaxPriority; ++p) {
-    if (class_count[p] > 0) by_priority[std::to_string(p)] = class_sum_s[p] / class_count[p];
+    if (t.class_count[p] > 0) by_priority[std::to_string(p)] = t.class_sum_s[p] / t.class_count[p];
   }
-  int alive = 0;
-  for (const NodeReading& n : record.nodes_at_end) alive += n.alive;
   return {{"rounds", record.rounds.size()},
           {"order", nlohmann::json::array()},
-          {"revenue", revenue},
-          {"discounted_return", discounted},
-          {"energy_j", energy_j},
-          {"distance_m", distance_m},
-          {"duration_s", duration_s},
-          {"served", served},
-          {"failures", failures},
-          {"battery_swaps", swaps},
-          {"collected_bytes", collected},
-          {"lost_bytes", lost},
-          {"nodes_alive", alive},
+          {"revenue", t.revenue},
+          {"discounted_return", t.discounted_return},
+          {"energy_j", t.energy_j},
+          {"distance_m", t.distance_m},
+          {"duration_s", t.duration_s},
+          {"served", t.served},
+          {"failures", t.failures},
+          {"battery_swaps", t.battery_swaps},
+          {"collected_bytes", t.collected_bytes},
+          {"lost_bytes", t.lost_bytes},
+          {"nodes_alive", t.nodes_alive},
+          {"mean_age_of_information_s", t.mean_age_of_information_s()},
           {"service_delay_s", delays},
           {"mean_delay_s_by_priority", by_priority}};
 }
@@ -300,15 +315,6 @@ std::string rounds_csv(const Recorder& recorder) {
 
 namespace {
 
-/// printf-style formatting into a string of whatever length the values need.
-template <class... Args>
-std::string format_line(const char* format, Args... args) {
-  const int size = std::snprintf(nullptr, 0, format, args...);
-  std::string text(static_cast<std::size_t>(size), '\0');
-  std::snprintf(text.data(), text.size() + 1, format, args...);
-  return text;
-}
-
 /// Width of the tables' policy column: the longest policy name, at least 12 (plugins may register long names).
 int policy_column_width(const Recorder& recorder) {
   std::size_t width = 12;
@@ -323,26 +329,13 @@ std::string rounds_table(const Scenario& scenario, const Recorder& recorder) {
       << " rounds every " << scenario.mission.round_interval_s << " s"
       << (scenario.training.engine == TrainingEngine::model ? ", learners trained in the model (no SimGrid)" : "") << "\n";
   const int name_width = policy_column_width(recorder);
-  out << format_line("%-*s %8s %6s %12s %10s %7s %6s %6s %9s %6s %9s\n", name_width, "policy", "episodes", "rounds",
+  out << format_text("%-*s %8s %6s %12s %10s %7s %6s %6s %9s %6s %9s\n", name_width, "policy", "episodes", "rounds",
       "revenue", "energy_kJ", "served", "failed", "swaps", "lost_kB", "alive", "mean_aoi_s");
   for (const PolicyRecord& record : recorder.policies()) {
-    double revenue = 0.0, energy_j = 0.0, lost_bytes = 0.0, aoi_sum_s = 0.0;
-    int served = 0, failed = 0, swaps = 0, aoi_count = 0;
-    for (const RoundRecord& r : record.rounds) {
-      revenue += r.totals.revenue;
-      energy_j += r.totals.energy_j + r.home_energy_j;
-      served += r.totals.decisions - r.totals.failures;
-      failed += r.totals.failures;
-      swaps += r.totals.battery_swaps;
-      lost_bytes += r.lost_bytes;
-      for (double a : r.age_of_information_s) aoi_sum_s += a;
-      aoi_count += static_cast<int>(r.age_of_information_s.size());
-    }
-    int alive = 0;
-    for (const NodeReading& n : record.nodes_at_end) alive += n.alive;
-    out << format_line("%-*s %8zu %6zu %12.1f %10.3f %7d %6d %6d %9.1f %6d %9.1f%s\n", name_width, record.policy.c_str(),
-        record.episodes.size(), record.rounds.size(), revenue, energy_j / 1000.0, served, failed, swaps,
-        lost_bytes / 1000.0, alive, aoi_count > 0 ? aoi_sum_s / aoi_count : 0.0,
+    const MissionTotals t(record, static_cast<int>(scenario.nodes.size()));
+    out << format_text("%-*s %8zu %6zu %12.1f %10.3f %7d %6d %6d %9.1f %6d %9.1f%s\n", name_width, record.policy.c_str(),
+        record.episodes.size(), record.rounds.size(), t.revenue, t.energy_j / 1000.0, t.served, t.failures,
+        t.battery_swaps, t.lost_bytes / 1000.0, t.nodes_alive, t.mean_age_of_information_s(),
         record.interrupted ? "  (interrupted)" : "");
   }
   return out.str();
@@ -356,22 +349,22 @@ std::string comparison_table(const Scenario& scenario, const Recorder& recorder)
   out << scenario.name << ": " << scenario.nodes.size() << " nodes, seed " << scenario.seed
       << (scenario.training.engine == TrainingEngine::model ? ", learners trained in the model (no SimGrid)" : "") << "\n";
   const int name_width = policy_column_width(recorder);
-  out << format_line("%-*s %8s %12s %12s %10s %10s %10s  %s\n", name_width, "policy", "episodes", "revenue",
+  out << format_text("%-*s %8s %12s %12s %10s %10s %10s  %s\n", name_width, "policy", "episodes", "revenue",
       "disc_return", "energy_kJ", "distance_m", "duration_s", "order");
   std::string notes;
   for (const PolicyRecord& record : recorder.policies()) {
     if (record.interrupted) {
-      out << format_line("%-*s %8zu  interrupted: no evaluation\n", name_width, record.policy.c_str(),
+      out << format_text("%-*s %8zu  interrupted: no evaluation\n", name_width, record.policy.c_str(),
           record.episodes.size());
       continue;
     }
     for (const LegRecord& leg : record.evaluation.legs) {
       if (leg.failure == ServiceFailure::none) continue;
-      notes += format_line("%s: node %d failed (%s), gave up at %.3f s\n", record.policy.c_str(), leg.node + 1,
+      notes += format_text("%s: node %d failed (%s), gave up at %.3f s\n", record.policy.c_str(), leg.node + 1,
           failure_name(leg.failure), leg.service_end_s);
     }
     const EpisodeTotals& t = record.evaluation.totals;
-    out << format_line("%-*s %8zu %12.1f %12.1f %10.3f %10.1f %10.1f  %s\n", name_width, record.policy.c_str(),
+    out << format_text("%-*s %8zu %12.1f %12.1f %10.3f %10.1f %10.1f  %s\n", name_width, record.policy.c_str(),
         record.episodes.size(), t.revenue, t.discounted_return, t.energy_j / 1000.0, t.distance_m,
         t.duration_s, order_text(record.evaluation.order).c_str());
   }

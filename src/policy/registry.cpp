@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "uavsim/common/number_text.hpp"
+#include "uavsim/common/text.hpp"
 #include "uavsim/common/errors.hpp"
 
 namespace uavsim {

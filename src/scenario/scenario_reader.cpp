@@ -13,7 +13,7 @@
 #include <set>
 #include <sstream>
 
-#include "uavsim/common/number_text.hpp"
+#include "uavsim/common/text.hpp"
 #include "default_scenario.hpp"
 
 namespace uavsim {

@@ -1,8 +1,10 @@
 #include "study/gather.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -22,6 +24,20 @@ using study_text::shortest_text;
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// The rounds mode's metrics, the keys of summary.json's mission_totals that an evaluation has not.
+constexpr const char* kMissionMetrics[] = {"served",     "failures",    "battery_swaps",
+                                           "collected_bytes", "lost_bytes", "nodes_alive",
+                                           "mean_age_of_information_s"};
+constexpr std::size_t kMissionMetricCount = std::size(kMissionMetrics);
+
+/// Whether any row came from a rounds-mode run (only then has runs.csv the mission's columns).
+bool any_mission(const std::vector<GatheredRow>& rows) {
+  for (const GatheredRow& row : rows) {
+    if (row.mission) return true;
+  }
+  return false;
+}
 
 double number_or_nan(const nlohmann::json& value) { return value.is_number() ? value.get<double>() : kNaN; }
 
@@ -64,6 +80,7 @@ const std::vector<std::string>& gathered_metrics() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> n{"revenue", "discounted_return", "energy_j", "distance_m", "duration_s", "mean_delay_s"};
     for (int p = 1; p <= kMaxPriority; ++p) n.push_back("mean_delay_s_p" + std::to_string(p));
+    for (const char* m : kMissionMetrics) n.emplace_back(m);
     return n;
   }();
   return names;
@@ -79,10 +96,11 @@ std::vector<GatheredRow> gather_runs(const std::vector<SweepRun>& runs) {
       summary = nlohmann::json::parse(in);
       for (const nlohmann::json& policy_run : summary.at("runs")) {
         // The evaluation round, or in the rounds mode the mission's totals (the same keys).
-        const nlohmann::json& e =
-            policy_run.contains("mission_totals") ? policy_run.at("mission_totals") : policy_run.at("evaluation");
+        const bool mission = policy_run.contains("mission_totals");
+        const nlohmann::json& e = mission ? policy_run.at("mission_totals") : policy_run.at("evaluation");
         GatheredRow row;
         row.run = &run;
+        row.mission = mission;
         row.policy = policy_run.at("policy").get<std::string>();
         row.episodes = policy_run.at("episodes").get<long long>();
         for (const nlohmann::json& node : e.at("order")) {
@@ -104,6 +122,7 @@ std::vector<GatheredRow> gather_runs(const std::vector<SweepRun>& runs) {
           const std::string key = std::to_string(p);
           row.metrics.push_back(by_priority.contains(key) ? number_or_nan(by_priority[key]) : kNaN);
         }
+        for (const char* m : kMissionMetrics) row.metrics.push_back(mission ? number_or_nan(e.at(m)) : kNaN);
         rows.push_back(std::move(row));
       }
     } catch (const nlohmann::json::exception& e) {
@@ -114,14 +133,16 @@ std::vector<GatheredRow> gather_runs(const std::vector<SweepRun>& runs) {
 }
 
 std::string runs_csv(const SweepSpec& spec, const std::vector<GatheredRow>& rows) {
+  // A sweep without rounds-mode runs has no mission columns, rather than columns of nan.
+  const std::size_t columns = gathered_metrics().size() - (any_mission(rows) ? 0 : kMissionMetricCount);
   std::string out = combination_header(spec) + ",seed,policy,episodes";
-  for (const std::string& m : gathered_metrics()) out.append(",").append(m);
+  for (std::size_t m = 0; m < columns; ++m) out.append(",").append(gathered_metrics()[m]);
   out += ",order,run_dir\n";
   const fs::path root = fs::absolute(spec.output_dir).lexically_normal();
   for (const GatheredRow& row : rows) {
     out += combination_columns(*row.run) + "," + std::to_string(row.run->effective_seed) + "," + csv_field(row.policy) +
            "," + std::to_string(row.episodes);
-    for (double v : row.metrics) out.append(",").append(shortest_text(v));
+    for (std::size_t m = 0; m < columns; ++m) out.append(",").append(shortest_text(row.metrics[m]));
     out.append(",").append(csv_field(row.order)).append(",");
     out.append(csv_field(row.run->dir.lexically_relative(root).string())).append("\n");
   }
@@ -144,29 +165,24 @@ std::string summary_csv(const SweepSpec& spec, const std::vector<GatheredRow>& r
 }
 
 std::string summary_table(const std::vector<GatheredRow>& rows) {
-  std::size_t width = 11;
-  for (const GatheredRow& row : rows) width = std::max(width, row.run->combination.size());
-  std::string out;
-  char line[512];
-  std::snprintf(line, sizeof line, "%-*s  %-10s %3s  %24s  %20s\n", static_cast<int>(width), "combination", "policy", "n",
-                "revenue (95% CI)", "energy_kJ (95% CI)");
-  out += line;
+  std::size_t width = 11, policy_width = 10;
+  for (const GatheredRow& row : rows) {
+    width = std::max(width, row.run->combination.size());
+    policy_width = std::max(policy_width, row.policy.size());
+  }
+  const int w = static_cast<int>(width), pw = static_cast<int>(policy_width);
+  std::string out = format_text("%-*s  %-*s %3s  %24s  %20s\n", w, "combination", pw, "policy", "n", "revenue (95% CI)",
+                                "energy_kJ (95% CI)");
   auto with_ci = [](const SampleSummary& s, double scale, int decimals) {
-    char text[64];
-    if (std::isnan(s.ci_half_width)) {
-      std::snprintf(text, sizeof text, "%.*f", decimals, s.mean * scale);
-    } else {
-      std::snprintf(text, sizeof text, "%.*f +- %.*f", decimals, s.mean * scale, decimals, s.ci_half_width * scale);
-    }
-    return std::string(text);
+    if (std::isnan(s.ci_half_width)) return format_text("%.*f", decimals, s.mean * scale);
+    return format_text("%.*f +- %.*f", decimals, s.mean * scale, decimals, s.ci_half_width * scale);
   };
   for (const auto& group : groups_of(rows)) {
     const SampleSummary revenue = summarize_metric(group, 0);
     const SampleSummary energy = summarize_metric(group, 2);
-    std::snprintf(line, sizeof line, "%-*s  %-10s %3d  %24s  %20s\n", static_cast<int>(width),
-                  group.front()->run->combination.c_str(), group.front()->policy.c_str(), revenue.n,
-                  with_ci(revenue, 1.0, 1).c_str(), with_ci(energy, 1e-3, 3).c_str());
-    out += line;
+    out += format_text("%-*s  %-*s %3d  %24s  %20s\n", w, group.front()->run->combination.c_str(), pw,
+                       group.front()->policy.c_str(), revenue.n, with_ci(revenue, 1.0, 1).c_str(),
+                       with_ci(energy, 1e-3, 3).c_str());
   }
   return out;
 }

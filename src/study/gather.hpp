@@ -18,12 +18,15 @@ struct GatheredRow {
   const SweepRun* run = nullptr;
   std::string policy;
   long long episodes = 0;
+  bool mission = false;         ///< from a rounds-mode run: its mission_totals, not an evaluation
   std::string order;            ///< 1-based nodes in service order, space-separated
   std::vector<double> metrics;  ///< in gathered_metrics() order; NaN where the run has no value
 };
 
 /// The metric columns: revenue, discounted_return, energy_j, distance_m, duration_s, mean_delay_s (over the
-/// served nodes), mean_delay_s_p1 .. mean_delay_s_p4 (per priority class; NaN if the class is absent).
+/// served nodes), mean_delay_s_p1 .. mean_delay_s_p4 (per priority class; NaN if the class is absent);
+/// then the rounds mode's served, failures, battery_swaps, collected_bytes, lost_bytes, nodes_alive and
+/// mean_age_of_information_s (NaN for a run in the episodes mode).
 const std::vector<std::string>& gathered_metrics();
 
 /// Reads every run's summary.json, in run order. Throws std::runtime_error naming a file it cannot read.

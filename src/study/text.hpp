@@ -1,7 +1,7 @@
 #pragma once
 // Text helpers of the study tools: numbers that read back exactly, CSV fields, shell words.
 
-#include "uavsim/common/number_text.hpp"
+#include "uavsim/common/text.hpp"
 
 #include <string>
 #include <string_view>
