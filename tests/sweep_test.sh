@@ -84,6 +84,11 @@ for row in rows:
 metrics = {s["metric"] for s in csv.DictReader(open(f"{work}/m/summary.csv"))}
 assert {"nodes_alive", "lost_bytes", "mean_age_of_information_s", "battery_swaps"} <= metrics, metrics
 PY
+# A rounds-mode run without its rounds.csv is incomplete: resuming runs it again, and only it.
+rm "$work/m/runs/base/seed-2/rounds.csv"
+"$uavsim" "${mission[@]}" >/dev/null 2>"$work/err.txt" || fail "resumed rounds sweep exited $?"
+grep -q '2 runs, 1 complete; running 1 ' "$work/err.txt" || fail "rounds resume: $(cat "$work/err.txt")"
+[[ -s "$work/m/runs/base/seed-2/rounds.csv" ]] || fail "rounds resume: rounds.csv not written again"
 
 # ---- resume: only the run whose output is gone runs again -------------------------------------------------
 cp "$work/s/runs.csv" "$work/runs-before.csv"

@@ -2,7 +2,7 @@
 // Progress of long work on stderr: a bar with the count, the rate and the time left, redrawn in place
 // at most ~10 times a second, and only when stderr is a terminal (a log file or a pipe gets nothing).
 //
-//   double-q  [###########...................]  3012/8000  38%  11.9k episodes/s  ETA 0:00
+//   double-q  [############..................]  43272/100000  43%  43.3k episodes/s  ETA 0:01   (README: the command)
 
 #include <chrono>
 #include <functional>

@@ -675,17 +675,22 @@ std::string help_text() {
          "Scenario keys (default in brackets):\n";
   const Scenario defaults;
   std::string section;
-  for (const Setting& s : settings()) {
-    const auto dot = s.key.find('.');
-    const std::string this_section = dot == std::string::npos ? "" : s.key.substr(0, dot);
+  // A key's [section] heading, when it starts a new one (the policies' keys have sections of their own).
+  auto heading = [&out, &section](const std::string& key) {
+    const auto dot = key.find('.');
+    const std::string this_section = dot == std::string::npos ? "" : key.substr(0, dot);
     if (this_section != section) {
       section = this_section;
       out << "  [" << section << "]\n";
     }
+  };
+  for (const Setting& s : settings()) {
+    heading(s.key);
     const std::string value = s.show(defaults);
     out << "    " << s.key << (value.empty() ? "" : " [" + value + "]") << "\n        " << s.help << "\n";
   }
   for (const auto& [key, option] : policy_keys()) {
+    heading(key);
     out << "    " << key << " [" << option->default_value << "]\n        " << option->help << "\n";
   }
   return out.str();
@@ -697,7 +702,7 @@ std::string policy_help_text() {
     out << info->name << "\n    " << info->summary << "\n";
     for (const PolicyOption& option : info->options) {
       out << "    [" << PolicyRegistry::section_of(info->name) << "] " << option.key << " = " << option.default_value
-          << ": " << option.help << "\n";
+          << " (the default)\n        " << option.help << "\n";
     }
   }
   return out.str();

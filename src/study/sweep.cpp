@@ -253,12 +253,15 @@ bool run_complete(const SweepRun& run) {
   if (read_text(run.dir / "command.txt") != run.spec) return false;
   // A run stopped by SIGINT or SIGTERM writes its outputs too, and says so (docs/reliability.md).
   const nlohmann::json summary = nlohmann::json::parse(read_text(run.dir / "summary.json"), nullptr, false);
-  return summary.is_object() && !summary.value("interrupted", false);
+  if (!summary.is_object() || summary.value("interrupted", false)) return false;
+  // A rounds-mode run also writes rounds.csv (before summary.json).
+  std::error_code ec;
+  return summary.value("mission", "episodes") != "rounds" || fs::is_regular_file(run.dir / "rounds.csv", ec);
 }
 
 void prepare_run(const SweepRun& run) {
   fs::create_directories(run.dir);
-  for (const char* stale : {"summary.json", "episodes.csv", "trajectory.csv", "log.txt", "exit_status"}) {
+  for (const char* stale : {"summary.json", "episodes.csv", "trajectory.csv", "rounds.csv", "log.txt", "exit_status"}) {
     fs::remove(run.dir / stale);
   }
   write_file_atomically(run.dir / "command.txt", run.spec);
