@@ -85,6 +85,19 @@ TEST(Simulation, ZeroDataEqualsTheAnalyticModel) {
   for (const LegRecord& leg : simulated.policies()[0].evaluation.legs) EXPECT_EQ(leg.service_end_s, leg.arrive_s);
 }
 
+TEST(Simulation, RunAgainStartsOverAndRepeatsTheFirstRun) {
+  const Scenario scenario = paper_scenario({"policy=greedy,double-q,q-learning", "training.episodes=400",
+                                            "training.epsilon_hold=50", "training.epsilon_zero=300"});
+  Simulation simulation(scenario, {});
+  const Recorder first = simulation.run();
+  const Recorder second = simulation.run();  // fresh policies and records, not more training of the same
+  ASSERT_EQ(second.policies().size(), 3u);
+  for (const PolicyRecord& record : second.policies()) {
+    EXPECT_EQ(record.episodes.size(), record.policy == "greedy" ? 0u : 400u) << record.policy;
+  }
+  expect_same_records(second, first);
+}
+
 TEST(Simulation, HoverLastsTheUploadExactly) {
   const double bytes = 12345.0;
   const Scenario scenario = paper_scenario({"policy=greedy,double-q", "training.episodes=300", "training.epsilon_hold=100",

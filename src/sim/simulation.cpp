@@ -64,6 +64,14 @@ Simulation::Simulation(const Scenario& scenario, const std::vector<std::string>&
 Simulation::~Simulation() = default;
 
 const Recorder& Simulation::run(TrainingMonitor* monitor) {
+  // Run again, the simulation starts over as a fresh one would (only its clock goes on): new policies from
+  // the same seeds, new records. Without this a second run would go on learning and add to the records.
+  if (ran_) {
+    runs_.clear();
+    recorder_ = Recorder();
+    runs_ = make_policy_runs(scenario_, *problem_, recorder_);
+  }
+  ran_ = true;
 
   std::vector<SensorNode*> nodes;
   for (auto& node : nodes_) {

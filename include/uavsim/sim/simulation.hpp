@@ -34,7 +34,9 @@ class Simulation {
   const DecisionProblem& problem() const { return *problem_; }
 
   /// Runs every policy of the scenario in the simulation and returns what was recorded. Throws what a
-  /// policy threw (InputError, SettingError), or std::runtime_error if the simulation deadlocked.
+  /// policy threw (InputError, SettingError), or std::runtime_error if the simulation deadlocked. Called
+  /// again, it starts over with fresh policies and records (the previous ones are gone) and gives the
+  /// same results, on a simulated clock that goes on.
   const Recorder& run(TrainingMonitor* monitor = nullptr);
 
   /// The scenario's policies, built and ready: load learned tables into them before run() (--policy-in),
@@ -49,6 +51,7 @@ class Simulation {
   std::vector<std::unique_ptr<SensorNode>> nodes_;
   Recorder recorder_;
   std::vector<PolicyRun> runs_;
+  bool ran_ = false;  // run() has been called: the next one starts over
 };
 
 }  // namespace uavsim
