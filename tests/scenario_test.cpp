@@ -247,6 +247,33 @@ TEST(CommandLine, PlatformPathsAreRelativeToTheScenarioFile) {
   EXPECT_EQ(parse_command_line({dir + "/s.ini", "--platform=other.xml"}).scenario.platform_file, "other.xml");
 }
 
+TEST(CommandLine, PluginLinesAreLoadedRelativeToTheScenarioFileFirst) {
+  const std::string dir = ::testing::TempDir() + "uavsim-plugin-lines-test";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/s.ini") << "plugin = mine.so\nplugin = /abs/other.so\n" << kMinimal;
+  // Without a loader the paths are only recorded.
+  EXPECT_EQ(parse_command_line({dir + "/s.ini"}).scenario.plugins,
+            (std::vector<std::string>{dir + "/mine.so", "/abs/other.so"}));
+  // With one, each is loaded before the file's keys are read; its error names the file and line.
+  std::vector<std::string> loaded;
+  set_scenario_plugin_loader([&loaded](const std::string& path) {
+    loaded.push_back(path);
+    if (path == "/abs/other.so") throw InputError("plugin '/abs/other.so': no such file");
+  });
+  try {
+    parse_command_line({dir + "/s.ini", "--seed=2"});
+    ADD_FAILURE() << "the loader's error was swallowed";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), dir + "/s.ini:2: plugin '/abs/other.so': no such file");
+  }
+  set_scenario_plugin_loader({});
+  // The command line's pre-pass and the file's own reading both ask; loading twice is the loader's no-op.
+  ASSERT_GE(loaded.size(), 2u);
+  EXPECT_EQ(loaded[0], dir + "/mine.so");
+  EXPECT_EQ(loaded[1], "/abs/other.so");
+  EXPECT_THROW(read_text("plugin =\n" + std::string(kMinimal)), InputError) << "no loader: an empty path is still bad input";
+}
+
 TEST(ScenarioReader, NodeLinesOverrideTheNodeDefaults) {
   const Scenario s = read_text("[nodes]\nbattery_j = 500\nnode = 1 1 1 battery_j=100 idle_power_w=0.2\nnode = 2 2 2\n");
   EXPECT_EQ(node_params(s, 0).energy.capacity_j, 100.0);

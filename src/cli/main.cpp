@@ -10,6 +10,7 @@
 #include "uavsim/common/errors.hpp"
 #include "uavsim/output/outputs.hpp"
 #include "uavsim/persistence/policy_file.hpp"
+#include "uavsim/policy/plugin.hpp"
 #include "uavsim/run/monitor_chain.hpp"
 #include "uavsim/scenario/scenario_reader.hpp"
 #include "uavsim/sim/simulation.hpp"
@@ -18,6 +19,8 @@
 #include "interrupt.hpp"
 
 int main(int argc, char** argv) {
+  // `plugin = PATH.so` lines of scenario files load like --plugin (for sweeps' checks too).
+  uavsim::set_scenario_plugin_loader([](const std::string& path) { uavsim::load_policy_plugin(path); });
   if (const std::optional<int> status = uavsim::run_subcommand(argc, argv)) return *status;  // uavsim sweep, generate
   uavsim::Invocation invocation;
   try {

@@ -255,6 +255,17 @@ const std::vector<Setting>& settings() {
     t.push_back({"platform", "SimGrid XML platform with hosts uav and node-1..node-n (default: built from [radio])",
                  [](const Scenario& s) { return s.platform_file; },
                  [](Scenario& s, const std::vector<std::string>& v) { s.platform_file = v.back(); }});
+    t.push_back({"plugin",
+                 "a policy plugin to load, PATH.so relative to the scenario file (one line each; --plugin=PATH "
+                 "on the command line)",
+                 [](const Scenario&) { return std::string(); },
+                 [](Scenario& s, const std::vector<std::string>& v) {
+                   for (const std::string& path : v) {
+                     if (trim(path).empty()) throw SettingError("plugin", path, "needs a path: plugin = PATH.so");
+                   }
+                   s.plugins = v;
+                 },
+                 true});
 
     t.push_back({"uav.start_m", "start and base of the UAV, 'x y' in metres",
                  [](const Scenario& s) { return shortest_text(s.uav.start_m.x()) + " " + shortest_text(s.uav.start_m.y()); },
@@ -448,6 +459,7 @@ constexpr int kCommandLineStyle =
 /// Where each key of a file stands (1-based lines; every occurrence).
 struct LineIndex {
   std::map<std::string, std::vector<int>> lines;
+  std::vector<std::pair<std::string, int>> plugins;  // the `plugin` values, with their lines
 
   int first(const std::string& key) const {
     auto it = lines.find(key);
@@ -478,9 +490,35 @@ LineIndex index_lines(const std::string& text, const std::string& source) {
       throw InputError(source + ":" + std::to_string(number) + ": malformed line '" + trim(raw) +
                        "': expected 'key = value' or '[section]'");
     }
-    index.lines[prefix + trim(line.substr(0, equals))].push_back(number);
+    const std::string key = prefix + trim(line.substr(0, equals));
+    index.lines[key].push_back(number);
+    if (key == "plugin") index.plugins.emplace_back(trim(line.substr(equals + 1)), number);
   }
   return index;
+}
+
+ScenarioPluginLoader& plugin_loader() {
+  static ScenarioPluginLoader loader;
+  return loader;
+}
+
+/// A path a scenario file names, relative to its folder unless absolute.
+std::string relative_to(const std::string& base_dir, const std::string& path) {
+  if (base_dir.empty() || std::filesystem::path(path).is_absolute()) return path;
+  return (std::filesystem::path(base_dir) / path).string();
+}
+
+/// Loads the plugins the file names (if a loader is set), before its keys and the command line's are read.
+void load_named_plugins(const LineIndex& index, const std::string& source, const std::string& base_dir) {
+  if (!plugin_loader()) return;
+  for (const auto& [path, line] : index.plugins) {
+    try {
+      if (path.empty()) throw InputError("plugin needs a path: plugin = PATH.so");
+      plugin_loader()(relative_to(base_dir, path));
+    } catch (const InputError& e) {
+      throw InputError(source + ":" + std::to_string(line) + ": " + e.what());
+    }
+  }
 }
 
 // ---- reading ------------------------------------------------------------------------------------------
@@ -501,6 +539,7 @@ void store_command_line(const po::parsed_options& cli, po::variables_map& vm) {
 Scenario read(const std::string& text, const std::string& source, const std::string& base_dir,
               const po::parsed_options* cli, SettingSources& sources) {
   const LineIndex index = index_lines(text, source);
+  load_named_plugins(index, source, base_dir);  // first: their policies' keys are keys of the file
   const po::options_description keys = key_options();
 
   std::set<std::string> from_cli;
@@ -567,10 +606,10 @@ Scenario read(const std::string& text, const std::string& source, const std::str
     throw InputError(sources.describe(e));
   }
 
-  if (!scenario.platform_file.empty() && !from_cli.count("platform") && !base_dir.empty()) {
-    const std::filesystem::path platform(scenario.platform_file);
-    if (platform.is_relative()) scenario.platform_file = (std::filesystem::path(base_dir) / platform).string();
+  if (!scenario.platform_file.empty() && !from_cli.count("platform")) {
+    scenario.platform_file = relative_to(base_dir, scenario.platform_file);
   }
+  for (std::string& plugin : scenario.plugins) plugin = relative_to(base_dir, plugin);
   return scenario;
 }
 
@@ -605,6 +644,47 @@ Scenario read_scenario(std::istream& in, const std::string& source, const std::v
   return read(text.str(), source, "", &cli, sources ? *sources : local);
 }
 
+namespace {
+
+/// Loads the plugins the command line's scenario file names, before the command line is parsed for real:
+/// their policies' keys may be given as options too. Anything wrong here is left for that parse to report.
+void preload_scenario_plugins(const std::vector<std::string>& args) {
+  std::string path;
+  try {
+    po::options_description all;
+    all.add(run_options()).add(key_options());
+    po::positional_options_description positional;
+    positional.add("scenario", 1);
+    const po::parsed_options parsed = po::command_line_parser(args)
+                                          .options(all)
+                                          .positional(positional)
+                                          .style(kCommandLineStyle)
+                                          .allow_unregistered()
+                                          .run();
+    for (const po::option& o : parsed.options) {
+      if (o.string_key == "scenario" && !o.value.empty()) path = o.value.front();
+    }
+  } catch (const po::error&) {
+    return;
+  }
+  std::ifstream file(path);
+  if (path.empty() || !file) return;
+  std::ostringstream text;
+  text << file.rdbuf();
+  LineIndex index;
+  try {
+    index = index_lines(text.str(), path);
+  } catch (const InputError&) {
+    return;
+  }
+  const std::string base_dir = std::filesystem::path(path).parent_path().string();
+  load_named_plugins(index, path, base_dir.empty() ? "." : base_dir);
+}
+
+}  // namespace
+
+void set_scenario_plugin_loader(ScenarioPluginLoader loader) { plugin_loader() = std::move(loader); }
+
 Invocation parse_command_line(const std::vector<std::string>& args) {
   Invocation invocation;
   std::vector<std::string> ours;
@@ -616,6 +696,7 @@ Invocation parse_command_line(const std::vector<std::string>& args) {
     }
   }
 
+  if (plugin_loader()) preload_scenario_plugins(ours);
   po::options_description all;
   all.add(run_options()).add(key_options());
   po::positional_options_description positional;

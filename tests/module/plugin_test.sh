@@ -47,6 +47,24 @@ err=$("$uavsim" --plugin="$good" --policy=fixture-index --fixture_index.order=si
 [[ $? -eq 2 ]] && grep -q "fixture_index.order = 'sideways': must be one of ascending, descending" <<<"$err" ||
   fail "bad plugin option: $err"
 
+# A scenario file names its plugin itself (relative to the file): its policy and keys work in the file,
+# on the command line and in a sweep, and a missing plugin is one line naming the file and line.
+mkdir -p "$work/study/lib"
+cp "$good" "$work/study/lib/fixture.so"
+{ echo "plugin = lib/fixture.so"; sed 's/^policy = .*/policy = greedy,fixture-index/' "$source_dir/scenarios/paper-scenario1.ini"
+  printf '\n[fixture_index]\norder = ascending\n'; } > "$work/study/s.ini"
+(cd / && "$uavsim" "$work/study/s.ini" --training.episodes=0 --output="$work/ini-plugin") || fail "plugin = in the INI: exited $?"
+[[ $(order_of "$work/ini-plugin/summary.json" fixture-index) == "1 2 3 4 5 6" ]] || fail "plugin = in the INI: wrong order"
+"$uavsim" "$work/study/s.ini" --training.episodes=0 --fixture_index.order=descending --output="$work/ini-plugin-cli" ||
+  fail "plugin = in the INI with its key on the command line: exited $?"
+[[ $(order_of "$work/ini-plugin-cli/summary.json" fixture-index) == "6 5 4 3 2 1" ]] || fail "the command line lost to the INI"
+"$uavsim" sweep "$work/study/s.ini" --output="$work/ini-sweep" --seeds 1-2 --jobs 2 --training.episodes=0 \
+  --vary fixture_index.order=ascending,descending >/dev/null 2>"$work/err.txt" || fail "sweep of an INI with a plugin: $(cat "$work/err.txt")"
+[[ $(grep -c ',fixture-index,' "$work/ini-sweep/runs.csv") -eq 4 ]] || fail "sweep of an INI with a plugin: runs.csv"
+sed 's#lib/fixture.so#lib/none.so#' "$work/study/s.ini" > "$work/study/missing.ini"
+expect_bad "$work/study/missing.ini:1: plugin '$work/study/lib/none.so': no such file" "$work/bad" \
+  "$uavsim" "$work/study/missing.ini" --output="$work/bad"
+
 # The same file twice is loaded once; two files with the same policy clash.
 "$uavsim" --plugin="$good" --plugin="$good" --policy=fixture-index --training.episodes=0 >/dev/null ||
   fail "the same plugin twice exited $?"

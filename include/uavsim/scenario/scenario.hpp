@@ -43,6 +43,7 @@ struct Scenario {
   std::vector<std::string> policies{"greedy", "double-q"};  ///< run in this order, each from the same start
   std::uint64_t seed = 1;  ///< each policy's generator is seeded from it and the policy's name
   std::string platform_file;  ///< SimGrid XML platform; empty: built in code from [radio]
+  std::vector<std::string> plugins;  ///< policy plugins the file names (`plugin = PATH.so`), relative to its folder
 
   /// [uav]: the UAV's start, speed and propulsion.
   struct Uav {

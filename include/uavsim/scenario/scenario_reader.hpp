@@ -7,6 +7,7 @@
 // Errors are InputErrors with one line that names the file and line (or the command line), the key and
 // the value.
 
+#include <functional>
 #include <istream>
 #include <optional>
 #include <string>
@@ -62,6 +63,16 @@ Invocation parse_command_line(const std::vector<std::string>& args);
 /// command line without the dashes) winning over the file.
 Scenario read_scenario(std::istream& in, const std::string& source, const std::vector<std::string>& overrides = {},
                        SettingSources* sources = nullptr);
+
+/// What reading a scenario does with the policy plugins it names (`plugin = PATH.so`, PATH relative to the
+/// file's folder): called with each path before the keys are read, so that the plugins' policies and
+/// option keys are known to the file and to the command line. By default there is none, and the paths are
+/// only recorded (Scenario::plugins); the uavsim command sets load_policy_plugin. An InputError it throws
+/// is reported with the file and line.
+using ScenarioPluginLoader = std::function<void(const std::string& path)>;
+
+/// Sets the loader of the plugins that scenario files name (an empty function: none).
+void set_scenario_plugin_loader(ScenarioPluginLoader loader);
 
 /// The text of --help: usage, run options, and every scenario key with its default.
 std::string help_text();
