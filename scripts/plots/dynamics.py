@@ -27,6 +27,7 @@ CASES = {
     "frozen": ("double-q", "double-q, frozen", "`--mission.learning=false`"),
     "rounds-only": ("double-q", "double-q, online, rounds only", "`--mission.replan_episodes=0`"),
     "replanning": ("double-q", "double-q, online with replanning", "(the scenario's: 2000 episodes)"),
+    "replanning-8000": ("double-q", "double-q, online with longer replanning", "`--mission.replan_episodes=8000`"),
     "q-learning": ("q-learning", "q-learning, online with replanning", "`--policy=q-learning`"),
     "greedy": ("greedy", "greedy", "`--policy=greedy`"),
     "optimal": ("optimal", "optimal, rebuilt for each round's priorities", "`--policy=optimal`"),
@@ -72,7 +73,7 @@ def percent_above(a, b):
 
 
 def percent_text(value):
-    text = f"{value:.1f}%"
+    text = f"{value:.2f}%" if abs(value) < 1 else f"{value:.1f}%"
     return "0.0%" if text == "-0.0%" else text
 
 
@@ -120,6 +121,7 @@ def render(args):
 
     replan, replan_seeds, _ = compared("replanning", "frozen")
     against_greedy, against_greedy_seeds, _ = compared("replanning", "greedy")
+    long_plan, long_plan_seeds, _ = compared("replanning-8000", "greedy")
     alone, alone_seeds, alone_beats = compared("rounds-only", "frozen")
     long_alone, long_alone_seeds, long_alone_beats = compared("long-rounds-only", "long-frozen")
     long_replan, long_replan_seeds, _ = compared("long-replanning", "long-frozen")
@@ -127,7 +129,9 @@ def render(args):
         f"- Double-q with replanning ends {replan} the frozen policy's total revenue ({replan_seeds}), and "
         f"{percent_text(-percent_above(mean('replanning', 'revenue'), optimum))} below the optimum's; q-learning "
         f"with replanning {percent_text(-percent_above(mean('q-learning', 'revenue'), optimum))} below it. Against "
-        f"greedy, double-q with replanning ends {against_greedy} ({against_greedy_seeds}). Over "
+        f"greedy, double-q with replanning ends {against_greedy} ({against_greedy_seeds}); with 8000 replanning "
+        f"episodes (the paper's training length) it ends {long_plan} greedy ({long_plan_seeds}) and "
+        f"{percent_text(-percent_above(mean('replanning-8000', 'revenue'), optimum))} below the optimum. Over "
         f"{long_rounds} rounds, replanning ends {long_replan} the frozen policy ({long_replan_seeds}). The test "
         "`Rounds.OnlineLearningBeatsAFrozenPolicyWhenPrioritiesChange` holds double-q with replanning at least 10% "
         "ahead of the frozen policy on seed 1.",
