@@ -74,20 +74,18 @@ std::vector<int> scenario_priorities(const Scenario& scenario) {
 }
 
 nlohmann::json round_json(const RoundRecord& r) {
-  double aoi_sum_s = 0.0;
-  for (double a : r.age_of_information_s) aoi_sum_s += a;
   const nlohmann::json failures = failures_json(r.legs);
   return {{"round", r.round},
           {"start_s", r.start_s},
           {"planned_priority", r.planned_priority},
           {"order", nodes_json(r.order)},
-          {"served", static_cast<int>(r.order.size() - failures.size())},
+          {"served", r.served()},
           {"failures", failures},
           {"revenue", r.totals.revenue},
           {"discounted_return", r.totals.discounted_return},
-          {"energy_j", r.totals.energy_j + r.home_energy_j},
-          {"distance_m", r.totals.distance_m + r.home_distance_m},
-          {"duration_s", r.totals.duration_s + r.home_s},
+          {"energy_j", r.energy_j()},
+          {"distance_m", r.distance_m()},
+          {"duration_s", r.duration_s()},
           {"home_energy_j", r.home_energy_j},
           {"battery_swaps", r.totals.battery_swaps},
           {"collected_bytes", r.collected_bytes},
@@ -98,7 +96,7 @@ nlohmann::json round_json(const RoundRecord& r) {
           {"mean_delay_s_by_priority", mean_delay_by_priority(r.service_delay_s, r.planned_priority)},
           {"age_of_information_s", values_json(r.age_of_information_s)},
           {"mean_age_of_information_s",
-           r.age_of_information_s.empty() ? nlohmann::json() : nlohmann::json(aoi_sum_s / r.age_of_information_s.size())}};
+           r.age_of_information_s.empty() ? nlohmann::json() : nlohmann::json(r.mean_age_of_information_s())}};
 }
 
 /// The rounds mode's totals over every round, with the keys of an evaluation where they mean the same:
@@ -120,10 +118,10 @@ struct MissionTotals {
     for (const RoundRecord& r : record.rounds) {
       revenue += r.totals.revenue;
       discounted_return += r.totals.discounted_return;
-      energy_j += r.totals.energy_j + r.home_energy_j;
-      distance_m += r.totals.distance_m + r.home_distance_m;
-      duration_s += r.totals.duration_s + r.home_s;
-      served += r.totals.decisions - r.totals.failures;
+      energy_j += r.energy_j();
+      distance_m += r.distance_m();
+      duration_s += r.duration_s();
+      served += r.served();
       failures += r.totals.failures;
       battery_swaps += r.totals.battery_swaps;
       collected_bytes += r.collected_bytes;
@@ -293,21 +291,18 @@ std::string rounds_csv(const Recorder& recorder) {
       "collected_bytes,lost_bytes,nodes_alive,nodes_given_up,mean_age_of_information_s,order,planned_priority\n";
   for (const PolicyRecord& record : recorder.policies()) {
     for (const RoundRecord& r : record.rounds) {
-      double aoi_sum_s = 0.0;
-      for (double a : r.age_of_information_s) aoi_sum_s += a;
       std::string priorities;
       for (int p : r.planned_priority) {
         if (!priorities.empty()) priorities += ' ';
         priorities += std::to_string(p);
       }
-      out += record.policy + "," + std::to_string(r.round) + "," + shortest_text(r.start_s) + "," + shortest_text(r.totals.revenue) +
-             "," + shortest_text(r.totals.discounted_return) + "," + shortest_text(r.totals.energy_j + r.home_energy_j) + "," +
-             shortest_text(r.totals.distance_m + r.home_distance_m) + "," + shortest_text(r.totals.duration_s + r.home_s) + "," +
-             std::to_string(r.totals.decisions - r.totals.failures) + "," + std::to_string(r.totals.failures) + "," +
-             std::to_string(r.totals.battery_swaps) + "," + shortest_text(r.collected_bytes) + "," + shortest_text(r.lost_bytes) + "," +
-             std::to_string(r.nodes_alive) + "," + std::to_string(r.nodes_given_up) + "," +
-             shortest_text(r.age_of_information_s.empty() ? 0.0 : aoi_sum_s / r.age_of_information_s.size()) + "," +
-             order_text(r.order) + "," + priorities + "\n";
+      out += record.policy + "," + std::to_string(r.round) + "," + shortest_text(r.start_s) + "," +
+             shortest_text(r.totals.revenue) + "," + shortest_text(r.totals.discounted_return) + "," +
+             shortest_text(r.energy_j()) + "," + shortest_text(r.distance_m()) + "," + shortest_text(r.duration_s()) + "," +
+             std::to_string(r.served()) + "," + std::to_string(r.totals.failures) + "," +
+             std::to_string(r.totals.battery_swaps) + "," + shortest_text(r.collected_bytes) + "," +
+             shortest_text(r.lost_bytes) + "," + std::to_string(r.nodes_alive) + "," + std::to_string(r.nodes_given_up) +
+             "," + shortest_text(r.mean_age_of_information_s()) + "," + order_text(r.order) + "," + priorities + "\n";
     }
   }
   return out;

@@ -52,21 +52,14 @@ class DoubleQPolicy final : public Policy {
   Selector selector() const { return selector_; }  ///< as constructed
 
  private:
-  QTable::Row row_of(std::uint64_t key) {
-    if (key != cached_key_) {
-      cached_row_ = table_.row(key);
-      cached_key_ = key;
-    }
-    return cached_row_;
-  }
+  QTable::Row row_of(std::uint64_t key) { return last_row_.row(table_, key); }
 
   int n_;
   LearningParams learning_;
   Selector selector_;
   Rng& rng_;
   QTable table_;            // row: Q_A(s, 0..n-1), then Q_B(s, 0..n-1)
-  std::uint64_t cached_key_ = ~std::uint64_t{0};  // the key whose row is cached_row_ (none: no key is all ones)
-  QTable::Row cached_row_ = 0;
+  LastRow last_row_;  // of table_
   double epsilon_ = 0.0;
   bool next_is_a_ = true;   // alternate: the table the next step selects
   bool acting_on_a_ = true; // alternate: the table the current step selected

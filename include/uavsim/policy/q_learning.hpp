@@ -28,19 +28,12 @@ class QLearningPolicy final : public Policy {
   const QTable& table() const { return table_; }  ///< Q
 
  private:
-  QTable::Row row_of(std::uint64_t key) {
-    if (key != cached_key_) {
-      cached_row_ = table_.row(key);
-      cached_key_ = key;
-    }
-    return cached_row_;
-  }
+  QTable::Row row_of(std::uint64_t key) { return last_row_.row(table_, key); }
 
   LearningParams learning_;
   Rng& rng_;
   QTable table_;
-  std::uint64_t cached_key_ = ~std::uint64_t{0};  // the key whose row is cached_row_ (none: no key is all ones)
-  QTable::Row cached_row_ = 0;
+  LastRow last_row_;  // of table_
   double epsilon_ = 0.0;
 };
 

@@ -91,4 +91,22 @@ class QTable {
   std::unique_ptr<HashIndex> index_;  // hashed: key -> offset into values_
 };
 
+/// The row of the last key asked for, kept: a learner asks for the row of the state it is in when it
+/// chooses and again when it learns, and the next state of a step is the state of the next decision.
+class LastRow {
+ public:
+  /// The row of `key` in `table` (always the same table), looked up only when `key` is a new one.
+  QTable::Row row(QTable& table, std::uint64_t key) {
+    if (key != key_) {
+      row_ = table.row(key);
+      key_ = key;
+    }
+    return row_;
+  }
+
+ private:
+  std::uint64_t key_ = ~std::uint64_t{0};  // the key whose row is row_ (none: no key is all ones)
+  QTable::Row row_ = 0;
+};
+
 }  // namespace uavsim

@@ -79,6 +79,17 @@ struct RoundRecord {
   double lost_bytes = 0.0;       ///< lost in the round over all nodes (overflow, dead nodes' buffers)
   int nodes_alive = 0;           ///< at the round's end (ground truth)
   int nodes_given_up = 0;        ///< nodes the UAV no longer plans for (mission.drop_after_failures)
+
+  double energy_j() const { return totals.energy_j + home_energy_j; }        ///< the round's, flight home included
+  double distance_m() const { return totals.distance_m + home_distance_m; }  ///< the round's, flight home included
+  double duration_s() const { return totals.duration_s + home_s; }           ///< the round's, flight home included
+  int served() const { return totals.decisions - totals.failures; }          ///< visits that collected
+  /// Mean of age_of_information_s over the nodes (0 without nodes).
+  double mean_age_of_information_s() const {
+    double sum_s = 0.0;
+    for (double a : age_of_information_s) sum_s += a;
+    return age_of_information_s.empty() ? 0.0 : sum_s / static_cast<double>(age_of_information_s.size());
+  }
 };
 
 /// Everything recorded of one policy's run.
