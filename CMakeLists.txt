@@ -63,7 +63,7 @@ target_link_libraries(uavsim_model PUBLIC Eigen3::Eigen PRIVATE ${CMAKE_DL_LIBS}
 # Input and output: the scenario reader (Boost.Program_options) and the output writers (nlohmann-json).
 add_library(uavsim_io SHARED src/scenario/scenario_reader.cpp src/output/outputs.cpp src/output/atomic_file.cpp
   src/persistence/policy_file.cpp)
-target_include_directories(uavsim_io PRIVATE ${UAVSIM_GENERATED})
+target_include_directories(uavsim_io PRIVATE ${UAVSIM_GENERATED} ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(uavsim_io PUBLIC uavsim_model PRIVATE Boost::program_options nlohmann_json::nlohmann_json uavsim_warnings)
 
 if(UAVSIM_FUZZ)

@@ -78,6 +78,7 @@ check_bad "double_q.selector = 'x'" --double_q.selector=x
 check_bad "cannot read scenario file" "$work/none.ini"
 check_bad "no such platform file" --platform="$work/none.xml"
 check_bad "unrecognised option '--wings=2'" --wings=2
+check_bad "unrecognised option '--\x25original_token\x25=1'" '--%original_token%=1'  # Boost's message used to loop
 check_bad "command line: faults.node_off = '9 10': node 9 is not one of the scenario's nodes 1..6" "--faults.node_off=9 10"
 check_bad "command line: uav.hover_timeout_s = '1': must be longer than node-1's upload (3.2 s)" \
   --uav.hover_timeout_s=1 --nodes.data_bytes=100000

@@ -4,6 +4,7 @@
 
 #include <cstring>
 
+#include "common/program_options_message.hpp"
 #include "uavsim/common/errors.hpp"
 
 namespace uavsim {
@@ -46,8 +47,8 @@ SubcommandLine parse_subcommand_line(const std::vector<std::string>& args, const
       }
       line.pass_through.push_back(option.original_tokens[0]);
     }
-  } catch (const po::error& e) {
-    throw InputError(e.what());
+  } catch (po::error& e) {
+    throw InputError(program_options_message(e));
   }
   return line;
 }

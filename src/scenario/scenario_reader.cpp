@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "common/program_options_message.hpp"
 #include "uavsim/common/text.hpp"
 #include "default_scenario.hpp"
 
@@ -529,8 +530,8 @@ void store_command_line(const po::parsed_options& cli, po::variables_map& vm) {
     po::store(cli, vm);
   } catch (const po::multiple_occurrences& e) {
     throw InputError("command line: " + e.get_option_name() + " is given more than once");
-  } catch (const po::error& e) {
-    throw InputError(std::string("command line: ") + e.what());
+  } catch (po::error& e) {
+    throw InputError("command line: " + program_options_message(e));
   }
 }
 
@@ -560,8 +561,8 @@ Scenario read(const std::string& text, const std::string& source, const std::str
     const std::string key = e.get_option_name();
     throw InputError(source + ":" + std::to_string(index.first(key)) + ": unknown key '" + key +
                      "' (uavsim --help lists the keys)");
-  } catch (const po::error& e) {
-    throw InputError(source + ": " + e.what());
+  } catch (po::error& e) {
+    throw InputError(source + ": " + program_options_message(e));
   }
 
   sources.set_default(source);
@@ -620,8 +621,8 @@ po::parsed_options parse_overrides(const std::vector<std::string>& args, const p
     parser.options(description).style(kCommandLineStyle);
     if (positional != nullptr) parser.positional(*positional);
     return parser.run();
-  } catch (const po::error& e) {
-    throw InputError(std::string("command line: ") + e.what());
+  } catch (po::error& e) {
+    throw InputError("command line: " + program_options_message(e));
   }
 }
 
