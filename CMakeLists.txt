@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(uavsim VERSION 0.1.0 LANGUAGES CXX
+project(uavsim VERSION 0.2.0 LANGUAGES CXX
         DESCRIPTION "Discrete-event simulator of energy- and priority-aware UAV base station trajectories")
 
 set(CMAKE_CXX_STANDARD 20)

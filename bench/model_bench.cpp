@@ -34,7 +34,7 @@ void set_decision_counters(benchmark::State& state, double decisions_per_iterati
 // policy is outside the timing (BM_BuildPolicy).
 void BM_TrainModel(benchmark::State& state) {
   const Scenario scenario = paper_scenario_1();
-  const DecisionProblem problem(problem_config(scenario, radio_service_times_s(scenario)));
+  const DecisionProblem problem(problem_config(scenario));
   std::uint64_t decisions = 0;
   std::uint64_t allocations = 0;
   for (auto _ : state) {
@@ -61,7 +61,7 @@ BENCHMARK(BM_TrainModel)->Unit(benchmark::kMillisecond);
 // timing). It must learn uavsim's tour, or the two did not time the same work.
 void BM_DenseFloor(benchmark::State& state) {
   const Scenario scenario = paper_scenario_1();
-  const DecisionProblem problem(problem_config(scenario, radio_service_times_s(scenario)));
+  const DecisionProblem problem(problem_config(scenario));
   const TrainingSchedule& schedule = scenario.training.schedule;
   bench::DenseDoubleQ floor(problem, scenario.training.learning.alpha, scenario.training.learning.gamma);
   for (auto _ : state) {
@@ -83,7 +83,7 @@ BENCHMARK(BM_DenseFloor)->Unit(benchmark::kMillisecond);
 // What a run pays once per policy: building double-q (its Q-table) from the registry.
 void BM_BuildPolicy(benchmark::State& state) {
   const Scenario scenario = paper_scenario_1();
-  const DecisionProblem problem(problem_config(scenario, radio_service_times_s(scenario)));
+  const DecisionProblem problem(problem_config(scenario));
   for (auto _ : state) {
     Recorder recorder;
     benchmark::DoNotOptimize(make_policy_runs(scenario, problem, recorder));
@@ -114,7 +114,7 @@ BENCHMARK(BM_FirstTouch)->Unit(benchmark::kMicrosecond);
 // The exact optimum's table on scenario 1 (rebuilt at each iteration: a fresh policy each time).
 void BM_OptimalPaperScenario(benchmark::State& state) {
   const Scenario scenario = paper_scenario_1();
-  const DecisionProblem problem(problem_config(scenario, radio_service_times_s(scenario)));
+  const DecisionProblem problem(problem_config(scenario));
   for (auto _ : state) {
     OptimalPolicy optimal(problem, scenario.training.learning.gamma);
     benchmark::DoNotOptimize(optimal.value(problem.initial_state()));

@@ -53,7 +53,7 @@ std::string check_message(const std::string& message, std::initializer_list<std:
 /// What follows a successful read: the decision problem, the policies and two episodes of each.
 std::string use(const Scenario& scenario, const SettingSources& sources, std::string_view file) {
   try {
-    const DecisionProblem problem(problem_config(scenario, radio_service_times_s(scenario)));
+    const DecisionProblem problem(problem_config(scenario));
     if (scenario.nodes.size() > kMaxNodesToRun) return "";
     Scenario small = scenario;
     small.training.schedule.episodes = std::min(small.training.schedule.episodes, 2);

@@ -113,10 +113,10 @@ TEST(Rounds, TheUavSwapsItsBatteryBeforeAStepCouldStrandIt) {
       if (leg.battery_swaps == 1) {
         ++swaps;
         // The detour: home from where the UAV was, the swap, then out to the node.
-        EXPECT_NEAR(leg.distance_m, p.home_leg(leg.from_location).distance_m + p.leg(0, leg.node).distance_m, 1e-6);
+        EXPECT_NEAR(leg.distance_m, p.home_leg(leg.from_location).distance_m + p.distance_m(0, leg.node), 1e-6);
         EXPECT_NEAR(leg.arrive_s - leg.depart_s,
-                    (p.home_leg(leg.from_location).distance_m + p.leg(0, leg.node).distance_m) / 5.0 + 300.0, 1e-6);
-        since_swap_j = p.leg(0, leg.node).energy_j;
+                    (p.home_leg(leg.from_location).distance_m + p.distance_m(0, leg.node)) / 5.0 + 300.0, 1e-6);
+        since_swap_j = p.energy_j(p.distance_m(0, leg.node) / 5.0, 0.0);
       } else {
         since_swap_j += leg.energy_j;
       }

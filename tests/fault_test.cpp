@@ -22,7 +22,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 DecisionProblem three_nodes(double service_time_s = 0.0, double hover_timeout_s = 60.0) {
   DecisionProblem::Config c;
-  c.nodes = {{{30.0, 40.0}, 3, service_time_s}, {{30.0, 0.0}, 1, service_time_s}, {{0.0, 80.0}, 4, service_time_s}};
+  const NodeService service = NodeService::fixed(service_time_s);
+  c.nodes = {{{30.0, 40.0}, 3, service}, {{30.0, 0.0}, 1, service}, {{0.0, 80.0}, 4, service}};
   c.hover_timeout_s = hover_timeout_s;
   c.uav_battery.capacity_j = 1e15;  // these tests are about timeouts, not about the UAV's battery
   return DecisionProblem(c);

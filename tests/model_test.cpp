@@ -51,7 +51,8 @@ TEST(Revenue, HandComputed) {
 namespace {
 DecisionProblem three_nodes(double service_time_s = 0.0) {
   DecisionProblem::Config c;
-  c.nodes = {{{30.0, 40.0}, 3, service_time_s}, {{30.0, 0.0}, 1, service_time_s}, {{0.0, 80.0}, 4, service_time_s}};
+  const NodeService service = NodeService::fixed(service_time_s);
+  c.nodes = {{{30.0, 40.0}, 3, service}, {{30.0, 0.0}, 1, service}, {{0.0, 80.0}, 4, service}};
   return DecisionProblem(c);
 }
 }  // namespace
@@ -60,8 +61,10 @@ TEST(DecisionProblem, InitialState) {
   const DecisionProblem p = three_nodes();
   const State s = p.initial_state();
   EXPECT_EQ(s.location, 0);
-  EXPECT_EQ(s.waiting_mask, 0b111u);
+  EXPECT_EQ(s.waiting_count, 3);
+  EXPECT_EQ(s.priority, (std::vector<std::uint8_t>{3, 1, 4}));
   EXPECT_EQ(s.priority_sum, 8);
+  EXPECT_EQ(s.time_s, 0.0);
   EXPECT_EQ(s.key, 3u + 1u * 5 + 4u * 25);  // location 0, Omega = (3, 1, 4) in base 5
   EXPECT_EQ(p.state_count(), 4u * 125u);
   EXPECT_FALSE(DecisionProblem::is_terminal(s));
@@ -70,14 +73,15 @@ TEST(DecisionProblem, InitialState) {
 TEST(DecisionProblem, TransitionsMatchFreshStates) {
   const DecisionProblem p = three_nodes();
   const State s0 = p.initial_state();
-  const State s1 = p.next_state(s0, 2);
+  const State s1 = p.next_state(s0, 2, 7.5);
   EXPECT_EQ(s1.location, 3);
   EXPECT_EQ(s1.priority[2], 0);
   EXPECT_EQ(s1.priority_sum, 4);
-  EXPECT_EQ(s1.waiting_mask, 0b011u);
+  EXPECT_EQ(s1.waiting_count, 2);
+  EXPECT_EQ(s1.time_s, 7.5);
   const std::vector<int> omega{3, 1, 0};
   EXPECT_EQ(s1.key, p.initial_state(omega, 3).key);
-  const State s2 = p.next_state(p.next_state(s1, 0), 1);
+  const State s2 = p.next_state(p.next_state(s1, 0, 1.0), 1, 1.0);
   EXPECT_TRUE(DecisionProblem::is_terminal(s2));
   EXPECT_EQ(s2.key, p.initial_state(std::vector<int>{0, 0, 0}, 2).key);
   EXPECT_LT(s2.key, p.state_count());
@@ -85,12 +89,12 @@ TEST(DecisionProblem, TransitionsMatchFreshStates) {
 
 TEST(DecisionProblem, LegsAndRevenueByHand) {
   const DecisionProblem p = three_nodes();
-  const Leg& leg = p.leg(0, 0);  // start (0,0) to (30,40): 50 m
+  const Leg leg = p.leg(p.initial_state(), 0);  // start (0,0) to (30,40): 50 m
   EXPECT_DOUBLE_EQ(leg.distance_m, 50.0);
   EXPECT_DOUBLE_EQ(leg.flight_s, 10.0);
   EXPECT_DOUBLE_EQ(leg.hover_s, 0.0);
   EXPECT_NEAR(leg.energy_j, 2158.36, 1e-2);
-  EXPECT_DOUBLE_EQ(p.leg(1, 1).distance_m, 40.0);  // node-1 (30,40) to node-2 (30,0)
+  EXPECT_DOUBLE_EQ(p.distance_m(1, 1), 40.0);  // node-1 (30,40) to node-2 (30,0)
 
   // Serving node-1 (sp 3) first: the others wait with 1 + 4 = 5 for 10 s.
   const StepOutcome step = p.step(p.initial_state(), 0);
@@ -101,7 +105,7 @@ TEST(DecisionProblem, ServiceTimeHoversAtHoverPower) {
   const double service_s = upload_time_s(10000.0, 250000.0, 0.01);  // 0.32 s + 0.01 s
   EXPECT_DOUBLE_EQ(service_s, 0.33);
   const DecisionProblem p = three_nodes(service_s);
-  const Leg& leg = p.leg(0, 0);
+  const Leg leg = p.leg(p.initial_state(), 0);
   EXPECT_DOUBLE_EQ(leg.hover_s, service_s);
   EXPECT_DOUBLE_EQ(leg.energy_j, p.flight_power_w() * 10.0 + p.hover_power_w() * service_s);
   EXPECT_DOUBLE_EQ(p.step(p.initial_state(), 0).revenue, 90.0 - 7.5 * 5 * (10.0 + service_s) - 0.1 * leg.energy_j);
@@ -111,20 +115,82 @@ TEST(DecisionProblem, RejectsBadConfigurations) {
   DecisionProblem::Config none;
   EXPECT_THROW(DecisionProblem{none}, InputError);
   DecisionProblem::Config bad_priority;
-  bad_priority.nodes = {{{0.0, 1.0}, 5, 0.0}};
+  bad_priority.nodes = {{{0.0, 1.0}, 5, {}}};
   EXPECT_THROW(DecisionProblem{bad_priority}, InputError);
   DecisionProblem::Config bad_speed;
-  bad_speed.nodes = {{{0.0, 1.0}, 1, 0.0}};
+  bad_speed.nodes = {{{0.0, 1.0}, 1, {}}};
   bad_speed.speed_mps = 0.0;
   EXPECT_THROW(DecisionProblem{bad_speed}, InputError);
 }
 
-TEST(DecisionProblem, LargeProblemsHaveNoKeys) {
+// (n + 1) 5^n < 2^64 = 1.8447e19 holds up to n = 25 (26 x 5^25 = 7.75e18) and fails at 26 (27 x 5^26 =
+// 4.02e19): keys stop at 25 nodes, and the largest key of a 25-node problem is the last of its range.
+TEST(DecisionProblem, StateKeysStopWhereTheyWouldOverflow) {
+  auto line_of = [](int n) {
+    DecisionProblem::Config c;
+    for (int i = 0; i < n; ++i) c.nodes.push_back({{10.0 * i, 0.0}, 4, {}});
+    return DecisionProblem(c);
+  };
+  const DecisionProblem p25 = line_of(25);
+  ASSERT_TRUE(p25.keyed());
+  std::uint64_t five_to_25 = 1;
+  for (int i = 0; i < 25; ++i) five_to_25 *= 5;
+  EXPECT_EQ(p25.state_count(), 26u * five_to_25);
+  // The UAV over node 25 with every node waiting at priority 4: location 25, digits 4 in base 5.
+  const State last = p25.initial_state(std::vector<int>(25, 4), 25);
+  EXPECT_EQ(last.key, p25.state_count() - 1);
+  EXPECT_FALSE(line_of(26).keyed());
+}
+
+TEST(DecisionProblem, AThousandNodesHaveStatesAndSteps) {
   DecisionProblem::Config c;
-  for (int i = 0; i < 30; ++i) c.nodes.push_back({{10.0 * i, 0.0}, 1, 0.0});
+  for (int i = 0; i < 1000; ++i) c.nodes.push_back({{25.0 + 50.0 * (i % 40), 25.0 + 50.0 * (i / 40)}, 1 + i % 4, {}});
   const DecisionProblem p(c);
   EXPECT_FALSE(p.keyed());
-  EXPECT_EQ(p.initial_state().waiting_mask, (std::uint64_t{1} << 30) - 1);
+  State s = p.initial_state();
+  EXPECT_EQ(s.waiting_count, 1000);
+  EXPECT_EQ(s.priority_sum, 250 * (1 + 2 + 3 + 4));
+  // Node 999 stands at (25 + 50 * 39, 25 + 50 * 24) = (1975, 1225).
+  EXPECT_DOUBLE_EQ(p.distance_m(0, 999), std::hypot(1975.0, 1225.0));
+  const StepOutcome step = p.step(s, 999);
+  EXPECT_DOUBLE_EQ(step.revenue, 30.0 * 4 - 7.5 * (2500 - 4) * step.leg.flight_s - 0.1 * step.leg.energy_j);
+  s = p.next_state(s, 999);
+  EXPECT_EQ(s.location, 1000);
+  EXPECT_EQ(s.waiting_count, 999);
+  EXPECT_FALSE(DecisionProblem::is_waiting(s, 999));
+  EXPECT_DOUBLE_EQ(s.time_s, step.leg.duration_s());
+}
+
+// The service model by hand: node-1 holds 10 kB at the start and senses 800 bit/s (100 B/s) into a 12 kB
+// buffer, over a 80 kbit/s uplink with 0.5 s latency. Arriving at t = 10 s it holds 10000 + 1000 bytes:
+// 0.5 + 88000 / 80000 = 1.6 s of hover; at t = 100 s its buffer is full, 12000 bytes: 0.5 + 1.2 = 1.7 s.
+TEST(DecisionProblem, ServiceTimeFollowsWhatTheNodeHoldsOnArrival) {
+  DecisionProblem::Config c;
+  NodeService service;
+  service.latency_s = 0.5;
+  service.rate_bps = 80000.0;
+  service.initial_bytes = 10000.0;
+  service.generation_bps = 800.0;
+  service.buffer_bytes = 12000.0;
+  c.nodes = {{{30.0, 40.0}, 3, service}, {{530.0, 40.0}, 1, {}}};
+  const DecisionProblem p(c);
+  EXPECT_FALSE(p.fixed_service());
+  const State s = p.initial_state();
+  EXPECT_DOUBLE_EQ(p.service_time_s(s, 0, 10.0), 1.6);
+  EXPECT_DOUBLE_EQ(p.service_time_s(s, 0, 100.0), 1.7);
+  // Straight from the start: 50 m at 5 m/s, arriving at 10 s.
+  const Leg leg = p.leg(s, 0);
+  EXPECT_DOUBLE_EQ(leg.hover_s, 1.6);
+  EXPECT_DOUBLE_EQ(leg.energy_j, p.flight_power_w() * 10.0 + p.hover_power_w() * 1.6);
+  // Node-2 first, left at t = 110 s: then 500 m (100 s) back to node-1, arriving at 210 s with a full buffer.
+  const State later = p.next_state(s, 1, 110.0);
+  EXPECT_DOUBLE_EQ(p.leg(later, 0).hover_s, 1.7);
+  // A plan's fixed-service legs keep the service time of the plan's start (t = 0: 10 kB, 1.5 s).
+  EXPECT_DOUBLE_EQ(p.leg_at_plan_start(s, 0, 0).hover_s, 1.5);
+  // What each node held at a round's start, when given, replaces the scenario's data.
+  const State round = p.initial_state(std::vector<int>{3, 1}, 0, std::make_shared<const std::vector<double>>(
+                                                                     std::vector<double>{2000.0, 0.0}));
+  EXPECT_DOUBLE_EQ(p.service_time_s(round, 0, 10.0), 0.5 + 8.0 * 3000.0 / 80000.0);
 }
 
 TEST(NodeBattery, IntegratesPiecewiseConstantPowerExactly) {

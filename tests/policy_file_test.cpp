@@ -29,7 +29,7 @@ struct Trained {
   DecisionProblem problem;
   Recorder recorder;
   std::vector<PolicyRun> runs;
-  explicit Trained(Scenario s) : scenario(std::move(s)), problem(problem_config(scenario, radio_service_times_s(scenario))) {
+  explicit Trained(Scenario s) : scenario(std::move(s)), problem(problem_config(scenario)) {
     runs = make_policy_runs(scenario, problem, recorder);
   }
   void train() {
@@ -50,7 +50,9 @@ std::vector<int> decisions_on_every_state(PolicyRun& run, const DecisionProblem&
     for (int location = 0; location <= n; ++location) {
       if (location == 0 ? served != 0 : !((served >> (location - 1)) & 1u)) continue;
       State s = problem.initial_state();
-      for_each_node(served, [&](int node) { s = problem.next_state(s, node); });
+      for (int node = 0; node < n; ++node) {
+        if ((served >> node) & 1u) s = problem.next_state(s, node);
+      }
       s = problem.initial_state(std::vector<int>(s.priority.begin(), s.priority.begin() + n), location);
       decisions.push_back(run.policy->choose(s));
     }

@@ -240,8 +240,8 @@ class FarthestFirst final : public Policy {
   explicit FarthestFirst(const DecisionProblem& p) : p_(p) {}
   int choose(const State& s) override {
     int best = -1;
-    for_each_node(s.waiting_mask, [&](int n) {
-      if (best < 0 || p_.leg(s.location, n).distance_m > p_.leg(s.location, best).distance_m) best = n;
+    for_each_waiting(s, [&](int n) {
+      if (best < 0 || p_.distance_m(s.location, n) > p_.distance_m(s.location, best)) best = n;
     });
     return best;
   }

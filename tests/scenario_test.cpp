@@ -146,7 +146,7 @@ TEST(ScenarioReader, ProblemsBeyondOneValueNameTheSettingToChange) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"[nodes]\nnode = 1e308 1e308 1\n", "test.ini:2: nodes.node = 'node-1': the distance from the start to node-1"},
       {"[uav]\nspeed_mps = 1e-310\n[nodes]\nnode = 100 100 1\n", "test.ini:2: uav.speed_mps = '1e-310': the leg from"},
-      {"[nodes]\nnode = 1 1 1\ndata_bytes = 1e308\n[radio]\nrate_bps = 1e-300\n",
+      {"[nodes]\nnode = 1 1 1\ndata_bytes = 1e308\nbuffer_bytes = 1e308\n[radio]\nrate_bps = 1e-300\n",
        "test.ini:3: nodes.data_bytes = 'node-1': its upload would take inf s"},
       {"[uav]\nhover_timeout_s = 1\n[nodes]\nnode = 1 1 1\ndata_bytes = 100000\n",
        "test.ini:2: uav.hover_timeout_s = '1': must be longer than node-1's upload (3.2 s)"},
@@ -156,7 +156,7 @@ TEST(ScenarioReader, ProblemsBeyondOneValueNameTheSettingToChange) {
     std::istringstream in(text);
     const Scenario s = read_scenario(in, "test.ini", {}, &sources);
     try {
-      const DecisionProblem problem(problem_config(s, radio_service_times_s(s)));
+      const DecisionProblem problem(problem_config(s));
       ADD_FAILURE() << "no error for " << text;
     } catch (const SettingError& e) {
       EXPECT_EQ(sources.describe(e).rfind(expected, 0), 0u) << sources.describe(e);
@@ -216,7 +216,7 @@ TEST(ScenarioReader, PolicyOptionsAreCheckedWhenThePolicyIsBuilt) {
   SettingSources sources;
   std::istringstream in("[double_q]\nselector = sometimes\n" + kMinimal);
   const Scenario s = read_scenario(in, "test.ini", {}, &sources);
-  const DecisionProblem problem(problem_config(s, radio_service_times_s(s)));
+  const DecisionProblem problem(problem_config(s));
   Recorder recorder;
   try {
     make_policy_runs(s, problem, recorder);

@@ -106,7 +106,7 @@ TEST(Simulation, HoverLastsTheUploadExactly) {
   Simulation simulation(scenario, {});
   const double expected_s = bytes * 8.0 / 250000.0 + 0.0123;
   for (int i = 0; i < simulation.problem().node_count(); ++i) {
-    EXPECT_DOUBLE_EQ(simulation.problem().node(i).service_time_s, expected_s);
+    EXPECT_DOUBLE_EQ(simulation.problem().service_time_s(simulation.problem().initial_state(), i, 0.0), expected_s);
   }
   const Recorder simulated = simulation.run();
   for (const PolicyRecord& record : simulated.policies()) {
@@ -133,7 +133,8 @@ TEST(Simulation, PlatformFileGivesTheRoutesServiceTimes) {
       paper_scenario({"policy=greedy", "platform=" UAVSIM_SOURCE_DIR "/platforms/paper-field.xml", "nodes.data_bytes=1000"});
   Simulation simulation(scenario, {});
   for (int i = 0; i < simulation.problem().node_count(); ++i) {
-    EXPECT_DOUBLE_EQ(simulation.problem().node(i).service_time_s, upload_time_s(1000.0, 250000.0, 0.0));
+    EXPECT_DOUBLE_EQ(simulation.problem().service_time_s(simulation.problem().initial_state(), i, 0.0),
+                     upload_time_s(1000.0, 250000.0, 0.0));
   }
   const Recorder simulated = simulation.run();
   expect_same_records(simulated, run_in_model(scenario, simulation.problem()));
@@ -203,7 +204,7 @@ std::vector<std::string> fault_overrides(const std::vector<std::string>& more) {
 std::vector<LegRecord> greedy_legs(const std::vector<std::string>& overrides) {
   Scenario scenario = paper_scenario(fault_overrides(overrides));
   scenario.policies = {"greedy"};
-  const DecisionProblem problem(problem_config(scenario, radio_service_times_s(scenario)));
+  const DecisionProblem problem(problem_config(scenario));
   return run_in_model(scenario, problem).policies()[0].evaluation.legs;
 }
 

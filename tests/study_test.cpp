@@ -263,6 +263,61 @@ TEST(Generator, FillsTheWholeGridAndPassesKeysThrough) {
   EXPECT_NE(text.find("[revenue]\nw1 = 300\nw3 = 1\n"), std::string::npos) << text;
 }
 
+TEST(Generator, UniformPlacementAnywhereInTheField) {
+  GeneratorSpec spec;
+  spec.nodes = 200;
+  spec.cells_x = spec.cells_y = cells_per_side_for(200);
+  spec.placement = Placement::uniform;
+  const std::vector<NodeSpec> nodes = generate_nodes(spec);
+  EXPECT_EQ(generate_nodes(spec).front().position_m.x(), nodes.front().position_m.x());  // deterministic
+  const double side_m = 35 * 50.0;  // ceil(sqrt(1200)) = 35 cells
+  int off_centre = 0;
+  double min_x = side_m, max_x = 0.0;
+  for (const NodeSpec& node : nodes) {
+    EXPECT_GE(node.position_m.x(), 0.0);
+    EXPECT_LT(node.position_m.x(), side_m);
+    EXPECT_GE(node.position_m.y(), 0.0);
+    EXPECT_LT(node.position_m.y(), side_m);
+    off_centre += std::fmod(node.position_m.x() - 25.0, 50.0) != 0.0;
+    min_x = std::min(min_x, node.position_m.x());
+    max_x = std::max(max_x, node.position_m.x());
+  }
+  EXPECT_EQ(off_centre, 200);  // not on the cell centres
+  EXPECT_LT(min_x, 0.1 * side_m);  // spread over the field
+  EXPECT_GT(max_x, 0.9 * side_m);
+  // The text says how it was made, and reads back the same nodes.
+  const std::string text = generate_scenario(spec);
+  EXPECT_NE(text.find("--placement=uniform"), std::string::npos);
+  std::istringstream in(text);
+  const Scenario scenario = read_scenario(in, "generated");
+  ASSERT_EQ(scenario.nodes.size(), 200u);
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    EXPECT_EQ(scenario.nodes[i].position_m.x(), nodes[i].position_m.x());
+    EXPECT_EQ(scenario.nodes[i].position_m.y(), nodes[i].position_m.y());
+  }
+}
+
+TEST(Generator, ThePapersDensityScalesToAThousandNodes) {
+  EXPECT_EQ(cells_per_side_for(6), 6);      // the paper's 6 nodes on 6 x 6
+  EXPECT_EQ(cells_per_side_for(20), 11);    // 120 cells: 11^2 = 121
+  EXPECT_EQ(cells_per_side_for(1000), 78);  // 6000 cells: 77^2 = 5929 < 6000 <= 78^2 = 6084
+  GeneratorSpec spec;
+  spec.nodes = 1000;
+  spec.cells_x = spec.cells_y = 78;
+  // A 3.9 km field: its far corner is out of reach of the default battery (18 min of hover) and back.
+  EXPECT_NE(error_of([&] {
+              std::istringstream in(generate_scenario(spec));
+              const DecisionProblem problem(problem_config(read_scenario(in, "generated")));
+            }).find("uav.battery_j = '254772': node-"),
+            std::string::npos);
+  spec.keys = {"uav.battery_j=1e9"};
+  std::istringstream in(generate_scenario(spec));
+  const Scenario scenario = read_scenario(in, "generated");
+  EXPECT_EQ(scenario.nodes.size(), 1000u);
+  const DecisionProblem problem(problem_config(scenario));
+  EXPECT_EQ(problem.node_count(), 1000);
+}
+
 TEST(Generator, BadSpecsNameTheOption) {
   auto error = [](auto change) {
     GeneratorSpec spec;
@@ -270,7 +325,7 @@ TEST(Generator, BadSpecsNameTheOption) {
     return error_of([&] { generate_scenario(spec); });
   };
   EXPECT_EQ(error([](GeneratorSpec& s) { s.nodes = 40; }), "--nodes=40: more nodes than the 36 cells of the grid");
-  EXPECT_EQ(error([](GeneratorSpec& s) { s.nodes = 0; }), "--nodes=0: must be in 1..64");
+  EXPECT_EQ(error([](GeneratorSpec& s) { s.nodes = 0; }), "--nodes=0: must be in 1..100000");
   EXPECT_EQ(error([](GeneratorSpec& s) { s.max_priority = 5; }),
             "--priorities=1-5: must be LOW-HIGH with 1 <= LOW <= HIGH <= 4");
   EXPECT_EQ(error([](GeneratorSpec& s) { s.cell_size_m = 0; }), "--cell-size-m=0: must be > 0");
@@ -384,7 +439,7 @@ class CountingMonitor final : public TrainingMonitor {
 TEST(MonitorChain, EveryMonitorSeesEveryEpisodeAndAnyMayStop) {
   std::ifstream file(kScenario1);
   const Scenario scenario = read_scenario(file, "paper-scenario1.ini", {"training.episodes=500", "policy=double-q"});
-  const DecisionProblem problem(problem_config(scenario, std::vector<double>(scenario.nodes.size(), 0.0)));
+  const DecisionProblem problem(problem_config(scenario));
 
   CountingMonitor watcher;
   CountingMonitor stopper(120);

@@ -27,12 +27,13 @@ class DenseDoubleQ {
     q_b_.assign(keys * n_, 0.0);
     for (int from = 0; from <= n_; ++from) {
       for (int to = 0; to < n_; ++to) {
-        const Leg& leg = problem.leg(from, to);
+        const Leg leg = problem.leg_at_plan_start(initial_, from, to);
         duration_s_.push_back(leg.duration_s());
         energy_j_.push_back(leg.energy_j);
       }
     }
     stride_ = keys / (n_ + 1);
+    for (int i = 0; i < n_; ++i) initial_mask_ |= std::uint64_t{1} << i;
     std::uint64_t power = 1;
     for (int i = 0; i < n_; ++i, power *= 5) power_of_5_.push_back(power);
   }
@@ -48,10 +49,10 @@ class DenseDoubleQ {
     for (int episode = 1; episode <= episodes; ++episode) {
       const double epsilon = schedule.at(episode);
       int location = 0;
-      std::uint64_t mask = initial_.waiting_mask;
+      std::uint64_t mask = initial_mask_;
       std::uint64_t key = initial_.key;
       int priority_sum = initial_.priority_sum;
-      std::uint8_t priority[kMaxNodes];
+      std::uint8_t priority[kMaxKeyedNodes];
       for (int i = 0; i < n_; ++i) priority[i] = initial_.priority[i];
       while (mask != 0) {
         // Epsilon-greedy on Q_A + Q_B; ties to the lowest index.
@@ -94,7 +95,7 @@ class DenseDoubleQ {
   /// The greedy tour (exploration off), 0-based nodes.
   std::vector<int> greedy_order() const {
     std::vector<int> order;
-    std::uint64_t mask = initial_.waiting_mask;
+    std::uint64_t mask = initial_mask_;
     std::uint64_t key = initial_.key;
     int location = 0;
     while (mask != 0) {
@@ -141,6 +142,7 @@ class DenseDoubleQ {
   double gamma_;
   RevenueWeights weights_;
   State initial_;
+  std::uint64_t initial_mask_ = 0;  // every node waits at the start
   std::vector<double> q_a_;
   std::vector<double> q_b_;
   std::vector<double> duration_s_;

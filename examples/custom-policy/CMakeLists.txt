@@ -5,7 +5,7 @@ cmake_minimum_required(VERSION 3.20)
 project(priority_policies LANGUAGES CXX)
 
 # A policy needs the model alone: no SimGrid, no Boost.
-find_package(uavsim 0.1 CONFIG REQUIRED COMPONENTS model)
+find_package(uavsim 0.2 CONFIG REQUIRED COMPONENTS model)
 
 # MODULE: a library to be dlopen'ed, not linked. uavsim::model brings the headers and C++20.
 add_library(priority_policies MODULE priority_policies.cpp)

@@ -23,10 +23,10 @@ class HighestPriorityNearest final : public uavsim::Policy {
 
   int choose(const uavsim::State& state) override {
     int top = 0;
-    uavsim::for_each_node(state.waiting_mask, [&](int node) { top = std::max<int>(top, state.priority[node]); });
+    uavsim::for_each_waiting(state, [&](int node) { top = std::max<int>(top, state.priority[node]); });
     return uavsim::best_waiting_node_by(state, [&](int node) {
       if (state.priority[node] != top) return -std::numeric_limits<double>::infinity();
-      return -problem_.leg(state.location, node).distance_m;
+      return -problem_.distance_m(state.location, node);
     });
   }
 
@@ -41,7 +41,7 @@ class PriorityDistance final : public uavsim::Policy {
 
   int choose(const uavsim::State& state) override {
     return uavsim::best_waiting_node_by(state, [&](int node) {
-      return state.priority[node] - problem_.leg(state.location, node).distance_m / metres_per_level_;
+      return state.priority[node] - problem_.distance_m(state.location, node) / metres_per_level_;
     });
   }
 

@@ -17,17 +17,20 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kUsage =
-    "usage: uavsim generate [--nodes=N] [--cells=C|CXxCY] [--cell-size-m=M] [--priorities=LOW-HIGH] [--seed=S]\n"
-    "                       [--name=NAME] [--output=FILE] [--key=value ...]\n\n"
+    "usage: uavsim generate [--nodes=N] [--cells=C|CXxCY|auto] [--cell-size-m=M] [--placement=cells|uniform]\n"
+    "                       [--priorities=LOW-HIGH] [--seed=S] [--name=NAME] [--output=FILE] [--key=value ...]\n\n"
     "Writes a random scenario: N nodes on distinct cells of a grid of CX x CY cells of M metres (at the cell\n"
-    "centres), priorities drawn uniformly from LOW..HIGH, the UAV at the grid's corner (0, 0). Any other\n"
+    "centres; --placement=uniform: anywhere in the grid's field), priorities drawn uniformly from LOW..HIGH,\n"
+    "the UAV at the grid's corner (0, 0). --cells=auto is the paper's density, 6 cells a node: a square of\n"
+    "ceil(sqrt(6 N)) cells a side (78 for 1000 nodes). Any other\n"
     "--key=value is a scenario key written into the file (--revenue.w1=300, --policy=greedy,double-q). The same\n"
     "arguments give the same file. Without --output, the scenario goes to stdout.\n\n";
 
 po::options_description generate_options() {
   po::options_description o("Generator options");
   o.add_options()("nodes", po::value<std::string>(), "N: nodes [6]")(
-      "cells", po::value<std::string>(), "C or CXxCY: the grid in cells [6, the paper's 6 x 6]")(
+      "cells", po::value<std::string>(), "C, CXxCY or auto: the grid in cells [6, the paper's 6 x 6]")(
+      "placement", po::value<std::string>(), "cells or uniform: nodes on cell centres or anywhere in the field [cells]")(
       "cell-size-m", po::value<std::string>(), "M: cell side in metres [50]")(
       "priorities", po::value<std::string>(), "LOW-HIGH or P: the priorities drawn [1-4]")(
       "seed", po::value<std::string>(), "S: the layout's seed, also the scenario's seed [1]")(
@@ -62,7 +65,24 @@ GeneratorSpec parse(const std::vector<std::string>& args, std::string& output) {
   const po::variables_map& vm = line.options;
   GeneratorSpec spec;
   if (vm.count("nodes")) spec.nodes = integer<int>("nodes", vm["nodes"].as<std::string>());
-  if (vm.count("cells")) std::tie(spec.cells_x, spec.cells_y) = cells(vm["cells"].as<std::string>());
+  if (vm.count("cells")) {
+    const std::string text = vm["cells"].as<std::string>();
+    if (text == "auto") {
+      spec.cells_x = spec.cells_y = cells_per_side_for(std::max(spec.nodes, 1));
+    } else {
+      std::tie(spec.cells_x, spec.cells_y) = cells(text);
+    }
+  }
+  if (vm.count("placement")) {
+    const std::string text = vm["placement"].as<std::string>();
+    if (text == "cells") {
+      spec.placement = Placement::cells;
+    } else if (text == "uniform") {
+      spec.placement = Placement::uniform;
+    } else {
+      throw InputError("--placement=" + text + ": must be cells or uniform");
+    }
+  }
   if (vm.count("cell-size-m")) {
     const std::string text = vm["cell-size-m"].as<std::string>();
     auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), spec.cell_size_m);

@@ -11,8 +11,13 @@ namespace uavsim {
 DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
   const int n = node_count();
   if (n < 1) throw InputError("the scenario has no nodes: at least one is needed");
-  if (n > kMaxNodes) {
-    throw InputError("the scenario has " + std::to_string(n) + " nodes: at most " + std::to_string(kMaxNodes));
+  // The distance table is the one thing that grows as n^2: refuse what would not fit, rather than fail to
+  // allocate it (4 GiB: about 23,000 nodes).
+  constexpr double kMaxDistanceTableBytes = 4.0 * (1ull << 30);
+  const double table_bytes = (n + 1.0) * n * sizeof(double);
+  if (table_bytes > kMaxDistanceTableBytes) {
+    throw InputError("the scenario has " + std::to_string(n) + " nodes: its (n + 1) x n distance table would take " +
+                     shortest_text(table_bytes / (1ull << 30)) + " GiB, more than 4 GiB");
   }
   if (!(config_.speed_mps > 0.0) || !std::isfinite(config_.speed_mps)) {
     throw InputError("the UAV speed must be finite and > 0 m/s, not " + std::to_string(config_.speed_mps));
@@ -20,21 +25,27 @@ DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
   if (!(config_.hover_timeout_s > 0.0)) {
     throw SettingError("uav.hover_timeout_s", shortest_text(config_.hover_timeout_s), "must be > 0");
   }
+  fixed_hover_s_.resize(n);
   for (int i = 0; i < n; ++i) {
     const NodeSite& site = config_.nodes[i];
+    const NodeService& service = site.service;
     if (site.priority < 1 || site.priority > kMaxPriority) {
       throw InputError("node-" + std::to_string(i + 1) + " has priority " + std::to_string(site.priority) +
                        ": it must be 1..4");
     }
-    if (!(site.service_time_s >= 0.0) || !std::isfinite(site.service_time_s)) {
+    fixed_hover_s_[i] = service.upload_time_s(service.bytes_at(service.initial_bytes, 0.0));
+    const double longest_s = service.longest_upload_s();
+    if (!(fixed_hover_s_[i] >= 0.0) || !(longest_s >= 0.0) || !std::isfinite(longest_s)) {
       throw SettingError("nodes.data_bytes", "node-" + std::to_string(i + 1),
-                         "its upload would take " + shortest_text(site.service_time_s) + " s: it must be finite and >= 0");
+                         "its upload would take " + shortest_text(longest_s) + " s: it must be finite and >= 0");
     }
-    if (!(site.service_time_s < config_.hover_timeout_s)) {
+    if (!(longest_s < config_.hover_timeout_s)) {
       throw SettingError("uav.hover_timeout_s", shortest_text(config_.hover_timeout_s),
-                         "must be longer than node-" + std::to_string(i + 1) + "'s upload (" +
-                             shortest_text(site.service_time_s) + " s), or every visit to it times out");
+                         "must be longer than node-" + std::to_string(i + 1) + "'s " +
+                             (service.generation_bps > 0.0 ? "upload of a full buffer (" : "upload (") +
+                             shortest_text(longest_s) + " s), or every visit to it times out");
     }
+    time_dependent_ = time_dependent_ || service.generation_bps > 0.0;
   }
 
   flight_power_w_ = propulsion_power_w(config_.rotor, config_.speed_mps);
@@ -46,55 +57,40 @@ DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
                        "the propulsion power P(V) = " + shortest_text(flight_power_w_) + " W, P(0) = " +
                            shortest_text(hover_power_w_) + " W is not finite with the rotor parameters of [uav]");
   }
-  home_legs_.resize(n + 1);
-  for (int from = 0; from <= n; ++from) {
-    Leg& home = home_legs_[from];
-    home.distance_m = distance_m(position_of(from), config_.start_m);
-    home.flight_s = home.distance_m / config_.speed_mps;
-    home.energy_j = energy_j(home.flight_s, 0.0);
-  }
-  legs_.resize(static_cast<std::size_t>(n + 1) * n);
+  distances_m_.resize(static_cast<std::size_t>(n + 1) * n);
   for (int from = 0; from <= n; ++from) {
     for (int to = 0; to < n; ++to) {
-      Leg& l = legs_[from * n + to];
-      l.distance_m = distance_m(position_of(from), config_.nodes[to].position_m);
-      l.flight_s = l.distance_m / config_.speed_mps;
-      l.hover_s = config_.nodes[to].service_time_s;
-      l.energy_j = energy_j(l.flight_s, l.hover_s);
+      const double d_m = ::uavsim::distance_m(position_of(from), config_.nodes[to].position_m);
+      distances_m_[static_cast<std::size_t>(from) * n + to] = d_m;
       auto leg = [&] {
         return (from == 0 ? std::string("the start") : "node-" + std::to_string(from)) + " to node-" +
                std::to_string(to + 1);
       };
-      if (!std::isfinite(l.distance_m)) {
+      if (!std::isfinite(d_m)) {
         throw SettingError("nodes.node", "node-" + std::to_string(to + 1), "the distance from " + leg() + " is not finite");
       }
-      if (!std::isfinite(l.energy_j)) {
+      const double flight_s = d_m / config_.speed_mps;
+      const double energy = energy_j(flight_s, fixed_hover_s_[to]);
+      if (!std::isfinite(energy)) {
         throw SettingError("uav.speed_mps", shortest_text(config_.speed_mps),
-                           "the leg from " + leg() + " takes " + shortest_text(l.flight_s) + " s and " +
-                               shortest_text(l.energy_j) + " J: they must be finite");
+                           "the leg from " + leg() + " takes " + shortest_text(flight_s) + " s and " +
+                               shortest_text(energy) + " J: they must be finite");
       }
     }
   }
 
-  // What the battery must hold before each step, and whether a full one reaches every node and back.
-  serve_and_return_j_.resize(legs_.size());
+  // Whether a full battery reaches every node and back, with the longest hover it may need there.
   const UavBatteryParams& battery = config_.uav_battery;
-  for (int from = 0; from <= n; ++from) {
-    for (int to = 0; to < n; ++to) {
-      const double hover_budget_s =
-          std::isinf(config_.hover_timeout_s) ? config_.nodes[to].service_time_s : config_.hover_timeout_s;
-      serve_and_return_j_[from * n + to] = energy_j(leg(from, to).flight_s, hover_budget_s) + home_legs_[to + 1].energy_j;
-    }
-  }
   for (int to = 0; to < n; ++to) {
-    const double needed_j = energy_to_serve_and_return_j(0, to);
+    const double hover_budget_s =
+        std::isinf(config_.hover_timeout_s) ? config_.nodes[to].service.longest_upload_s() : config_.hover_timeout_s;
+    const double needed_j = energy_j(distance_m(0, to) / config_.speed_mps, hover_budget_s) + home_leg(to + 1).energy_j;
     if (needed_j > battery.capacity_j - battery.reserve_j) {
       throw SettingError("uav.battery_j", shortest_text(battery.capacity_j),
                          "node-" + std::to_string(to + 1) + " is out of reach: the flight there, the longest hover (" +
-                             shortest_text(std::isinf(config_.hover_timeout_s) ? config_.nodes[to].service_time_s
-                                                                                : config_.hover_timeout_s) +
-                             " s) and the flight back take " + shortest_text(needed_j) + " J, more than the battery's " +
-                             shortest_text(battery.capacity_j - battery.reserve_j) + " J above its reserve");
+                             shortest_text(hover_budget_s) + " s) and the flight back take " + shortest_text(needed_j) +
+                             " J, more than the battery's " + shortest_text(battery.capacity_j - battery.reserve_j) +
+                             " J above its reserve");
     }
   }
 
@@ -116,7 +112,7 @@ State DecisionProblem::initial_state() const {
   return initial_state(priorities);
 }
 
-State DecisionProblem::initial_state(std::span<const int> priorities, int location) const {
+State DecisionProblem::initial_state(std::span<const int> priorities, int location, StartData start_bytes) const {
   if (static_cast<int>(priorities.size()) != node_count()) {
     throw InputError("a state needs " + std::to_string(node_count()) + " priorities, not " +
                      std::to_string(priorities.size()));
@@ -124,8 +120,14 @@ State DecisionProblem::initial_state(std::span<const int> priorities, int locati
   if (location < 0 || location > node_count()) {
     throw InputError("location " + std::to_string(location) + " is outside 0.." + std::to_string(node_count()));
   }
+  if (start_bytes && static_cast<int>(start_bytes->size()) != node_count()) {
+    throw InputError("a state's start data needs " + std::to_string(node_count()) + " values, not " +
+                     std::to_string(start_bytes->size()));
+  }
   State state;
   state.location = location;
+  state.priority.resize(node_count());
+  state.start_bytes = std::move(start_bytes);
   for (int i = 0; i < node_count(); ++i) {
     const int sp = priorities[i];
     if (sp < 0 || sp > kMaxPriority) {
@@ -133,7 +135,7 @@ State DecisionProblem::initial_state(std::span<const int> priorities, int locati
     }
     state.priority[i] = static_cast<std::uint8_t>(sp);
     state.priority_sum += sp;
-    if (sp > 0) state.waiting_mask |= std::uint64_t{1} << i;
+    if (sp > 0) ++state.waiting_count;
     if (keyed_) state.key += sp * power_of_5_[i];
   }
   if (keyed_) state.key += static_cast<std::uint64_t>(location) * location_stride_;

@@ -6,7 +6,7 @@
 namespace uavsim {
 
 int GreedyPolicy::choose(const State& state) {
-  return best_waiting_node_by(state, [&](int node) { return -problem_.leg(state.location, node).distance_m; });
+  return best_waiting_node_by(state, [&](int node) { return -problem_.distance_m(state.location, node); });
 }
 
 namespace {

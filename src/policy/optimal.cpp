@@ -12,16 +12,28 @@ OptimalPolicy::OptimalPolicy(const DecisionProblem& problem, double gamma) : pro
   }
 }
 
+std::uint64_t OptimalPolicy::waiting_set(const State& state) {
+  std::uint64_t waiting = 0;
+  for_each_waiting(state, [&](int node) { waiting |= std::uint64_t{1} << node; });
+  return waiting;
+}
+
 void OptimalPolicy::prepare(const State& state) {
   const int n = problem_.node_count();
-  bool same = built_;
-  for_each_node(state.waiting_mask, [&](int node) { same = same && priorities_[node] == state.priority[node]; });
+  bool same = built_ && state.start_bytes == start_bytes_;
+  for_each_waiting(state, [&](int node) { same = same && priorities_[node] == state.priority[node]; });
   if (same) return;
 
   // Priorities of the waiting nodes from the state; a node already served keeps what it had, or 1 (it
   // never matters from here on, but every entry of the table must be defined).
   priorities_.resize(n, 1);
-  for_each_node(state.waiting_mask, [&](int node) { priorities_[node] = state.priority[node]; });
+  for_each_waiting(state, [&](int node) { priorities_[node] = state.priority[node]; });
+  start_bytes_ = state.start_bytes;
+  // The legs, with each node's service time as at this plan's start: (location, set) has no time in it.
+  std::vector<Leg> legs(static_cast<std::size_t>(n + 1) * n);
+  for (int from = 0; from <= n; ++from) {
+    for (int to = 0; to < n; ++to) legs[static_cast<std::size_t>(from) * n + to] = problem_.leg_at_plan_start(state, from, to);
+  }
 
   const std::uint64_t subsets = std::uint64_t{1} << n;
   value_.assign(subsets * (n + 1), 0.0);
@@ -29,14 +41,14 @@ void OptimalPolicy::prepare(const State& state) {
   // W \ {a} < W as integers, so increasing W sees every successor first.
   for (std::uint64_t waiting = 1; waiting < subsets; ++waiting) {
     int priority_sum = 0;
-    for_each_node(waiting, [&](int node) { priority_sum += priorities_[node]; });
+    for_each_in(waiting, [&](int node) { priority_sum += priorities_[node]; });
     for (int location = 0; location <= n; ++location) {
       // Reachable: the start (with any set waiting: rounds may begin with nodes gone), or a served node.
       if (location > 0 && ((waiting >> (location - 1)) & 1u)) continue;
       double best_value = 0.0;
       int best_node = -1;
-      for_each_node(waiting, [&](int node) {
-        const Leg& l = problem_.leg(location, node);
+      for_each_in(waiting, [&](int node) {
+        const Leg& l = legs[static_cast<std::size_t>(location) * n + node];
         const int sp = priorities_[node];
         const double r = revenue(problem_.weights(), sp, priority_sum - sp, l.duration_s(), l.energy_j);
         const double v = r + gamma_ * value_[index(waiting & ~(std::uint64_t{1} << node), node + 1)];
@@ -54,12 +66,12 @@ void OptimalPolicy::prepare(const State& state) {
 
 int OptimalPolicy::choose(const State& state) {
   prepare(state);
-  return best_[index(state.waiting_mask, state.location)];
+  return best_[index(waiting_set(state), state.location)];
 }
 
 double OptimalPolicy::value(const State& state) {
   prepare(state);
-  return value_[index(state.waiting_mask, state.location)];
+  return value_[index(waiting_set(state), state.location)];
 }
 
 namespace {

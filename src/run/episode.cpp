@@ -1,6 +1,7 @@
 #include "uavsim/run/episode.hpp"
 
 #include <string>
+#include <utility>
 
 #include "uavsim/common/errors.hpp"
 #include "uavsim/run/model_world.hpp"
@@ -18,7 +19,9 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
 
   if (reset) world.reset();
   const double start_s = record_legs ? world.now_s() : 0.0;
-  State state = initial;
+  State& state = out.state;
+  State& next = out.next;
+  state = initial;  // the priority vectors keep their storage from the previous episode
   double discount = 1.0;
   policy.begin_episode(context);
   while (!DecisionProblem::is_terminal(state)) {
@@ -27,12 +30,12 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
       throw InputError("policy chose node " + std::to_string(node + 1) + ", which is not waiting to be served");
     }
     const double depart_s = record_legs ? world.now_s() - start_s : 0.0;
-    const Visit visit = world.visit(state.location, node);
+    const Visit visit = world.visit(state, node);
     const double elapsed_s = visit.elapsed_s();
     const bool served = visit.failure == ServiceFailure::none;
     const double revenue =
         problem_.revenue(state, node, elapsed_s, visit.energy_j, served ? ServiceEnd::served : ServiceEnd::failed);
-    const State next = problem_.next_state(state, node);
+    problem_.next_state(state, node, elapsed_s, next);
     if (context.learning) policy.learn(Transition{state, node, revenue, next});
 
     EpisodeTotals& t = out.totals;
@@ -63,7 +66,7 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
       leg.battery_swaps = visit.battery_swaps;
       leg.uploaded_bytes = visit.uploaded_bytes;
     }
-    state = next;
+    std::swap(state, next);
   }
   out.order.resize(out.totals.decisions);
   policy.end_episode();

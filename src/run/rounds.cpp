@@ -16,7 +16,25 @@ struct Knowledge {
   std::vector<int> failed_in_a_row;  // consecutive failed visits
   std::vector<bool> given_up;        // counted as dead: not planned any more
   std::vector<double> collected_s;   // when its data was last collected (the mission's start before)
+  std::vector<double> emptied_s;     // when its buffer was last taken for an upload that completed: the arrival
+  std::vector<bool> collected;       // whether it ever was: before, it holds its initial data and more
+
+  /// What node `node` holds at `now_s` by the service model: its initial data, or nothing just after a
+  /// collection, plus what it sensed since (a failed upload puts its data back, so it changes nothing).
+  double forecast_bytes(const DecisionProblem& problem, int node, double now_s) const {
+    const NodeService& s = problem.node(node).service;
+    return s.bytes_at(collected[node] ? 0.0 : s.initial_bytes, now_s - emptied_s[node]);
+  }
 };
+
+/// Whether any node has data to upload: then each round is planned with what the nodes hold at its start.
+bool has_data(const DecisionProblem& problem) {
+  for (int i = 0; i < problem.node_count(); ++i) {
+    const NodeService& s = problem.node(i).service;
+    if (s.initial_bytes > 0.0 || s.generation_bps > 0.0) return true;
+  }
+  return false;
+}
 
 }  // namespace
 
@@ -29,7 +47,9 @@ void run_rounds(const Scenario& scenario, const DecisionProblem& problem, Policy
 
   world.reset();  // a fresh mission: nodes at their initial charge and data, a full battery
   const double mission_start_s = world.now_s();
-  Knowledge known{{}, std::vector<int>(n, 0), std::vector<bool>(n, false), std::vector<double>(n, mission_start_s)};
+  Knowledge known{{}, std::vector<int>(n, 0), std::vector<bool>(n, false), std::vector<double>(n, mission_start_s),
+                  std::vector<double>(n, mission_start_s), std::vector<bool>(n, false)};
+  const bool forecast = has_data(problem);
   for (int i = 0; i < n; ++i) known.priority.push_back(problem.node(i).priority);
   double lost_before_bytes = 0.0;
 
@@ -42,7 +62,13 @@ void run_rounds(const Scenario& scenario, const DecisionProblem& problem, Policy
   std::vector<int> planned(n);
   for (int round = 1; round <= mission.rounds; ++round) {
     for (int i = 0; i < n; ++i) planned[i] = known.given_up[i] ? 0 : known.priority[i];
-    const State initial = problem.initial_state(planned, 0);
+    StartData start_bytes;
+    if (forecast) {
+      auto bytes = std::make_shared<std::vector<double>>(n);
+      for (int i = 0; i < n; ++i) (*bytes)[i] = known.forecast_bytes(problem, i, world.now_s());
+      start_bytes = std::move(bytes);
+    }
+    const State initial = problem.initial_state(planned, 0, start_bytes);
     if (DecisionProblem::is_terminal(initial)) break;  // every node given up: nothing left to fly for
 
     for (int episode = 1; episode <= replan; ++episode) {
@@ -76,6 +102,8 @@ void run_rounds(const Scenario& scenario, const DecisionProblem& problem, Policy
       }
       known.failed_in_a_row[i] = 0;
       known.collected_s[i] = round_start_s + leg.service_end_s;
+      known.emptied_s[i] = round_start_s + leg.arrive_s;  // a node uploads what it holds when the UAV arrives
+      known.collected[i] = true;
       r.service_delay_s[i] = leg.service_end_s;
       r.collected_bytes += leg.uploaded_bytes;
       if (mission.priorities == Scenario::Mission::Priorities::residual && std::isfinite(leg.reported_residual_j)) {

@@ -4,7 +4,7 @@
 
 namespace uavsim {
 
-DecisionProblem::Config problem_config(const Scenario& scenario, std::span<const double> service_time_s) {
+DecisionProblem::Config problem_config(const Scenario& scenario, std::span<const Uplink> uplinks) {
   DecisionProblem::Config config;
   config.start_m = scenario.uav.start_m;
   config.speed_mps = scenario.uav.speed_mps;
@@ -14,19 +14,24 @@ DecisionProblem::Config problem_config(const Scenario& scenario, std::span<const
   config.hover_timeout_s = scenario.uav.hover_timeout_s;
   config.nodes.reserve(scenario.nodes.size());
   for (std::size_t i = 0; i < scenario.nodes.size(); ++i) {
-    config.nodes.push_back({scenario.nodes[i].position_m, scenario.nodes[i].priority,
-                            i < service_time_s.size() ? service_time_s[i] : 0.0});
+    const NodeParams params = node_params(scenario, static_cast<int>(i));
+    NodeService service;
+    if (i < uplinks.size()) {
+      service.latency_s = uplinks[i].latency_s;
+      service.rate_bps = uplinks[i].rate_bps;
+    }
+    service.initial_bytes = params.data.initial_bytes;
+    service.generation_bps = params.data.generation_bps;
+    service.buffer_bytes = params.data.buffer_bytes;
+    config.nodes.push_back({scenario.nodes[i].position_m, scenario.nodes[i].priority, service});
   }
   return config;
 }
 
-std::vector<double> radio_service_times_s(const Scenario& scenario) {
-  std::vector<double> times;
-  for (std::size_t i = 0; i < scenario.nodes.size(); ++i) {
-    times.push_back(upload_time_s(node_params(scenario, static_cast<int>(i)).data.initial_bytes, scenario.radio.rate_bps,
-                                  scenario.radio.latency_s));
-  }
-  return times;
+DecisionProblem::Config problem_config(const Scenario& scenario) { return problem_config(scenario, radio_uplinks(scenario)); }
+
+std::vector<Uplink> radio_uplinks(const Scenario& scenario) {
+  return std::vector<Uplink>(scenario.nodes.size(), Uplink{scenario.radio.latency_s, scenario.radio.rate_bps});
 }
 
 namespace {

@@ -306,9 +306,6 @@ const std::vector<Setting>& settings() {
                  [](Scenario& s, const std::vector<std::string>& values) {
                    s.nodes.clear();
                    for (const std::string& text : values) s.nodes.push_back(parse_node(text));
-                   if (s.nodes.size() > static_cast<std::size_t>(kMaxNodes)) {
-                     throw SettingError("nodes.node", values.back(), "at most " + std::to_string(kMaxNodes) + " nodes");
-                   }
                  },
                  true};
     t.push_back(node);

@@ -49,23 +49,18 @@ FieldHosts load_field_platform(sg4::Engine& engine, const std::string& file, int
   return hosts;
 }
 
-std::vector<double> route_service_times_s(const FieldHosts& hosts, double data_bytes) {
-  return route_service_times_s(hosts, std::vector<double>(hosts.nodes.size(), data_bytes));
-}
-
-std::vector<double> route_service_times_s(const FieldHosts& hosts, const std::vector<double>& data_bytes) {
-  std::vector<double> times;
-  for (std::size_t i = 0; i < hosts.nodes.size(); ++i) {
-    const sg4::Host* node = hosts.nodes[i];
-    const double bytes = data_bytes.at(i);
+std::vector<Uplink> route_uplinks(const FieldHosts& hosts) {
+  std::vector<Uplink> uplinks;
+  for (const sg4::Host* node : hosts.nodes) {
     std::vector<sg4::Link*> links;
-    double latency_s = 0.0;
-    node->route_to(hosts.uav, links, &latency_s);
+    Uplink uplink;
+    node->route_to(hosts.uav, links, &uplink.latency_s);
     double bandwidth_bytes_per_s = std::numeric_limits<double>::infinity();
     for (const sg4::Link* link : links) bandwidth_bytes_per_s = std::min(bandwidth_bytes_per_s, link->get_bandwidth());
-    times.push_back(latency_s + (bytes > 0.0 ? bytes / bandwidth_bytes_per_s : 0.0));
+    uplink.rate_bps = bandwidth_bytes_per_s * 8.0;  // SimGrid's bandwidths are in bytes/s
+    uplinks.push_back(uplink);
   }
-  return times;
+  return uplinks;
 }
 
 }  // namespace uavsim

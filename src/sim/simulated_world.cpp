@@ -38,9 +38,10 @@ NodeReading SimulatedWorld::read_node(int node) { return nodes_[node]->read(sg4:
 
 double SimulatedWorld::now_s() const { return sg4::Engine::get_clock(); }
 
-Visit SimulatedWorld::visit(int from_location, int node) {
+Visit SimulatedWorld::visit(const State& state, int node) {
   Visit v;
-  if (!battery_.can_spend(problem_.energy_to_serve_and_return_j(from_location, node))) {
+  int from_location = state.location;
+  if (!battery_.can_spend(problem_.energy_to_serve_and_return_j(state, node))) {
     // The step could strand the UAV: home first (the previous step kept enough for it), a fresh battery.
     const Visit home = fly_home(from_location);
     const double landed_s = sg4::Engine::get_clock();
@@ -52,7 +53,7 @@ Visit SimulatedWorld::visit(int from_location, int node) {
     v.battery_swaps = 1;
     from_location = 0;
   }
-  const double leg_distance_m = problem_.leg(from_location, node).distance_m;
+  const double leg_distance_m = problem_.distance_m(from_location, node);
   v.distance_m += leg_distance_m;
   const double leg_depart_s = sg4::Engine::get_clock();
   sg4::this_actor::sleep_for(leg_distance_m / problem_.speed_mps());

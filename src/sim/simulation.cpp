@@ -47,16 +47,10 @@ Simulation::Simulation(const Scenario& scenario, const std::vector<std::string>&
   const int n = static_cast<int>(scenario.nodes.size());
   hosts_ = scenario.platform_file.empty() ? build_field_platform(scenario)
                                           : load_field_platform(*engine_, scenario.platform_file, n);
-  std::vector<NodeParams> params;
-  std::vector<double> initial_bytes;
+  problem_ = std::make_unique<DecisionProblem>(problem_config(scenario, route_uplinks(hosts_)));
   for (int i = 0; i < n; ++i) {
-    params.push_back(node_params(scenario, i));
-    initial_bytes.push_back(params.back().data.initial_bytes);
-  }
-  const std::vector<double> service_times_s = route_service_times_s(hosts_, initial_bytes);
-  problem_ = std::make_unique<DecisionProblem>(problem_config(scenario, service_times_s));
-  for (int i = 0; i < n; ++i) {
-    nodes_.push_back(std::make_unique<SensorNode>(i, hosts_.nodes[i], params[i].energy, params[i].data));
+    const NodeParams params = node_params(scenario, i);
+    nodes_.push_back(std::make_unique<SensorNode>(i, hosts_.nodes[i], params.energy, params.data));
   }
   runs_ = make_policy_runs(scenario, *problem_, recorder_);
 }

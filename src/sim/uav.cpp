@@ -27,9 +27,11 @@ class Uav::ObservedWorld final : public World {
   Visit fly_home(int location) override { return uav_.world_.fly_home(location); }
   void wait_s(double duration_s) override { uav_.world_.wait_s(duration_s); }
   NodeReading read_node(int node) override { return uav_.world_.read_node(node); }
-  Visit visit(int from_location, int node) override {
-    Visit v = uav_.world_.visit(from_location, node);
-    if (uav_.observer_ && v.failure == ServiceFailure::none) uav_.observer_(Upload{node, from_location, episode_, uav_.world_.now_s(), v});
+  Visit visit(const State& state, int node) override {
+    Visit v = uav_.world_.visit(state, node);
+    if (uav_.observer_ && v.failure == ServiceFailure::none) {
+      uav_.observer_(Upload{node, state.location, episode_, uav_.world_.now_s(), v});
+    }
     return v;
   }
 

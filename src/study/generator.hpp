@@ -1,18 +1,29 @@
 #pragma once
-// Random scenario files: n nodes on distinct cells of a grid (at the cell centres), random priorities,
-// the UAV at the grid's corner (0, 0) unless told otherwise, and any other scenario key passed through.
-// The same spec and seed give the same file, byte for byte, with any standard library.
+// Random scenario files: n nodes on distinct cells of a grid (at the cell centres) or anywhere in the
+// grid's field (uniformly), random priorities, the UAV at the grid's corner (0, 0) unless told otherwise,
+// and any other scenario key passed through. The same spec and seed give the same file, byte for byte,
+// with any standard library.
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "uavsim/scenario/scenario.hpp"
+
 namespace uavsim {
 
+/// Where the generator puts the nodes.
+enum class Placement {
+  cells,    ///< on distinct cell centres of the grid (the paper's layouts)
+  uniform,  ///< anywhere in the grid's field, uniformly
+};
+
+/// What to generate.
 struct GeneratorSpec {
-  int nodes = 6;                 ///< distinct cells, at most cells_x * cells_y
+  int nodes = 6;                 ///< with cells placement: distinct cells, at most cells_x * cells_y
   int cells_x = 6;               ///< the paper's 6 x 6 grid
   int cells_y = 6;
+  Placement placement = Placement::cells;  ///< on the cell centres, or anywhere in the field
   double cell_size_m = 50.0;     ///< Table I
   int min_priority = 1;          ///< priorities drawn uniformly in [min, max], within 1..4
   int max_priority = 4;
@@ -20,6 +31,14 @@ struct GeneratorSpec {
   std::string name;              ///< empty: "random-<nodes>-seed-<seed>"
   std::vector<std::string> keys; ///< other scenario keys, "section.key=value" as on the uavsim command line
 };
+
+/// The side, in cells, of the square grid with the paper's density for `nodes` nodes: 6 cells a node,
+/// ceil(sqrt(6 n)) (6 for the paper's 6 nodes).
+int cells_per_side_for(int nodes);
+
+/// The nodes of a layout, drawn as generate_scenario() draws them (the same spec gives the same nodes).
+/// Throws InputError for a bad spec.
+std::vector<NodeSpec> generate_nodes(const GeneratorSpec& spec);
 
 /// The scenario file's text. Throws InputError for a bad spec or a bad key (naming it and its value);
 /// the text read back as a scenario is checked before it is returned.

@@ -39,7 +39,7 @@ struct Field {
     scenario.node_settings.data_bytes = 5000;
     hosts = build_field_platform(scenario);
     problem = std::make_unique<DecisionProblem>(
-        problem_config(scenario, route_service_times_s(hosts, scenario.node_settings.data_bytes)));
+        problem_config(scenario, route_uplinks(hosts)));
     for (int i = 0; i < 4; ++i) {
       nodes.push_back(std::make_unique<SensorNode>(i, hosts.nodes[i], 5000, scenario.node_settings.energy));
       nodes.back()->start();
@@ -116,8 +116,8 @@ TEST(Uav, OnePolicyStartTrainsThenEvaluates) {
 TEST(Uav, WhatTheMissionThrowsComesBackAfterTheRun) {
   Field field;
   Uav uav(field.hosts.uav, *field.problem, field.pointers);
-  uav.start([](World& world) {
-    world.visit(0, 2);
+  uav.start([&field](World& world) {
+    world.visit(field.problem->initial_state(), 2);
     throw InputError("the mission gave up");
   });
   field.engine->run();  // the actor caught it: SimGrid was not aborted

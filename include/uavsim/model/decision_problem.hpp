@@ -1,7 +1,8 @@
 #pragma once
 // The decision problem of the paper, defined once and free of SimGrid: what the UAV knows when it picks
 // the next node (the state), what it may pick (the actions), and what one step costs and earns. The
-// learners, the exact optimum, the offline trainer and the SimGrid actors all use this one definition.
+// learners, the exact optimum, the planners, the offline trainer and the SimGrid actors all use this one
+// definition.
 //
 // State S = {L_uav, L_nd, Omega_nd} (paper, Sec. III): the node locations L_nd are fixed for a scenario, so
 // a state is the UAV's location (its start or one of the nodes) and the priority-or-zero vector Omega
@@ -9,47 +10,109 @@
 // the chosen node at speed V, hovers there while it uploads, and earns the revenue of eq. 5 over the
 // elapsed time t_s (flight plus hover) and the energy spent in it (P(V) in flight, P(0) in hover).
 //
+// The service time (uavsim's, the paper takes it as negligible) is one model for every world and policy:
+// a node uploads what it holds when the UAV arrives over it, over its uplink (the route's narrowest link):
+//
+//   bytes_i(t) = min(B_i, b_i + g_i / 8 * t),   hover_i(t) = latency_i + 8 bytes_i(t) / rate_i
+//
+// with b_i what it held at the start of the episode (or round), g_i its sensing rate in bit/s, B_i its
+// buffer, and t the arrival time from the episode's start. A state therefore also carries its time from
+// the episode's start, and may carry what each node held at that start (the rounds mode's forecast from
+// the nodes' last collections); without one, every node starts with its scenario data. With no sensing
+// (g = 0, the paper's experiments) the service time does not depend on time, and leg() is exact.
+// Planners whose own state has no time in it (the DP's (location, set), a planned tour's legs) use
+// leg_at_plan_start(): each node's service time as it would be at the plan's start, which is exact
+// without sensing and says so in their outputs with it (fixed_service()).
+//
 // A failed step (uavsim's extension, docs/reliability.md): when the node's upload fails or times out, the
 // UAV gives up after at most `hover_timeout_s` of hovering and goes on. The step is defined here once, for
 // the simulation, the model world and the learners alike: the UAV is over the node, the node leaves the
 // waiting set with sp 0 (it is not visited again in the episode) exactly as if served, and the revenue is
 // eq. 5 with served priority 0: no w1 reward, while the delay penalty of the other waiting nodes and the
 // energy penalty of the flight and the hover apply in full.
+//
+// Size: a problem holds any number of nodes; it keeps the (n + 1) x n distances (8 bytes each: 8 MB at
+// 1000 nodes). Only the tabular learners (a state key below 2^64: kMaxKeyedNodes) and the exact optimum
+// ((n + 1) 2^n values) have limits of their own.
 
-#include <array>
 #include <cmath>
-#include <bit>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <span>
 #include <vector>
 
 #include "uavsim/model/geometry.hpp"
 #include "uavsim/model/propulsion.hpp"
+#include "uavsim/model/radio.hpp"
 #include "uavsim/model/revenue.hpp"
 #include "uavsim/model/uav_battery.hpp"
 
 namespace uavsim {
 
-inline constexpr int kMaxNodes = 64;        ///< nodes a problem may hold (one bit each in a mask)
-inline constexpr int kMaxKeyedNodes = 26;   ///< nodes for which states have an integer key (tabular learners)
-inline constexpr int kMaxPriority = 4;      ///< service priorities are 1 (low) .. 4 (very high)
+/// Nodes for which states have an integer key: (n + 1) 5^n < 2^64 up to 25 nodes (at 26, 27 x 5^26 is
+/// about 4.0e19 > 1.8e19). The tabular learners refuse larger problems.
+inline constexpr int kMaxKeyedNodes = 25;
+inline constexpr int kMaxPriority = 4;  ///< service priorities are 1 (low) .. 4 (very high)
+
+/// How long a node's upload takes: what it holds when the UAV arrives, over its uplink.
+struct NodeService {
+  double latency_s = 0.0;  ///< of each upload
+  double rate_bps = std::numeric_limits<double>::infinity();  ///< the uplink's rate (its narrowest link), bit/s
+  double initial_bytes = 0.0;   ///< held at the start of an episode
+  double generation_bps = 0.0;  ///< sensing data added to the buffer, bit/s
+  double buffer_bytes = std::numeric_limits<double>::infinity();  ///< what the buffer holds at most
+
+  /// A service time that is always `service_s` (no data: the latency alone).
+  static NodeService fixed(double service_s) {
+    NodeService s;
+    s.latency_s = service_s;
+    return s;
+  }
+  /// What the node holds `t_s` after holding `start_bytes`, with no upload in between.
+  double bytes_at(double start_bytes, double t_s) const {
+    return std::min(buffer_bytes, start_bytes + generation_bps / 8.0 * t_s);
+  }
+  /// The upload of `bytes`: latency + 8 bytes / rate (radio.hpp: what SimGrid's CM02 model gives a lone
+  /// transfer).
+  double upload_time_s(double bytes) const { return ::uavsim::upload_time_s(bytes, rate_bps, latency_s); }
+  /// The longest an upload can take: of a full buffer when the node senses, else of its initial data.
+  double longest_upload_s() const {
+    return upload_time_s(generation_bps > 0.0 ? buffer_bytes : std::min(initial_bytes, buffer_bytes));
+  }
+};
 
 /// A sensor node as the decision problem sees it.
 struct NodeSite {
-  Position position_m;          ///< where the node stands
-  int priority = 1;             ///< its service priority at the start, 1..4
-  double service_time_s = 0.0;  ///< hover time for its upload: data * 8 / rate + latency (0: negligible)
+  Position position_m;  ///< where the node stands
+  int priority = 1;     ///< its service priority at the start, 1..4
+  NodeService service;  ///< its upload (none by default: the paper's negligible service time)
 };
 
-/// One state of the decision problem. Cheap to copy; no allocation.
+/// What each node held at the start of an episode or round, when it is not the scenario's data (the
+/// rounds mode forecasts it from the nodes' last collections). Shared by the states of one episode.
+using StartData = std::shared_ptr<const std::vector<double>>;
+
+/// One state of the decision problem. Copying allocates (the priority vector): the episode loop reuses
+/// two states, and policies that keep states keep them on purpose.
 struct State {
-  int location = 0;                ///< 0: the UAV's start (its base); i + 1: node i
-  std::uint64_t waiting_mask = 0;  ///< bit i set while node i waits to be served
-  int priority_sum = 0;            ///< sum of `priority` (served nodes count 0)
-  std::uint64_t key = 0;           ///< (location, Omega) as one integer, in [0, state_count()); see keyed()
-  std::array<std::uint8_t, kMaxNodes> priority{};  ///< Omega: sp 1..4 while waiting, 0 once served
+  int location = 0;       ///< 0: the UAV's start (its base); i + 1: node i
+  int waiting_count = 0;  ///< nodes still waiting
+  int priority_sum = 0;   ///< sum of `priority` (served nodes count 0)
+  double time_s = 0.0;    ///< since the start of the episode (or round)
+  std::uint64_t key = 0;  ///< (location, Omega) as one integer, in [0, state_count()), when keyed()
+  std::vector<std::uint8_t> priority;  ///< Omega: sp 1..4 while waiting, 0 once served (a node waits iff > 0)
+  StartData start_bytes;  ///< what node i held at the start (null: the scenario's data)
 };
+
+/// Calls `f(node)` for every node waiting in `state`, lowest index first.
+template <class F>
+inline void for_each_waiting(const State& state, F&& f) {
+  const int n = static_cast<int>(state.priority.size());
+  for (int node = 0; node < n; ++node) {
+    if (state.priority[node] != 0) f(node);
+  }
+}
 
 /// One leg: from a location to a node, then the hover over it for its upload.
 struct Leg {
@@ -70,16 +133,7 @@ struct StepOutcome {
   double revenue = 0.0;  ///< eq. 5 over the leg
 };
 
-/// Calls `f(node)` for every node whose bit is set in `mask`, lowest index first.
-template <class F>
-inline void for_each_node(std::uint64_t mask, F&& f) {
-  while (mask != 0) {
-    f(std::countr_zero(mask));
-    mask &= mask - 1;
-  }
-}
-
-/// The decision problem of a scenario: nodes, speed, P(V) and the weights of eq. 5, with every leg
+/// The decision problem of a scenario: nodes, speed, P(V) and the weights of eq. 5, with every distance
 /// precomputed. Immutable once built; shared by every engine and policy of a run.
 class DecisionProblem {
  public:
@@ -91,15 +145,16 @@ class DecisionProblem {
     RotaryWingParams rotor;       ///< P(V)
     RevenueWeights weights;       ///< eq. 5
     /// The longest the UAV hovers over a node for its upload before it gives up (a failed step); every
-    /// node's service time must fit in it. Infinity: it never gives up.
+    /// node's longest upload must fit in it. Infinity: it never gives up.
     double hover_timeout_s = std::numeric_limits<double>::infinity();
     /// The UAV's battery: every node must be reachable from the base and back on a full one.
     UavBatteryParams uav_battery;
   };
 
-  /// Checks the configuration (at least one node, at most kMaxNodes, priorities 1..4, speed > 0, hover
-  /// timeout > 0 and no shorter than any service time) and precomputes every leg. Throws InputError naming
-  /// the bad value (SettingError "uav.hover_timeout_s" for a timeout too short).
+  /// Checks the configuration (at least one node, priorities 1..4, speed > 0, hover timeout > 0 and
+  /// longer than any node's longest upload, every node within reach of a full battery) and precomputes
+  /// the distances. Throws InputError naming the bad value (SettingError "uav.hover_timeout_s" for a
+  /// timeout too short).
   explicit DecisionProblem(Config config);
 
   int node_count() const { return static_cast<int>(config_.nodes.size()); }  ///< n
@@ -117,44 +172,91 @@ class DecisionProblem {
   const Position& position_of(int location) const {
     return location == 0 ? config_.start_m : config_.nodes[location - 1].position_m;
   }
+  /// The straight-line distance from `from_location` to node `node`.
+  double distance_m(int from_location, int node) const {
+    return distances_m_[static_cast<std::size_t>(from_location) * config_.nodes.size() + node];
+  }
 
   /// The UAV at its start, every node waiting with its scenario priority.
   State initial_state() const;
-  /// The UAV at `location`, node i waiting with `priorities[i]` (1..4) or already served (0).
-  State initial_state(std::span<const int> priorities, int location = 0) const;
+  /// The UAV at `location`, node i waiting with `priorities[i]` (1..4) or already served (0), at time 0
+  /// of an episode whose nodes held `start_bytes` at its start (null: their scenario data).
+  State initial_state(std::span<const int> priorities, int location = 0, StartData start_bytes = nullptr) const;
 
   /// Whether no node waits: the end of an episode.
-  static bool is_terminal(const State& state) { return state.waiting_mask == 0; }
+  static bool is_terminal(const State& state) { return state.waiting_count == 0; }
   /// Whether `node` still waits in `state`.
-  static bool is_waiting(const State& state, int node) { return (state.waiting_mask >> node) & 1u; }
+  static bool is_waiting(const State& state, int node) { return state.priority[node] != 0; }
 
-  /// The state after serving `node` (which must be waiting), or failing to: the UAV over it, its sp set to 0.
-  State next_state(const State& state, int node) const {
-    State next = state;
-    const int sp = next.priority[node];
+  /// The state after serving `node` (which must be waiting), or failing to, `elapsed_s` after `state`:
+  /// the UAV over it, its sp set to 0. Written into `next`, whose storage is reused.
+  void next_state(const State& state, int node, double elapsed_s, State& next) const {
+    next.priority = state.priority;  // same size after the first step: no allocation
+    next.start_bytes = state.start_bytes;
+    const int sp = state.priority[node];
     next.priority[node] = 0;
-    next.priority_sum -= sp;
-    next.waiting_mask &= ~(std::uint64_t{1} << node);
+    next.priority_sum = state.priority_sum - sp;
+    next.waiting_count = state.waiting_count - 1;
+    next.time_s = state.time_s + elapsed_s;
+    next.key = state.key;
     if (keyed_) {
       next.key += static_cast<std::uint64_t>(node + 1 - state.location) * location_stride_;
       next.key -= sp * power_of_5_[node];
     }
     next.location = node + 1;
+  }
+  /// The state after serving `node` from `state`, `elapsed_s` later.
+  State next_state(const State& state, int node, double elapsed_s) const {
+    State next;
+    next_state(state, node, elapsed_s, next);
     return next;
   }
+  /// The state after the model's step to `node` (its predicted duration).
+  State next_state(const State& state, int node) const { return next_state(state, node, step(state, node).leg.duration_s()); }
 
-  /// The analytic leg from `from_location` to `node`.
-  const Leg& leg(int from_location, int node) const { return legs_[from_location * node_count() + node]; }
+  /// What node `node` holds when the UAV arrives over it `arrive_s` after the start of `state`'s episode.
+  double bytes_at(const State& state, int node, double arrive_s) const {
+    const NodeService& s = config_.nodes[node].service;
+    return s.bytes_at(state.start_bytes ? (*state.start_bytes)[node] : s.initial_bytes, arrive_s);
+  }
+  /// The service time of `node` for a UAV arriving over it `arrive_s` after the start of `state`'s episode.
+  double service_time_s(const State& state, int node, double arrive_s) const {
+    if (!time_dependent_ && !state.start_bytes) return fixed_hover_s_[node];
+    return config_.nodes[node].service.upload_time_s(bytes_at(state, node, arrive_s));
+  }
+
+  /// The leg from `state`'s location to `node`, with the service time at the arrival: the exact step.
+  Leg leg(const State& state, int node) const {
+    const double flight_s = distance_m(state.location, node) / config_.speed_mps;
+    return make_leg(state.location, node, service_time_s(state, node, state.time_s + flight_s));
+  }
+  /// The leg from `from_location` to `node` with the node's service time as it would be at the start of
+  /// `plan_start` (a planner's fixed-service approximation; exact when fixed_service()).
+  Leg leg_at_plan_start(const State& plan_start, int from_location, int node) const {
+    return make_leg(from_location, node, service_time_s(plan_start, node, plan_start.time_s));
+  }
+  /// Whether no node senses: then no service time depends on the time (only on the data at the start).
+  bool fixed_service() const { return !time_dependent_; }
 
   /// The flight from `location` back to the base (the start): no hover. Rounds end with it, and the UAV
   /// takes it when its battery would not see it through the next step.
-  const Leg& home_leg(int location) const { return home_legs_[location]; }
+  Leg home_leg(int location) const {
+    Leg home;
+    home.distance_m = ::uavsim::distance_m(position_of(location), config_.start_m);
+    home.flight_s = home.distance_m / config_.speed_mps;
+    home.energy_j = energy_j(home.flight_s, 0.0);
+    return home;
+  }
 
-  /// What the UAV's battery must still hold before it flies from `from_location` to `node`: the flight
-  /// there, the longest hover it may need (the hover timeout, or the node's service time when the UAV never
-  /// gives up) and the flight home from the node. The UAV never takes a step that could strand it.
-  double energy_to_serve_and_return_j(int from_location, int node) const {
-    return serve_and_return_j_[from_location * node_count() + node];
+  /// What the UAV's battery must still hold before it flies from `state`'s location to `node`: the flight
+  /// there, the longest hover it may need (the hover timeout, or the node's predicted service time when the
+  /// UAV never gives up) and the flight home from the node. The UAV never takes a step that could strand it.
+  double energy_to_serve_and_return_j(const State& state, int node) const {
+    const double flight_s = distance_m(state.location, node) / config_.speed_mps;
+    const double hover_budget_s = std::isinf(config_.hover_timeout_s)
+                                      ? service_time_s(state, node, state.time_s + flight_s)
+                                      : config_.hover_timeout_s;
+    return energy_j(flight_s, hover_budget_s) + home_leg(node + 1).energy_j;
   }
   /// The UAV's battery.
   const UavBatteryParams& uav_battery() const { return config_.uav_battery; }
@@ -170,22 +272,31 @@ class DecisionProblem {
 
   /// The model's prediction for serving `node` from `state`.
   StepOutcome step(const State& state, int node) const {
-    const Leg& l = leg(state.location, node);
+    const Leg l = leg(state, node);
     return {l, revenue(state, node, l.duration_s(), l.energy_j)};
   }
 
   /// Whether states carry an integer key (n <= kMaxKeyedNodes): what tabular learners index by.
   bool keyed() const { return keyed_; }
-  /// Number of distinct keys: (n + 1) locations times 5^n priority vectors.
+  /// Number of distinct keys: (n + 1) locations times 5^n priority vectors (when keyed()).
   std::uint64_t state_count() const { return location_stride_ * static_cast<std::uint64_t>(node_count() + 1); }
 
  private:
+  Leg make_leg(int from_location, int node, double hover_s) const {
+    Leg l;
+    l.distance_m = distance_m(from_location, node);
+    l.flight_s = l.distance_m / config_.speed_mps;
+    l.hover_s = hover_s;
+    l.energy_j = energy_j(l.flight_s, l.hover_s);
+    return l;
+  }
+
   Config config_;
   double flight_power_w_;
   double hover_power_w_;
-  std::vector<Leg> legs_;                 // (n + 1) x n, row = from location
-  std::vector<Leg> home_legs_;            // n + 1: from each location to the base
-  std::vector<double> serve_and_return_j_;  // (n + 1) x n, as legs_
+  std::vector<double> distances_m_;    // (n + 1) x n, row = from location
+  std::vector<double> fixed_hover_s_;  // per node: the upload of its scenario data at time 0
+  bool time_dependent_ = false;        // some node senses: service times depend on the arrival time
   bool keyed_;
   std::uint64_t location_stride_ = 0;     // 5^n
   std::vector<std::uint64_t> power_of_5_; // 5^i

@@ -1,7 +1,5 @@
 #pragma once
-// Action selection shared by the tabular learners.
-
-#include <bit>
+// Action selection shared by the policies.
 
 #include "uavsim/common/rng.hpp"
 #include "uavsim/model/decision_problem.hpp"
@@ -10,11 +8,18 @@ namespace uavsim {
 
 /// A waiting node drawn uniformly.
 inline int random_waiting_node(const State& state, Rng& rng) {
-  std::uint64_t mask = state.waiting_mask;
-  for (std::uint32_t skip = rng.below(static_cast<std::uint32_t>(std::popcount(mask))); skip > 0; --skip) {
-    mask &= mask - 1;
+  std::uint32_t skip = rng.below(static_cast<std::uint32_t>(state.waiting_count));
+  int node = 0;
+  for (;; ++node) {
+    if (state.priority[node] != 0 && skip-- == 0) return node;
   }
-  return std::countr_zero(mask);
+}
+
+/// The lowest-indexed waiting node.
+inline int first_waiting_node(const State& state) {
+  int node = 0;
+  while (state.priority[node] == 0) ++node;
+  return node;
 }
 
 /// The waiting node with the largest value(node); ties go to the lowest index.
@@ -22,7 +27,7 @@ template <class Value>
 inline int best_waiting_node_by(const State& state, Value&& value) {
   int best = -1;
   double best_value = 0.0;
-  for_each_node(state.waiting_mask, [&](int node) {
+  for_each_waiting(state, [&](int node) {
     const double v = value(node);
     if (best < 0 || v > best_value) {
       best = node;
@@ -34,7 +39,7 @@ inline int best_waiting_node_by(const State& state, Value&& value) {
 
 /// argmax over the waiting nodes of a table row (nullptr: a row never stored, all zeros).
 inline int best_waiting_node(const State& state, const double* row) {
-  if (row == nullptr) return std::countr_zero(state.waiting_mask);
+  if (row == nullptr) return first_waiting_node(state);
   return best_waiting_node_by(state, [row](int node) { return row[node]; });
 }
 

@@ -19,6 +19,8 @@ struct EpisodeResult {
   EpisodeTotals totals;  ///< revenue, return, energy, distance, duration
   std::vector<int> order;       ///< 0-based nodes in service order
   std::vector<LegRecord> legs;  ///< filled only when asked for
+  State state;  ///< where the episode ended (the loop's storage: reused, so that steps do not allocate)
+  State next;   ///< the loop's other state
 };
 
 /// The episode loop, shared by training, evaluation and every world.

@@ -27,10 +27,11 @@ class ModelWorld final : public World {
   }
   double now_s() const override { return clock_s_; }
 
-  Visit visit(int from_location, int node) override {
+  Visit visit(const State& state, int node) override {
     Visit v;
-    if (!battery_.can_spend(problem_.energy_to_serve_and_return_j(from_location, node))) {
-      const Leg& home = problem_.home_leg(from_location);
+    int from_location = state.location;
+    if (!battery_.can_spend(problem_.energy_to_serve_and_return_j(state, node))) {
+      const Leg home = problem_.home_leg(from_location);
       v.distance_m = home.distance_m;
       v.flight_s = home.flight_s;
       v.ground_s = problem_.uav_battery().swap_time_s;
@@ -38,24 +39,29 @@ class ModelWorld final : public World {
       battery_.swap();  // the flight home drew on the old battery, which the previous step kept enough for
       from_location = 0;
     }
-    const Leg& leg = problem_.leg(from_location, node);
-    v.distance_m += leg.distance_m;
-    v.flight_s += leg.flight_s;
-    v.hover_s = leg.hover_s;
+    const double leg_distance_m = problem_.distance_m(from_location, node);
+    const double leg_flight_s = leg_distance_m / problem_.speed_mps();
+    v.distance_m += leg_distance_m;
+    v.flight_s += leg_flight_s;
+    // What the node holds when the UAV arrives: the decision problem's service time at that instant.
+    const double arrive_s = state.time_s + v.flight_s + v.ground_s;
+    v.hover_s = problem_.service_time_s(state, node, arrive_s);
+    v.uploaded_bytes = problem_.bytes_at(state, node, arrive_s);
     if (faults_ != nullptr) {
-      const double arrive_s = clock_s_ - episode_start_s_ + v.flight_s + v.ground_s;
-      const UploadOutcome upload = faults_->upload(node, arrive_s, leg.hover_s, problem_.hover_timeout_s());
+      const UploadOutcome upload =
+          faults_->upload(node, clock_s_ - episode_start_s_ + v.flight_s + v.ground_s, v.hover_s, problem_.hover_timeout_s());
       v.hover_s = upload.hover_s;
       v.failure = upload.failure;
+      if (v.failure != ServiceFailure::none) v.uploaded_bytes = 0.0;
     }
     v.energy_j = problem_.energy_j(v.flight_s, v.hover_s);
-    battery_.spend(problem_.energy_j(leg.flight_s, v.hover_s));
+    battery_.spend(problem_.energy_j(leg_flight_s, v.hover_s));
     clock_s_ += v.elapsed_s();
     return v;
   }
 
   Visit fly_home(int location) override {
-    const Leg& home = problem_.home_leg(location);
+    const Leg home = problem_.home_leg(location);
     Visit v;
     v.distance_m = home.distance_m;
     v.flight_s = home.flight_s;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "uavsim/model/decision_problem.hpp"
 #include "uavsim/model/faults.hpp"
 
 namespace uavsim {
@@ -18,7 +19,7 @@ struct Visit {
   double ground_s = 0.0;    ///< landed at the base on the way, to swap the UAV's battery
   double energy_j = 0.0;    ///< the UAV's energy over flight and hover
   double reported_residual_j = std::numeric_limits<double>::quiet_NaN();  ///< the node's report (NaN: none)
-  double uploaded_bytes = 0.0;  ///< data the node uploaded in the hover (the model world carries none)
+  double uploaded_bytes = 0.0;  ///< data the node uploaded in the hover (the model world: what the service model predicts)
   ServiceFailure failure = ServiceFailure::none;  ///< why the upload failed; none: the node was served
   int battery_swaps = 0;  ///< 1 if the UAV flew home first to swap its battery (the leg would have stranded it)
 
@@ -46,11 +47,11 @@ class World {
   virtual void reset() = 0;
   /// The world's clock, in seconds.
   virtual double now_s() const = 0;
-  /// Flies from `from_location` (0: start, i + 1: node i) to node `node`, hovers while it uploads (at most
-  /// the problem's hover_timeout_s; a visit whose upload fails says why in Visit::failure).
+  /// Flies from `state`'s location (0: start, i + 1: node i) to node `node`, hovers while it uploads (at
+  /// most the problem's hover_timeout_s; a visit whose upload fails says why in Visit::failure).
   /// Before the flight it checks the UAV's battery (DecisionProblem::energy_to_serve_and_return_j): if the
   /// step could strand it, the UAV flies home, swaps its battery, and flies from the base instead.
-  virtual Visit visit(int from_location, int node) = 0;
+  virtual Visit visit(const State& state, int node) = 0;
   /// Flies from `location` back to the base, without a visit (the end of a round).
   virtual Visit fly_home(int location) = 0;
   /// Stays landed at the base for `duration_s` (between rounds): time passes, the UAV spends nothing.

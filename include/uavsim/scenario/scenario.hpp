@@ -16,6 +16,7 @@
 #include "uavsim/model/decision_problem.hpp"
 #include "uavsim/model/faults.hpp"
 #include "uavsim/model/propulsion.hpp"
+#include "uavsim/model/radio.hpp"
 #include "uavsim/model/revenue.hpp"
 #include "uavsim/policy/registry.hpp"
 #include "uavsim/run/training.hpp"
@@ -108,11 +109,14 @@ struct Scenario {
   std::map<std::string, PolicyOptions> policy_options;
 };
 
-/// The decision problem of a scenario, with node i's service time `service_time_s[i]`.
-DecisionProblem::Config problem_config(const Scenario& scenario, std::span<const double> service_time_s);
+/// The decision problem of a scenario, node i uploading over `uplinks[i]` (its data, sensing and buffer
+/// from node_params()).
+DecisionProblem::Config problem_config(const Scenario& scenario, std::span<const Uplink> uplinks);
+/// The decision problem of a scenario whose nodes upload over the [radio] links (radio_uplinks()).
+DecisionProblem::Config problem_config(const Scenario& scenario);
 
-/// Every node's service time when it uploads its data_bytes over the [radio] link.
-std::vector<double> radio_service_times_s(const Scenario& scenario);
+/// Every node's uplink when the platform is built from [radio]: its dedicated link.
+std::vector<Uplink> radio_uplinks(const Scenario& scenario);
 
 /// Node `index`'s energy and data parameters: the [nodes] defaults with its own overrides applied.
 NodeParams node_params(const Scenario& scenario, int index);

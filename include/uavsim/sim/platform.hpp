@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "uavsim/model/radio.hpp"
 #include "uavsim/scenario/scenario.hpp"
 
 namespace uavsim {
@@ -26,10 +27,8 @@ FieldHosts build_field_platform(const Scenario& scenario);
 /// (naming the key `platform`) if the file cannot be read or parsed, or a host or a route is missing.
 FieldHosts load_field_platform(simgrid::s4u::Engine& engine, const std::string& file, int node_count);
 
-/// The time of node i's upload of `data_bytes` over its route to the UAV: latency + bytes / bandwidth of
-/// the narrowest link (what CM02 gives a lone transfer).
-std::vector<double> route_service_times_s(const FieldHosts& hosts, double data_bytes);
-/// The same with node i uploading `data_bytes[i]`.
-std::vector<double> route_service_times_s(const FieldHosts& hosts, const std::vector<double>& data_bytes);
+/// Node i's route to the UAV as an upload sees it: the latency of its links, added up, and the rate of the
+/// narrowest (CM02 gives a lone transfer latency + bytes / bandwidth: model/radio.hpp).
+std::vector<Uplink> route_uplinks(const FieldHosts& hosts);
 
 }  // namespace uavsim

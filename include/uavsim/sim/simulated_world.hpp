@@ -28,7 +28,7 @@ class SimulatedWorld final : public World {
 
   void reset() override;
   double now_s() const override;
-  Visit visit(int from_location, int node) override;
+  Visit visit(const State& state, int node) override;
   Visit fly_home(int location) override;
   void wait_s(double duration_s) override;
   NodeReading read_node(int node) override;
