@@ -202,3 +202,106 @@ TEST(Rounds, OnlineLearningBeatsAFrozenPolicyWhenPrioritiesChange) {
   // Revenues are negative: online learning loses at least 10% less (measured: 30% less).
   EXPECT_GT(online_revenue, frozen_revenue + 0.1 * std::abs(frozen_revenue));
 }
+
+// ---- data is conserved under every fault, mid-upload ------------------------------------------------
+// Two nodes; node-1 (50 m from the start, greedy's first) holds 125 kB and senses 100 B/s: the UAV arrives
+// at 10 s and its upload of 126000 B at 250 kbit/s would end at 14.032 s. Each fault strikes in the middle
+// of that upload. Whatever happens, every byte a node held or sensed is delivered, lost, or still held.
+
+namespace {
+
+Scenario two_nodes(std::vector<std::string> overrides, const std::string& node_1 = "50 0 4") {
+  std::vector<std::string> all{"policy=greedy", "mission.mode=rounds", "mission.rounds=3", "mission.round_interval_s=100",
+                               "nodes.data_bytes=125000", "nodes.generation_bps=800", "nodes.node=" + node_1,
+                               "nodes.node=50 100 1"};
+  all.insert(all.end(), overrides.begin(), overrides.end());
+  return scenario(all);
+}
+
+/// Held + sensed = delivered + lost + buffered for every node at the end, and what the nodes delivered is
+/// what the UAV recorded as collected from them.
+void expect_conserved(const PolicyRecord& record) {
+  std::vector<double> collected(record.nodes_at_end.size(), 0.0);
+  for (const RoundRecord& round : record.rounds) {
+    for (const LegRecord& leg : round.legs) {
+      if (leg.failure == ServiceFailure::none) collected[leg.node] += leg.uploaded_bytes;
+    }
+  }
+  for (std::size_t i = 0; i < record.nodes_at_end.size(); ++i) {
+    const NodeReading& n = record.nodes_at_end[i];
+    EXPECT_EQ(n.in_flight_bytes, 0.0) << "node-" << i + 1;
+    EXPECT_NEAR(n.initial_bytes + n.initial_lost_bytes + n.generated_bytes,
+                n.delivered_bytes + n.lost_bytes + n.buffered_bytes, 1e-6)
+        << "node-" << i + 1 << ": held " << n.initial_bytes << " + sensed " << n.generated_bytes << ", delivered "
+        << n.delivered_bytes << ", lost " << n.lost_bytes << ", buffered " << n.buffered_bytes;
+    EXPECT_EQ(n.delivered_bytes, collected[i]) << "node-" << i + 1;
+    EXPECT_GT(n.generated_bytes, 0.0);
+  }
+}
+
+const LegRecord& first_visit_to(const PolicyRecord& record, int node) {
+  for (const LegRecord& leg : record.rounds.at(0).legs) {
+    if (leg.node == node) return leg;
+  }
+  throw std::logic_error("no visit");
+}
+
+}  // namespace
+
+TEST(Conservation, ANodeSwitchedOffMidUploadKeepsItsData) {
+  Simulation simulation(two_nodes({"faults.node_off=1 12 30"}), {});
+  const PolicyRecord& record = simulation.run().policies()[0];
+  const LegRecord& leg = first_visit_to(record, 0);
+  EXPECT_NEAR(leg.arrive_s, 10.0, 1e-9);
+  EXPECT_EQ(leg.failure, ServiceFailure::node_off);
+  EXPECT_NEAR(leg.service_end_s, 12.0, 1e-9);
+  expect_conserved(record);
+  EXPECT_EQ(record.nodes_at_end[0].lost_bytes, 0.0);  // its buffer (1 MB) never overflowed: nothing lost
+  EXPECT_GT(record.nodes_at_end[0].delivered_bytes, 125000.0);  // collected in a later round
+}
+
+TEST(Conservation, ALinkCutMidUploadKeepsTheData) {
+  Simulation simulation(two_nodes({"faults.link_down=1 12 30"}), {});
+  const PolicyRecord& record = simulation.run().policies()[0];
+  const LegRecord& leg = first_visit_to(record, 0);
+  EXPECT_EQ(leg.failure, ServiceFailure::link_down);
+  EXPECT_NEAR(leg.service_end_s, 12.0, 1e-9);
+  expect_conserved(record);
+  EXPECT_EQ(record.nodes_at_end[0].lost_bytes, 0.0);
+}
+
+TEST(Conservation, ABatteryThatDiesMidUploadLosesWhatTheNodeHeld) {
+  // 4 J at 2 W while transmitting: node-1 dies 2 s into its upload, at 12 s, holding all it ever had.
+  Simulation simulation(two_nodes({}, "50 0 4 battery_j=1000 initial_j=4 idle_power_w=0 tx_power_w=2"), {});
+  const PolicyRecord& record = simulation.run().policies()[0];
+  const LegRecord& leg = first_visit_to(record, 0);
+  EXPECT_EQ(leg.failure, ServiceFailure::node_dead);
+  EXPECT_NEAR(leg.service_end_s, 12.0, 1e-9);
+  expect_conserved(record);
+  const NodeReading& dead = record.nodes_at_end[0];
+  EXPECT_EQ(dead.delivered_bytes, 0.0);
+  EXPECT_NEAR(dead.lost_bytes, 125000.0 + 100.0 * 12.0, 1e-6);  // held and sensed until it died
+}
+
+TEST(Conservation, AUavThatGivesUpMidUploadLeavesTheDataBuffered) {
+  // Off until 68 s: the upload starts when node-1 comes back, 58 s into the UAV's 60 s hover, and the UAV
+  // gives up at 70 s, 2 s into it.
+  Simulation simulation(two_nodes({"faults.node_off=1 0 68"}), {});
+  const PolicyRecord& record = simulation.run().policies()[0];
+  const LegRecord& leg = first_visit_to(record, 0);
+  EXPECT_EQ(leg.failure, ServiceFailure::timeout);
+  EXPECT_NEAR(leg.service_end_s, 70.0, 1e-9);
+  expect_conserved(record);
+  EXPECT_EQ(record.nodes_at_end[0].lost_bytes, 0.0);
+}
+
+TEST(Conservation, HoldsWithoutFaultsAndWithOverflow) {
+  // A 100 kB buffer: 25 kB of the initial 125 kB are lost at once, and sensing overflows between rounds.
+  const Scenario s = scenario({"policy=greedy", "mission.mode=rounds", "mission.rounds=3", "mission.round_interval_s=2000",
+                               "nodes.data_bytes=125000", "nodes.generation_bps=800", "nodes.buffer_bytes=100000",
+                               "nodes.node=50 0 4", "nodes.node=50 100 1"});
+  Simulation simulation(s, {});
+  const PolicyRecord& record = simulation.run().policies()[0];
+  expect_conserved(record);
+  for (const NodeReading& n : record.nodes_at_end) EXPECT_GT(n.lost_bytes, 25000.0);
+}

@@ -112,9 +112,46 @@ TEST(Optimal, RebuildsForNewPriorities) {
 
 TEST(Optimal, RefusesTooManyNodes) {
   DecisionProblem::Config c;
-  for (int i = 0; i < 23; ++i) c.nodes.push_back({{10.0 * i, 0.0}, 1, 0.0});
+  for (int i = 0; i < 23; ++i) c.nodes.push_back({{10.0 * i, 0.0}, 1, {}});
   const DecisionProblem p(c);
   EXPECT_THROW(OptimalPolicy(p, 0.95), InputError);
+}
+
+TEST(Optimal, SaysWhichProblemItSolved) {
+  DecisionProblem::Config c;
+  for (int i = 0; i < 3; ++i) c.nodes.push_back({{10.0 * (i + 1), 0.0}, 1, {}});
+  EXPECT_EQ(OptimalPolicy(DecisionProblem(c), 0.95).info().at(0).second.rfind("exact optimum", 0), 0u);
+  c.nodes[1].service.generation_bps = 800.0;
+  c.nodes[1].service.rate_bps = 250000.0;
+  c.nodes[1].service.buffer_bytes = 1e6;
+  const DecisionProblem sensing(c);
+  OptimalPolicy optimal(sensing, 0.95);
+  EXPECT_TRUE(optimal.solves_fixed_service_approximation());
+  EXPECT_EQ(optimal.info().at(0).second.rfind("optimum of the fixed-service problem", 0), 0u);
+}
+
+// The tabular learners key their rows by (location, Omega): up to 25 nodes (kMaxKeyedNodes), and a clear
+// refusal at 26, where (n + 1) 5^n passes 2^64 and different states would share a row.
+TEST(Learners, TabularKeysStopAtTwentyFiveNodes) {
+  auto line_of = [](int n) {
+    DecisionProblem::Config c;
+    for (int i = 0; i < n; ++i) c.nodes.push_back({{10.0 * i, 0.0}, 1, {}});
+    return DecisionProblem(c);
+  };
+  const DecisionProblem p25 = line_of(25);
+  const DecisionProblem p26 = line_of(26);
+  Rng rng(1);
+  EXPECT_NO_THROW(DoubleQPolicy(p25, LearningParams{}, DoubleQPolicy::Selector::random, rng));
+  EXPECT_NO_THROW(QLearningPolicy(p25, LearningParams{}, rng));
+  for (auto make : {+[](const DecisionProblem& p, Rng& r) { DoubleQPolicy(p, LearningParams{}, DoubleQPolicy::Selector::random, r); },
+                    +[](const DecisionProblem& p, Rng& r) { QLearningPolicy(p, LearningParams{}, r); }}) {
+    try {
+      make(p26, rng);
+      ADD_FAILURE() << "26 nodes accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("at most 25 nodes; the scenario has 26"), std::string::npos) << e.what();
+    }
+  }
 }
 
 namespace {

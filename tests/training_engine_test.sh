@@ -2,7 +2,9 @@
 # [training] engine = model against engine = simulation on the paper's scenarios (scenario 1 with greedy
 # and double-q; scenario 2 with greedy and the three weight sets of DQL1-3), at the paper's schedule: with
 # no data to upload the two engines train on the same numbers, so they must give the same training
-# episodes and the same evaluation (orders exactly, numbers to 1e-9), and say which engine trained.
+# episodes and the same evaluation (orders exactly, numbers to 1e-9), and say which engine trained. And
+# with data that the nodes sense while they wait (the model's service time follows what each node holds
+# on the UAV's arrival, the simulation's node uploads its buffer): the same again, on a shorter schedule.
 # Usage: training_engine_test.sh BUILD/uavsim SOURCE_DIR
 set -uo pipefail
 uavsim=$1
@@ -18,6 +20,7 @@ runs=(
   "dql1|$source_dir/scenarios/paper-scenario2.ini --revenue.w1=30000"
   "dql2|$source_dir/scenarios/paper-scenario2.ini --revenue.w2=750"
   "dql3|$source_dir/scenarios/paper-scenario2.ini --revenue.w3=100"
+  "sensing|$source_dir/scenarios/paper-scenario1.ini --nodes.data_bytes=20000 --nodes.generation_bps=8000 --training.episodes=2000 --training.epsilon_hold=250 --training.epsilon_zero=1600"
 )
 for entry in "${runs[@]}"; do
   name=${entry%%|*}
@@ -42,9 +45,10 @@ for s, m in zip(sim["runs"], model["runs"], strict=True):
         assert close(se[key], me[key]), (s["policy"], key, se[key], me[key])
     for a, b in zip(se["service_delay_s"], me["service_delay_s"], strict=True):
         assert close(a, b), (s["policy"], "service_delay_s", a, b)
-assert [r["episodes"] for r in sim["runs"]] == [0, 8000]
+episodes = sim["runs"][1]["episodes"]
+assert [r["episodes"] for r in sim["runs"]] == [0, episodes] and episodes in (2000, 8000)
 rows = [list(csv.reader(open(d + "/episodes.csv"))) for d in (sim_dir, model_dir)]
-assert len(rows[0]) == len(rows[1]) == 8001
+assert len(rows[0]) == len(rows[1]) == episodes + 1
 for a, b in zip(*rows):
     if a[0] == "policy":
         continue

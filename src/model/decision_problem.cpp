@@ -33,7 +33,7 @@ DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
       throw InputError("node-" + std::to_string(i + 1) + " has priority " + std::to_string(site.priority) +
                        ": it must be 1..4");
     }
-    fixed_hover_s_[i] = service.upload_time_s(service.bytes_at(service.initial_bytes, 0.0));
+    fixed_hover_s_[i] = service.upload_time_s(NodeService::upload_bytes(service.bytes_at(service.initial_bytes, 0.0)));
     const double longest_s = service.longest_upload_s();
     if (!(fixed_hover_s_[i] >= 0.0) || !(longest_s >= 0.0) || !std::isfinite(longest_s)) {
       throw SettingError("nodes.data_bytes", "node-" + std::to_string(i + 1),

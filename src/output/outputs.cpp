@@ -178,9 +178,11 @@ nlohmann::json node_end_json(const NodeReading& n) {
   return {{"alive", n.alive},
           {"residual_j", number_or_null(n.residual_j)},
           {"died_at_s", number_or_null(n.died_at_s)},
-          {"buffered_bytes", n.buffered_bytes},
+          {"initial_bytes", n.initial_bytes + n.initial_lost_bytes},
+          {"generated_bytes", n.generated_bytes},
+          {"delivered_bytes", n.delivered_bytes},
           {"lost_bytes", n.lost_bytes},
-          {"generated_bytes", n.generated_bytes}};
+          {"buffered_bytes", n.buffered_bytes}};
 }
 
 nlohmann::json evaluation_json(const Scenario& scenario, const Evaluation& e) {
@@ -234,6 +236,11 @@ std::string summary_json(const Scenario& scenario, const Recorder& recorder) {
       run["mission_totals"] = mission_totals_json(record, static_cast<int>(scenario.nodes.size()));
       run["rounds"] = rounds;
       run["nodes_at_end"] = nodes_end;
+    }
+    if (!record.info.empty()) {
+      nlohmann::json info = nlohmann::json::object();
+      for (const auto& [key, value] : record.info) info[key] = value;
+      run["policy_info"] = info;
     }
     runs.push_back(run);
   }

@@ -74,6 +74,13 @@ double OptimalPolicy::value(const State& state) {
   return value_[index(waiting_set(state), state.location)];
 }
 
+std::vector<std::pair<std::string, std::string>> OptimalPolicy::info() const {
+  if (!solves_fixed_service_approximation()) return {{"solved", "exact optimum of the discounted return"}};
+  return {{"solved",
+           "optimum of the fixed-service problem: nodes sense, so service times grow with time, which the DP's "
+           "(location, set) state cannot hold; each plan uses every node's service time at the plan's start"}};
+}
+
 namespace {
 const PolicyRegistrar kOptimal{
     {"optimal", "exact optimum of the discounted return by dynamic programming (up to 22 nodes)", {},

@@ -41,6 +41,7 @@ void run_policies(const Scenario& scenario, const DecisionProblem& problem, std:
       train_and_evaluate(problem, scenario.training.learning.gamma, scenario.training.schedule, *run.policy,
                          training_world, evaluation_world, *run.record, monitor);
     }
+    run.record->info = run.policy->info();
     stopped = run.record->interrupted;
   }
 }

@@ -1,5 +1,6 @@
 #include "uavsim/run/rounds.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -17,13 +18,12 @@ struct Knowledge {
   std::vector<bool> given_up;        // counted as dead: not planned any more
   std::vector<double> collected_s;   // when its data was last collected (the mission's start before)
   std::vector<double> emptied_s;     // when its buffer was last taken for an upload that completed: the arrival
-  std::vector<bool> collected;       // whether it ever was: before, it holds its initial data and more
+  std::vector<double> left_bytes;    // what that upload left (the fraction of a byte); its initial data before
 
-  /// What node `node` holds at `now_s` by the service model: its initial data, or nothing just after a
-  /// collection, plus what it sensed since (a failed upload puts its data back, so it changes nothing).
+  /// What node `node` holds at `now_s` by the service model: what it had left at its last collection (its
+  /// initial data before any) plus what it sensed since (a failed upload puts its data back: no change).
   double forecast_bytes(const DecisionProblem& problem, int node, double now_s) const {
-    const NodeService& s = problem.node(node).service;
-    return s.bytes_at(collected[node] ? 0.0 : s.initial_bytes, now_s - emptied_s[node]);
+    return problem.node(node).service.bytes_at(left_bytes[node], now_s - emptied_s[node]);
   }
 };
 
@@ -48,7 +48,8 @@ void run_rounds(const Scenario& scenario, const DecisionProblem& problem, Policy
   world.reset();  // a fresh mission: nodes at their initial charge and data, a full battery
   const double mission_start_s = world.now_s();
   Knowledge known{{}, std::vector<int>(n, 0), std::vector<bool>(n, false), std::vector<double>(n, mission_start_s),
-                  std::vector<double>(n, mission_start_s), std::vector<bool>(n, false)};
+                  std::vector<double>(n, mission_start_s), {}};
+  for (int i = 0; i < n; ++i) known.left_bytes.push_back(problem.node(i).service.initial_bytes);
   const bool forecast = has_data(problem);
   for (int i = 0; i < n; ++i) known.priority.push_back(problem.node(i).priority);
   double lost_before_bytes = 0.0;
@@ -102,8 +103,9 @@ void run_rounds(const Scenario& scenario, const DecisionProblem& problem, Policy
       }
       known.failed_in_a_row[i] = 0;
       known.collected_s[i] = round_start_s + leg.service_end_s;
-      known.emptied_s[i] = round_start_s + leg.arrive_s;  // a node uploads what it holds when the UAV arrives
-      known.collected[i] = true;
+      // A node uploads the whole bytes it holds when the UAV arrives; the fraction of a byte stays.
+      known.left_bytes[i] = std::max(0.0, problem.bytes_at(initial, i, leg.arrive_s) - leg.uploaded_bytes);
+      known.emptied_s[i] = round_start_s + leg.arrive_s;
       r.service_delay_s[i] = leg.service_end_s;
       r.collected_bytes += leg.uploaded_bytes;
       if (mission.priorities == Scenario::Mission::Priorities::residual && std::isfinite(leg.reported_residual_j)) {

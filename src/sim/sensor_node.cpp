@@ -3,6 +3,7 @@
 #include <simgrid/Exception.hpp>
 #include <simgrid/s4u.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -29,6 +30,8 @@ void SensorNode::reset() {
   buried_ = false;
   requested_visit_ = 0;
   answering_ = true;
+  in_flight_bytes_ = 0.0;
+  delivered_bytes_ = 0.0;
 }
 
 void SensorNode::settle(double now_s) {
@@ -45,6 +48,10 @@ NodeReading SensorNode::read(double now_s) {
   r.buffered_bytes = buffer_.buffered_bytes(now_s);
   r.lost_bytes = buffer_.lost_bytes(now_s);
   r.generated_bytes = buffer_.generated_bytes(now_s);
+  r.initial_bytes = std::min(data_.initial_bytes, data_.buffer_bytes);
+  r.initial_lost_bytes = std::max(0.0, data_.initial_bytes - data_.buffer_bytes);
+  r.delivered_bytes = delivered_bytes_;
+  r.in_flight_bytes = in_flight_bytes_;
   r.died_at_s = r.alive ? std::numeric_limits<double>::infinity() : battery_.death_time_s();
   return r;
 }
@@ -57,7 +64,11 @@ void SensorNode::set_answering(bool answering) {
 bool SensorNode::powered() const { return host_->is_on(); }
 
 void SensorNode::power_off() {
-  battery_.set_power(sg4::Engine::get_clock(), 0.0);
+  const double now_s = sg4::Engine::get_clock();
+  // SimGrid kills the actor of a host turned off, unwinding its upload without a simgrid::Exception: the
+  // data it had taken from the buffer goes back here, before the kill, so that nothing is lost uncounted.
+  if (in_flight_bytes_ > 0.0) buffer_.put_back(now_s, std::exchange(in_flight_bytes_, 0.0));
+  battery_.set_power(now_s, 0.0);
   host_->turn_off();
 }
 
@@ -81,6 +92,7 @@ void SensorNode::upload(std::uint64_t visit) {
   settle(start_s);
   if (!battery_.alive(start_s)) return;  // dead: it never answers, and the UAV gives up after its timeout
   const double bytes = buffer_.take(start_s);
+  in_flight_bytes_ = bytes;
   report_ = {index_, visit, battery_.residual_j(start_s), bytes};
   battery_.set_power(start_s, energy_.tx_power_w);
   const double death_s = battery_.death_time_s();  // at the transmit power
@@ -90,12 +102,14 @@ void SensorNode::upload(std::uint64_t visit) {
     } else {
       uplink_->put(&report_, static_cast<std::uint64_t>(bytes), death_s - start_s);  // fails when the battery empties
     }
+    delivered_bytes_ += bytes;
   } catch (const simgrid::Exception&) {
     // The link went down, the UAV gave up, or the battery emptied during the upload: the data stays
     // buffered (and is lost with the node if it died). (When the host is turned off, SimGrid kills this
-    // actor with an exception that is not a simgrid::Exception: it unwinds.)
+    // actor with an exception that is not a simgrid::Exception: power_off() has put the data back.)
     buffer_.put_back(sg4::Engine::get_clock(), bytes);
   }
+  in_flight_bytes_ = 0.0;
   const double end_s = sg4::Engine::get_clock();
   settle(end_s);
   battery_.set_power(end_s, energy_.idle_power_w);

@@ -34,7 +34,8 @@ std::vector<std::string> Simulation::default_simgrid_args() {
   return args;
 }
 
-Simulation::Simulation(const Scenario& scenario, const std::vector<std::string>& simgrid_args) : scenario_(scenario) {
+Simulation::Simulation(const Scenario& scenario_in, const std::vector<std::string>& simgrid_args) : scenario_(scenario_in) {
+  const Scenario& scenario = scenario_;
   std::vector<std::string> args{"uavsim"};
   for (const std::string& a : default_simgrid_args()) args.push_back(a);
   for (const std::string& a : simgrid_args) args.push_back(a);

@@ -4,9 +4,10 @@
 //
 //   b(t) = min(B, b(t_u) + r (t - t_u)),   lost(t) = lost(t_u) + max(0, b(t_u) + r (t - t_u) - B)
 //
-// An upload takes the whole buffer; when the node dies its buffer is lost and generation stops.
+// An upload takes the whole bytes of the buffer; when the node dies its buffer is lost and generation stops.
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace uavsim {
@@ -45,11 +46,12 @@ class DataBuffer {
     return generated_bytes_;
   }
 
-  /// Empties the buffer at `now_s` for an upload; returns what it held.
+  /// Takes the whole bytes the buffer holds at `now_s` for an upload (the network carries whole bytes;
+  /// the fraction of a byte sensed so far stays); returns what it took.
   double take(double now_s) {
     update(now_s);
-    const double taken = buffered_bytes_;
-    buffered_bytes_ = 0.0;
+    const double taken = std::floor(buffered_bytes_);
+    buffered_bytes_ -= taken;
     return taken;
   }
 

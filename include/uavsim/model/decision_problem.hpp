@@ -13,10 +13,11 @@
 // The service time (uavsim's, the paper takes it as negligible) is one model for every world and policy:
 // a node uploads what it holds when the UAV arrives over it, over its uplink (the route's narrowest link):
 //
-//   bytes_i(t) = min(B_i, b_i + g_i / 8 * t),   hover_i(t) = latency_i + 8 bytes_i(t) / rate_i
+//   bytes_i(t) = min(B_i, b_i + g_i / 8 * t),   hover_i(t) = latency_i + 8 floor(bytes_i(t)) / rate_i
 //
 // with b_i what it held at the start of the episode (or round), g_i its sensing rate in bit/s, B_i its
-// buffer, and t the arrival time from the episode's start. A state therefore also carries its time from
+// buffer, and t the arrival time from the episode's start. An upload carries the whole bytes the node
+// holds (SimGrid transfers whole bytes); the fraction of a byte sensed so far stays in its buffer. A state therefore also carries its time from
 // the episode's start, and may carry what each node held at that start (the rounds mode's forecast from
 // the nodes' last collections); without one, every node starts with its scenario data. With no sensing
 // (g = 0, the paper's experiments) the service time does not depend on time, and leg() is exact.
@@ -73,12 +74,14 @@ struct NodeService {
   double bytes_at(double start_bytes, double t_s) const {
     return std::min(buffer_bytes, start_bytes + generation_bps / 8.0 * t_s);
   }
+  /// What an upload of a node holding `held_bytes` carries: its whole bytes.
+  static double upload_bytes(double held_bytes) { return std::floor(held_bytes); }
   /// The upload of `bytes`: latency + 8 bytes / rate (radio.hpp: what SimGrid's CM02 model gives a lone
   /// transfer).
   double upload_time_s(double bytes) const { return ::uavsim::upload_time_s(bytes, rate_bps, latency_s); }
   /// The longest an upload can take: of a full buffer when the node senses, else of its initial data.
   double longest_upload_s() const {
-    return upload_time_s(generation_bps > 0.0 ? buffer_bytes : std::min(initial_bytes, buffer_bytes));
+    return upload_time_s(upload_bytes(generation_bps > 0.0 ? buffer_bytes : std::min(initial_bytes, buffer_bytes)));
   }
 };
 
@@ -219,10 +222,15 @@ class DecisionProblem {
     const NodeService& s = config_.nodes[node].service;
     return s.bytes_at(state.start_bytes ? (*state.start_bytes)[node] : s.initial_bytes, arrive_s);
   }
+  /// What node `node`'s upload carries when the UAV arrives over it `arrive_s` after the start of
+  /// `state`'s episode: the whole bytes it holds then.
+  double upload_bytes_at(const State& state, int node, double arrive_s) const {
+    return NodeService::upload_bytes(bytes_at(state, node, arrive_s));
+  }
   /// The service time of `node` for a UAV arriving over it `arrive_s` after the start of `state`'s episode.
   double service_time_s(const State& state, int node, double arrive_s) const {
     if (!time_dependent_ && !state.start_bytes) return fixed_hover_s_[node];
-    return config_.nodes[node].service.upload_time_s(bytes_at(state, node, arrive_s));
+    return config_.nodes[node].service.upload_time_s(upload_bytes_at(state, node, arrive_s));
   }
 
   /// The leg from `state`'s location to `node`, with the service time at the arrival: the exact step.

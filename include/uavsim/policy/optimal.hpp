@@ -35,6 +35,8 @@ class OptimalPolicy final : public Policy {
   /// Whether the problem's service times depend on time, so that the table is the optimum of the
   /// fixed-service problem at each plan's start rather than of the problem itself.
   bool solves_fixed_service_approximation() const { return !problem_.fixed_service(); }
+  /// `solved`: "exact", or the fixed-service approximation when nodes sense.
+  std::vector<std::pair<std::string, std::string>> info() const override;
 
  private:
   static std::uint64_t waiting_set(const State& state);

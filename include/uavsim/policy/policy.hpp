@@ -50,6 +50,10 @@ class Policy {
   /// The tables the policy has learned, by name, for saving and loading (--policy-out, --policy-in). A
   /// policy that learns nothing worth keeping returns none.
   virtual std::vector<std::pair<std::string, QTable*>> learned_tables() { return {}; }
+
+  /// What the policy says of its run, as (key, value) text pairs, for summary.json's `policy_info`: which
+  /// problem it solved, which model it served. Asked once, after the run. Most policies say nothing.
+  virtual std::vector<std::pair<std::string, std::string>> info() const { return {}; }
 };
 
 }  // namespace uavsim

@@ -46,7 +46,7 @@ class ModelWorld final : public World {
     // What the node holds when the UAV arrives: the decision problem's service time at that instant.
     const double arrive_s = state.time_s + v.flight_s + v.ground_s;
     v.hover_s = problem_.service_time_s(state, node, arrive_s);
-    v.uploaded_bytes = problem_.bytes_at(state, node, arrive_s);
+    v.uploaded_bytes = problem_.upload_bytes_at(state, node, arrive_s);
     if (faults_ != nullptr) {
       const UploadOutcome upload =
           faults_->upload(node, clock_s_ - episode_start_s_ + v.flight_s + v.ground_s, v.hover_s, problem_.hover_timeout_s());

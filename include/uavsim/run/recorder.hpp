@@ -6,6 +6,7 @@
 #include <deque>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "uavsim/model/faults.hpp"
@@ -104,6 +105,7 @@ struct PolicyRecord {
   Evaluation evaluation;  ///< the evaluation round (empty if interrupted, and in the rounds mode)
   std::vector<RoundRecord> rounds;  ///< the rounds mode's rounds, in order
   std::vector<NodeReading> nodes_at_end;  ///< the rounds mode: every node at the end of the mission
+  std::vector<std::pair<std::string, std::string>> info;  ///< what the policy said of its run (Policy::info())
 
   /// The service order of a training episode, 0-based nodes.
   std::span<const std::uint8_t> order_of(const EpisodeRow& row) const {

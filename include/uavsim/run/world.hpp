@@ -28,13 +28,20 @@ struct Visit {
 };
 
 /// What a node holds at some instant: the world's ground truth, for the metrics (the UAV knows only what
-/// the nodes report).
+/// the nodes report). Its data is conserved: what it held at the start and generated since is what it
+/// delivered, lost, still holds, or is uploading:
+///
+///   initial_bytes + initial_lost_bytes + generated_bytes = delivered_bytes + lost_bytes + buffered_bytes + in_flight_bytes
 struct NodeReading {
   bool alive = true;  ///< its battery still holds energy
   double residual_j = std::numeric_limits<double>::quiet_NaN();  ///< battery (NaN: the world does not model it)
   double buffered_bytes = 0.0;   ///< data waiting for the UAV
   double lost_bytes = 0.0;       ///< data lost so far: buffer overflow, and the buffer of a dead node
   double generated_bytes = 0.0;  ///< data generated so far
+  double initial_bytes = 0.0;    ///< held at the start (what fitted in its buffer)
+  double initial_lost_bytes = 0.0;  ///< given at the start but beyond its buffer: lost at once (in lost_bytes)
+  double delivered_bytes = 0.0;  ///< delivered to the UAV by uploads that completed
+  double in_flight_bytes = 0.0;  ///< taken from the buffer by an upload under way
   double died_at_s = std::numeric_limits<double>::infinity();  ///< when its battery emptied (infinity: alive)
 };
 

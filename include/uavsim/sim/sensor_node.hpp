@@ -95,6 +95,8 @@ class SensorNode {
   DataBuffer buffer_;
   bool buried_ = false;  // settle() has written off a dead node's buffer
   bool answering_ = true;
+  double in_flight_bytes_ = 0.0;   // taken from the buffer by the upload under way, not delivered yet
+  double delivered_bytes_ = 0.0;   // delivered by completed uploads since the last reset
   std::uint64_t requested_visit_ = 0;  // 0: no request pending
   simgrid::s4u::SemaphorePtr wake_;    // released on a request, and when the node answers again
   simgrid::s4u::Mailbox* uplink_;

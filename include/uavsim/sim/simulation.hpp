@@ -44,7 +44,7 @@ class Simulation {
   std::vector<PolicyRun>& policy_runs() { return runs_; }
 
  private:
-  const Scenario& scenario_;
+  const Scenario scenario_;  // a copy: the policies and the world refer to it for the simulation's life
   std::unique_ptr<simgrid::s4u::Engine> engine_;
   FieldHosts hosts_;
   std::unique_ptr<DecisionProblem> problem_;
