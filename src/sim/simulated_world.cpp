@@ -41,7 +41,7 @@ double SimulatedWorld::now_s() const { return sg4::Engine::get_clock(); }
 Visit SimulatedWorld::visit(const State& state, int node) {
   Visit v;
   int from_location = state.location;
-  if (!battery_.can_spend(problem_.energy_to_serve_and_return_j(state, node))) {
+  if (problem_.needs_swap_before(state, node, battery_)) {
     // The step could strand the UAV: home first (the previous step kept enough for it), a fresh battery.
     const Visit home = fly_home(from_location);
     const double landed_s = sg4::Engine::get_clock();

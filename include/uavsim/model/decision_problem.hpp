@@ -266,6 +266,13 @@ class DecisionProblem {
                                       : config_.hover_timeout_s;
     return energy_j(flight_s, hover_budget_s) + home_leg(node + 1).energy_j;
   }
+  /// Whether the UAV, with `battery` as it is, must fly home and swap its battery before the step from
+  /// `state` to `node`: when the step could strand it (energy_to_serve_and_return_j). Then it flies
+  /// home_leg(state.location), stays landed uav_battery().swap_time_s, and flies to the node from the base
+  /// (location 0) on a full battery. The one rule both worlds follow.
+  bool needs_swap_before(const State& state, int node, const UavBattery& battery) const {
+    return !battery.can_spend(energy_to_serve_and_return_j(state, node));
+  }
   /// The UAV's battery.
   const UavBatteryParams& uav_battery() const { return config_.uav_battery; }
 

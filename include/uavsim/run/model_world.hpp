@@ -30,7 +30,7 @@ class ModelWorld final : public World {
   Visit visit(const State& state, int node) override {
     Visit v;
     int from_location = state.location;
-    if (!battery_.can_spend(problem_.energy_to_serve_and_return_j(state, node))) {
+    if (problem_.needs_swap_before(state, node, battery_)) {
       const Leg home = problem_.home_leg(from_location);
       v.distance_m = home.distance_m;
       v.flight_s = home.flight_s;
