@@ -20,7 +20,7 @@ target_compile_definitions(scenario_tests PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_S
 gtest_discover_tests(scenario_tests DISCOVERY_TIMEOUT 30)
 
 # The command end to end: outputs, reproducibility, exit statuses.
-foreach(section basic determinism faults interrupt dynamics)
+foreach(section basic determinism faults interrupt dynamics scale)
   add_test(NAME cli.${section}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR} ${section})
 endforeach()

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end tests of the uavsim command: outputs, reproducibility, exit statuses, nothing written on
 # failure, faults in the outputs, interruption. Usage: cli_test.sh BUILD/uavsim SOURCE_DIR [SECTION], where
-# SECTION is basic, determinism, faults, interrupt or dynamics (default: all); ctest runs each as its own test.
+# SECTION is basic, determinism, faults, interrupt, dynamics or scale (default: all); ctest runs each as its own test.
 # (Sections are not indented: their here-documents must start at the beginning of the line.)
 set -uo pipefail
 uavsim=$1
@@ -263,3 +263,33 @@ check_bad "saved for another layout" --policy-in="$work/tables.json" --uav.start
 fi
 
 finish "CLI"
+
+if section scale; then
+# Any size: 1000 nodes on the paper's density (uavsim generate --nodes=1000 --cells=78), through the
+# simulation, with greedy's tour recomputed here from the coordinates (nearest waiting node, ties to the
+# lowest index) and its length; the far corner of a 3.9 km field is beyond the default battery, so the
+# run raises it (without, the run is refused in one line naming uav.battery_j).
+"$uavsim" generate --nodes=1000 --cells=78 --output="$work/g1000.ini" || fail "generate --nodes=1000 --cells=78 exited $?"
+[[ $(grep -c '^node = ' "$work/g1000.ini") -eq 1000 ]] || fail "the generated file lacks 1000 nodes"
+check_bad "uav.battery_j = '254772': node-" "$work/g1000.ini" --policy=greedy
+out=$("$uavsim" "$work/g1000.ini" --policy=greedy --uav.battery_j=1e9 --output="$work/n1000") || fail "1000-node run exited $?"
+grep -q '^random-1000-seed-1: 1000 nodes' <<<"$out" || fail "1000-node run: header: $out"
+grep -q ' ... (980 more)$' <<<"$out" || fail "1000-node run: the table's order is not cut short: $out"
+/usr/bin/python3 - "$work/g1000.ini" "$work/n1000" <<'PY' || fail "1000-node run: greedy's tour"
+import csv, json, math, sys
+nodes = [tuple(map(float, line.split("=")[1].split()[:2])) for line in open(sys.argv[1]) if line.startswith("node = ")]
+summary = json.load(open(sys.argv[2] + "/summary.json"))
+evaluation = summary["runs"][0]["evaluation"]
+at, waiting, order, length = (0.0, 0.0), set(range(len(nodes))), [], 0.0
+while waiting:
+    best = min(waiting, key=lambda i: (math.dist(at, nodes[i]), i))
+    length += math.dist(at, nodes[best])
+    at = nodes[best]
+    waiting.remove(best)
+    order.append(best + 1)
+assert evaluation["order"] == order, "greedy's order differs"
+assert math.isclose(evaluation["distance_m"], length, rel_tol=1e-9), (evaluation["distance_m"], length)
+legs = [row for row in csv.DictReader(open(sys.argv[2] + "/trajectory.csv"))]
+assert len(legs) == 1000 and [int(r["to"]) for r in legs] == order
+PY
+fi

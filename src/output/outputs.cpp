@@ -23,6 +23,16 @@ std::string order_text(const Nodes& nodes) {
   return out;
 }
 
+/// The service order for the stdout table: whole up to 24 nodes, else its first 20 and how many more (the
+/// files hold it whole).
+std::string table_order_text(const std::vector<int>& order) {
+  constexpr std::size_t kWhole = 24;
+  constexpr std::size_t kShown = 20;
+  if (order.size() <= kWhole) return order_text(order);
+  return order_text(std::vector<int>(order.begin(), order.begin() + kShown)) + " ... (" +
+         std::to_string(order.size() - kShown) + " more)";
+}
+
 /// A number, or null for NaN and infinities (JSON has neither).
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
@@ -368,7 +378,7 @@ std::string comparison_table(const Scenario& scenario, const Recorder& recorder)
     const EpisodeTotals& t = record.evaluation.totals;
     out << format_text("%-*s %8zu %12.1f %12.1f %10.3f %10.1f %10.1f  %s\n", name_width, record.policy.c_str(),
         record.episodes.size(), t.revenue, t.discounted_return, t.energy_j / 1000.0, t.distance_m,
-        t.duration_s, order_text(record.evaluation.order).c_str());
+        t.duration_s, table_order_text(record.evaluation.order).c_str());
   }
   out << notes;
   return out.str();

@@ -36,7 +36,9 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
     const double revenue =
         problem_.revenue(state, node, elapsed_s, visit.energy_j, served ? ServiceEnd::served : ServiceEnd::failed);
     problem_.next_state(state, node, elapsed_s, next);
-    if (context.learning) policy.learn(Transition{state, node, revenue, next});
+    const Transition transition{state, node, revenue, next, served ? ServiceEnd::served : ServiceEnd::failed};
+    policy.observe(transition);
+    if (context.learning) policy.learn(transition);
 
     EpisodeTotals& t = out.totals;
     t.revenue += revenue;

@@ -25,6 +25,7 @@ struct Transition {
   int action;  ///< the node served, 0-based
   double revenue;  ///< R of the step (eq. 5), from what the world measured
   const State& to;  ///< the state after it
+  ServiceEnd end = ServiceEnd::served;  ///< whether the node's upload completed, or the visit failed
 };
 
 /// A decision policy: picks the next node to serve, and may learn from each step.
@@ -43,6 +44,10 @@ class Policy {
 
   /// Called after each step of an episode in which context.learning is true.
   virtual void learn(const Transition& transition) { (void)transition; }
+
+  /// Called after every step, learning or not, before learn(): what the step did (a planner replans
+  /// after a failed visit).
+  virtual void observe(const Transition& transition) { (void)transition; }
 
   /// Called after the last step of every episode.
   virtual void end_episode() {}
