@@ -54,6 +54,7 @@ add_library(uavsim_model SHARED
   src/model/propulsion.cpp src/model/decision_problem.cpp src/model/faults.cpp
   src/policy/registry.cpp src/policy/q_table.cpp src/policy/greedy.cpp src/policy/random_policy.cpp
   src/policy/q_learning.cpp src/policy/double_q.cpp src/policy/optimal.cpp src/policy/plugin.cpp
+  src/policy/ddqn/features.cpp
   src/run/episode.cpp src/run/training.cpp src/run/mission.cpp src/run/rounds.cpp
   src/scenario/scenario.cpp)
 target_include_directories(uavsim_model PUBLIC
