@@ -60,6 +60,12 @@ target_include_directories(uavsim_model PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${UAVSIM_GENERATED}>)
 target_link_libraries(uavsim_model PUBLIC Eigen3::Eigen PRIVATE ${CMAKE_DL_LIBS} absl::flat_hash_map uavsim_warnings)
 
+# The tour planner (ils): iterated local search over the order of service; of uavsim, only the RNG and eq. 5.
+add_library(uavsim_plan SHARED src/plan/tour_problem.cpp src/plan/neighbourhoods.cpp src/plan/ils.cpp)
+target_include_directories(uavsim_plan PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${UAVSIM_GENERATED}>)
+target_link_libraries(uavsim_plan PRIVATE uavsim_warnings)
+
 # Input and output: the scenario reader (Boost.Program_options) and the output writers (nlohmann-json).
 add_library(uavsim_io SHARED src/scenario/scenario_reader.cpp src/output/outputs.cpp src/output/atomic_file.cpp
   src/persistence/policy_file.cpp)

@@ -65,3 +65,8 @@ target_compile_definitions(dynamics_sim_tests PRIVATE UAVSIM_SOURCE_DIR="${PROJE
                                                       UAVSIM_BINARY="$<TARGET_FILE:uavsim>")
 add_dependencies(dynamics_sim_tests uavsim)
 gtest_discover_tests(dynamics_sim_tests DISCOVERY_TIMEOUT 30)
+
+# The tour planner (uavsim_plan) alone: its evaluator, its neighbourhoods and ils against exact optima.
+add_executable(plan_tests plan_test.cpp)
+target_link_libraries(plan_tests PRIVATE uavsim_plan GTest::gtest_main uavsim_warnings)
+gtest_discover_tests(plan_tests DISCOVERY_TIMEOUT 30)
