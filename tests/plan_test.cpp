@@ -115,11 +115,11 @@ TEST(Subsequence, SummariesFollowTheirDefinitions) {
       }
       const Subsequence s = algebra.of(piece);
       expect_close(a, s.a, "A, " + describe(v, 9));
-      expect_close(b, s.b, "B, " + describe(v, 9));
+      expect_close(p.weights.w2 * b, s.w, "W = w2 B, " + describe(v, 9));
+      expect_close(s.priority_sum - p.priority[piece.front()], s.after_first, "Q, " + describe(v, 9));
       EXPECT_EQ(s.length, m);
       EXPECT_EQ(s.first, piece.front());
       EXPECT_EQ(s.last, piece.back() + 1);
-      EXPECT_EQ(s.first_priority, p.priority[piece.front()]);
     }
   }
 }

@@ -111,6 +111,8 @@ void TourNeighbourhoods::update(int first_changed, int last_changed) {
   for (int p = last_changed; p >= 0; --p) suffix_[p] = algebra_.join(single_[p], suffix_[p + 1]);
 }
 
+// Inner loops use concat (no emptiness checks): prefix_[p] always holds the start, and every piece joined
+// to it holds a node; only the last piece, a suffix, may be empty, which joined_a allows.
 template <class Visit>
 void TourNeighbourhoods::scan(Neighbourhood neighbourhood, Visit&& visit) const {
   const int n = algebra_.node_count();
@@ -118,11 +120,13 @@ void TourNeighbourhoods::scan(Neighbourhood neighbourhood, Visit&& visit) const 
   switch (neighbourhood) {
     case Neighbourhood::swap:
       for (int i = 0; i + 1 < n; ++i) {
-        Subsequence middle;  // positions i+1 .. j-1
-        for (int j = i + 1; j < n; ++j) {
-          const Subsequence head = g.join(g.join(g.join(prefix_[i], single_[j]), middle), single_[i]);
+        visit(Move{neighbourhood, i, i + 1},
+              g.joined_a(g.concat(g.concat(prefix_[i], single_[i + 1]), single_[i]), suffix_[i + 2]));
+        Subsequence middle = single_[i + 1];  // positions i+1 .. j-1
+        for (int j = i + 2; j < n; ++j) {
+          const Subsequence head = g.concat(g.concat(g.concat(prefix_[i], single_[j]), middle), single_[i]);
           visit(Move{neighbourhood, i, j}, g.joined_a(head, suffix_[j + 1]));
-          middle = g.join(middle, single_[j]);
+          middle = g.concat(middle, single_[j]);
         }
       }
       break;
@@ -130,8 +134,8 @@ void TourNeighbourhoods::scan(Neighbourhood neighbourhood, Visit&& visit) const 
       for (int i = 0; i + 1 < n; ++i) {
         Subsequence reversed = single_[i];  // positions j .. i, backwards
         for (int j = i + 1; j < n; ++j) {
-          reversed = g.join(single_[j], reversed);
-          visit(Move{neighbourhood, i, j}, g.joined_a(g.join(prefix_[i], reversed), suffix_[j + 1]));
+          reversed = g.concat(single_[j], reversed);
+          visit(Move{neighbourhood, i, j}, g.joined_a(g.concat(prefix_[i], reversed), suffix_[j + 1]));
         }
       }
       break;
@@ -146,29 +150,42 @@ void TourNeighbourhoods::scan_segment(int length, Neighbourhood neighbourhood, V
   const int n = algebra_.node_count();
   const SubsequenceAlgebra& g = algebra_;
   for (int i = 0; i + length <= n; ++i) {
-    Subsequence segment;
-    for (int p = i; p < i + length; ++p) segment = g.join(segment, single_[p]);
+    Subsequence segment = single_[i];
+    for (int p = i + 1; p < i + length; ++p) segment = g.concat(segment, single_[p]);
     // Later: the nodes after the segment, up to position j + length - 1, move ahead of it.
-    Subsequence middle;
-    for (int j = i + 1; j + length <= n; ++j) {
-      middle = g.join(middle, single_[j + length - 1]);
-      visit(Move{neighbourhood, i, j}, g.joined_a(g.join(g.join(prefix_[i], middle), segment), suffix_[j + length]));
+    if (i + length < n) {
+      Subsequence middle = single_[i + length];
+      for (int j = i + 1;; ++j) {
+        visit(Move{neighbourhood, i, j}, g.joined_a(g.concat(g.concat(prefix_[i], middle), segment), suffix_[j + length]));
+        if (j + length >= n) break;
+        middle = g.concat(middle, single_[j + length]);
+      }
     }
     // Earlier: the nodes from position j to i - 1 move behind it.
-    middle = Subsequence{};
-    for (int j = i - 1; j >= 0; --j) {
-      middle = g.join(single_[j], middle);
-      visit(Move{neighbourhood, i, j}, g.joined_a(g.join(g.join(prefix_[j], segment), middle), suffix_[i + length]));
+    if (i > 0) {
+      Subsequence middle = single_[i - 1];
+      for (int j = i - 1;; --j) {
+        visit(Move{neighbourhood, i, j}, g.joined_a(g.concat(g.concat(prefix_[j], segment), middle), suffix_[i + length]));
+        if (j == 0) break;
+        middle = g.concat(single_[j - 1], middle);
+      }
     }
   }
 }
 
 std::optional<ValuedMove> TourNeighbourhoods::best_move(Neighbourhood neighbourhood) const {
-  std::optional<ValuedMove> best;
+  Move best{};
+  double best_value = 0.0;
+  bool found = false;
   scan(neighbourhood, [&](const Move& move, double value) {
-    if (!best || value > best->value) best = ValuedMove{move, value};
+    if (!found || value > best_value) {
+      best = move;
+      best_value = value;
+      found = true;
+    }
   });
-  return best;
+  if (!found) return std::nullopt;
+  return ValuedMove{best, best_value};
 }
 
 void TourNeighbourhoods::for_each_move(Neighbourhood neighbourhood,
