@@ -8,9 +8,10 @@
 //   segment, j < i:  J = A( pre(j) (+) seg (+) [j .. i-1] (+) suf(i+L) )
 //
 // The paper keeps the summaries of all O(n^2) subsequences and rebuilds them after each improvement. Here
-// only the n + 1 prefixes and suffixes are kept: each scan visits j in the order in which the middle piece
-// ([i+1 .. j-1], reverse[i .. j], [i+L .. j+L-1] or [j .. i-1]) grows by one node, so that piece is extended
-// by one join per move instead of being looked up. Same O(1) per move, O(n) memory, O(n) per update.
+// only the n + 1 prefixes and suffixes are kept: each scan visits j in the order in which a piece of the
+// moved tour grows by one node ([i+1 .. j-1], reverse[i .. j], pre(i) (+) [i+L .. j+L-1] or
+// [j .. i-1] (+) suf(i+L)), so that piece is extended by one join per move instead of being looked up.
+// Same O(1) per move (two to four joins), O(n) memory, O(n) per update.
 
 #include "uavsim/plan/neighbourhoods.hpp"
 
@@ -152,22 +153,24 @@ void TourNeighbourhoods::scan_segment(int length, Neighbourhood neighbourhood, V
   for (int i = 0; i + length <= n; ++i) {
     Subsequence segment = single_[i];
     for (int p = i + 1; p < i + length; ++p) segment = g.concat(segment, single_[p]);
-    // Later: the nodes after the segment, up to position j + length - 1, move ahead of it.
+    // Later: the nodes after the segment, up to position j + length - 1, move ahead of it. The start and
+    // those nodes, pre(i) (+) [i+L .. j+L-1], grow by one node per j.
     if (i + length < n) {
-      Subsequence middle = single_[i + length];
+      Subsequence ahead = g.concat(prefix_[i], single_[i + length]);
       for (int j = i + 1;; ++j) {
-        visit(Move{neighbourhood, i, j}, g.joined_a(g.concat(g.concat(prefix_[i], middle), segment), suffix_[j + length]));
+        visit(Move{neighbourhood, i, j}, g.joined_a(g.concat(ahead, segment), suffix_[j + length]));
         if (j + length >= n) break;
-        middle = g.concat(middle, single_[j + length]);
+        ahead = g.concat(ahead, single_[j + length]);
       }
     }
-    // Earlier: the nodes from position j to i - 1 move behind it.
+    // Earlier: the nodes from position j to i - 1 move behind it. They and the rest of the tour,
+    // [j .. i-1] (+) suf(i+L), grow by one node per j.
     if (i > 0) {
-      Subsequence middle = single_[i - 1];
+      Subsequence behind = suffix_[i + length].empty() ? single_[i - 1] : g.concat(single_[i - 1], suffix_[i + length]);
       for (int j = i - 1;; --j) {
-        visit(Move{neighbourhood, i, j}, g.joined_a(g.concat(g.concat(prefix_[j], segment), middle), suffix_[i + length]));
+        visit(Move{neighbourhood, i, j}, g.joined_a(g.concat(prefix_[j], segment), behind));
         if (j == 0) break;
-        middle = g.concat(single_[j - 1], middle);
+        behind = g.concat(single_[j - 1], behind);
       }
     }
   }
