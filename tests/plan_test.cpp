@@ -227,9 +227,11 @@ TEST(Neighbourhoods, EveryMoveValueIsTheDirectReturnOfTheMovedTour) {
 TEST(Ils, FindsTheBruteForceOptimumUpToEightNodes) {
   Rng instances(21);
   for (int n = 1; n <= 8; ++n) {
-    for (int trial = 0; trial < 4; ++trial) {
-      const Variant& v = kVariants[trial % 2 == 0 ? 0 : 3];
-      const TourProblem p = trial < 2 ? grid_layout_problem(instances, n) : random_matrix_problem(instances, n, v.weights, v.gamma);
+    for (int trial = 0; trial < 12; ++trial) {
+      // Layouts like uavsim's, random legs with the default weights, random legs with negative weights.
+      const Variant& v = kVariants[trial % 3 == 1 ? 0 : 3];
+      const TourProblem p =
+          trial % 3 == 0 ? grid_layout_problem(instances, n) : random_matrix_problem(instances, n, v.weights, v.gamma);
       Rng rng(100 + trial);
       const IlsResult result = plan_ils(p, untimed(), rng);
       const double optimum = brute_force_optimum(p);
@@ -243,8 +245,8 @@ TEST(Ils, FindsTheBruteForceOptimumUpToEightNodes) {
 TEST(Ils, MatchesTheExactDynamicProgrammeOnTwelveToFourteenNodes) {
   Rng instances(22);
   for (int n = 12; n <= 14; ++n) {
-    for (int trial = 0; trial < 3; ++trial) {
-      const TourProblem p = trial == 2 ? random_matrix_problem(instances, n) : grid_layout_problem(instances, n);
+    for (int trial = 0; trial < 5; ++trial) {
+      const TourProblem p = trial >= 3 ? random_matrix_problem(instances, n) : grid_layout_problem(instances, n);
       const double optimum = test::exact_optimum(p);
       Rng rng(200 + trial);
       const IlsResult result = plan_ils(p, untimed(), rng);
@@ -281,8 +283,8 @@ TEST(Ils, IsDeterministicForASeedAndNeverWorseThanItsStart) {
     const IlsResult r = plan_ils(p, untimed(), rng);
     EXPECT_GE(r.discounted_return, greedy) << "seed " << seed;
     EXPECT_GE(r.discounted_return, r.initial_return) << "seed " << seed;
-    EXPECT_EQ(r.restarts_run, 10);
-    EXPECT_GE(r.iterations_run, 10 * 40);  // each restart runs at least I_ILS = min(n, 100) iterations
+    EXPECT_EQ(r.restarts_run, IlsSettings{}.restarts);
+    EXPECT_GE(r.iterations_run, IlsSettings{}.restarts * IlsSettings{}.iterations);  // I_ILS per restart at least
   }
   // The randomized constructions differ from the greedy, and are no better than what ils makes of them.
   Rng draws(8);
@@ -344,6 +346,9 @@ TEST(Ils, RejectsBadInputNamingIt) {
     return std::string("no error");
   };
   IlsSettings settings;
+  settings.iterations = 0;  // auto: the paper's min(n, 100)
+  EXPECT_EQ(settings.iterations_for(30), 30);
+  EXPECT_EQ(settings.iterations_for(300), 100);
   settings.restarts = 0;
   EXPECT_NE(message(good, settings).find("ils.restarts = 0"), std::string::npos) << message(good, settings);
   settings = {};

@@ -17,10 +17,14 @@ namespace uavsim {
 
 /// The settings of plan_ils; defaults here and nowhere else.
 struct IlsSettings {
-  /// I_ILS: ILS iterations without improvement before a restart, >= 0; 0: min(n, 100) (the paper's).
-  int iterations = 0;
-  /// I_max: the restarts (each one construction and its ILS), >= 1.
-  int restarts = 10;
+  /// I_ILS: ILS iterations in a row without improvement before a restart, >= 0; 0: min(n, 100), the
+  /// paper's. 100 for every n by default: with 2 restarts, min(n, 100) missed the exact optimum on 8 of
+  /// 1130 random problems of 2..15 nodes, 100 on none of them, for a few milliseconds more (n <= 20).
+  int iterations = 100;
+  /// I_max: the restarts (each one construction and its ILS), >= 1. The paper's 10 takes about 2 s at
+  /// n = 100 on a 2-core machine; 2 plan n = 100 in about 0.3 s, within 0.1% of what 10 find
+  /// (bench/README-plan.md).
+  int restarts = 2;
   /// Wall-clock cap on the whole search, s, >= 0; 0: none. When it stops the search, the result is the best
   /// tour found so far and IlsResult::time_limit_hit is set; only then does the result depend on the clock.
   double time_limit_s = 1.0;
