@@ -23,3 +23,12 @@ target_link_libraries(bench_scaling PRIVATE uavsim_model uavsim_warnings)
 # Which hash map indexes hashed Q-tables (docs/performance.md).
 add_executable(bench_hash_index hash_index_bench.cpp)
 target_link_libraries(bench_hash_index PRIVATE uavsim_model absl::flat_hash_map benchmark::benchmark uavsim_warnings)
+
+# The tour planner: ils's planning time at n = 20..200 (bench_plan), and its quality (bench_plan_quality: the
+# gap to the exact optimum at n = 20 and to greedy nearest-neighbour at n = 50, 100; bench/README-plan.md).
+add_executable(bench_plan plan_bench.cpp)
+target_include_directories(bench_plan PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(bench_plan PRIVATE uavsim_plan benchmark::benchmark uavsim_warnings)
+add_executable(bench_plan_quality plan_quality.cpp)
+target_include_directories(bench_plan_quality PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(bench_plan_quality PRIVATE uavsim_plan uavsim_warnings)

@@ -141,9 +141,10 @@ void check_ils_settings(const IlsSettings& settings) {
   }
 }
 
-std::vector<int> construct_greedy(const TourProblem& problem, double alpha, Rng& rng) {
-  check_tour_problem(problem);
-  if (!(alpha >= 0.0 && alpha <= 1.0)) bad_setting("construct_greedy alpha", number(alpha), "must be in [0, 1]");
+namespace {
+
+// construct_greedy without its checks (O(n^2) themselves), for plan_ils's restarts.
+std::vector<int> greedy_order(const TourProblem& problem, double alpha, Rng& rng) {
   const int n = problem.node_count;
   const RevenueWeights& w = problem.weights;
   std::vector<int> waiting(static_cast<std::size_t>(n));
@@ -189,6 +190,14 @@ std::vector<int> construct_greedy(const TourProblem& problem, double alpha, Rng&
   return order;
 }
 
+}  // namespace
+
+std::vector<int> construct_greedy(const TourProblem& problem, double alpha, Rng& rng) {
+  check_tour_problem(problem);
+  if (!(alpha >= 0.0 && alpha <= 1.0)) bad_setting("construct_greedy alpha", number(alpha), "must be in [0, 1]");
+  return greedy_order(problem, alpha, rng);
+}
+
 IlsResult plan_ils(const TourProblem& problem, const IlsSettings& settings, Rng& rng, std::span<const int> initial_order) {
   check_tour_problem(problem);
   check_ils_settings(settings);
@@ -208,7 +217,7 @@ IlsResult plan_ils(const TourProblem& problem, const IlsSettings& settings, Rng&
       tour.set_order(initial_order);
     } else {
       const double alpha = restart == 0 ? 0.0 : settings.alpha_max * rng.uniform01();
-      tour.set_order(construct_greedy(problem, alpha, rng));
+      tour.set_order(greedy_order(problem, alpha, rng));
     }
     if (restart == 0) result.initial_return = tour.value();
     search.local_search();

@@ -74,7 +74,8 @@ void apply_move(std::vector<int>& order, const Move& move) {
   }
 }
 
-TourNeighbourhoods::TourNeighbourhoods(const TourProblem& problem) : algebra_(problem) {}
+TourNeighbourhoods::TourNeighbourhoods(const TourProblem& problem)
+    : algebra_(problem), prefix_{SubsequenceAlgebra::start()}, suffix_{Subsequence{}} {}
 
 void TourNeighbourhoods::set_order(std::span<const int> order) {
   const int n = algebra_.node_count();

@@ -61,8 +61,8 @@ class TourNeighbourhoods {
   /// Applies `move` to the current tour and updates the summaries it changed. O(n).
   void apply(const Move& move);
 
-  const std::vector<int>& order() const { return order_; }  ///< the current tour
-  double value() const { return prefix_.back().a; }  ///< its J, from the concatenation of its nodes
+  const std::vector<int>& order() const { return order_; }  ///< the current tour (empty before set_order)
+  double value() const { return prefix_.back().a; }  ///< its J, from the concatenation of its nodes (0 if empty)
   const SubsequenceAlgebra& algebra() const { return algebra_; }  ///< the algebra it values moves with
 
   /// The move of `neighbourhood` with the highest value (the first such, in scan order), or none if the

@@ -1,0 +1,140 @@
+// ils's quality on layouts like uavsim's (tests/plan_instances.hpp), with its default settings:
+//   - the gap to the exact optimum (a dynamic programme over (location, waiting set), 168 MB at n = 20),
+//     gap = (J* - J_ils) / |J*|, over `--layouts` random layouts of `--exact-n` nodes (and greedy NN's);
+//   - the gain over greedy nearest-neighbour (always fly to the nearest waiting node), (J_ils - J_nn) / |J_nn|,
+//     over the same number of layouts of each of `--greedy-n` nodes.
+// Prints markdown tables (bench/README-plan.md). Usage: bench_plan_quality [--layouts=20] [--exact-n=20]
+// [--greedy-n=50,100] [--seed=1]
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "plan_instances.hpp"
+#include "uavsim/plan/ils.hpp"
+
+namespace {
+
+using namespace uavsim;
+
+std::vector<int> nearest_neighbour(const TourProblem& p) {
+  std::vector<bool> served(static_cast<std::size_t>(p.node_count), false);
+  std::vector<int> order;
+  int from = 0;
+  for (int k = 0; k < p.node_count; ++k) {
+    int best = -1;
+    for (int node = 0; node < p.node_count; ++node) {
+      if (!served[node] && (best < 0 || p.leg_time_s(from, node) < p.leg_time_s(from, best))) best = node;
+    }
+    served[best] = true;
+    order.push_back(best);
+    from = best + 1;
+  }
+  return order;
+}
+
+struct Summary {
+  double mean = 0.0;
+  double min = INFINITY;
+  double max = -INFINITY;
+  void add(double x, int count) {
+    mean += x / count;
+    min = std::min(min, x);
+    max = std::max(max, x);
+  }
+};
+
+std::vector<int> parse_list(const char* text) {
+  std::vector<int> out;
+  for (const char* p = text; *p;) {
+    out.push_back(std::atoi(p));
+    while (*p && *p != ',') ++p;
+    if (*p == ',') ++p;
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int layouts = 20;
+  int exact_n = 20;
+  std::vector<int> greedy_n{50, 100};
+  std::uint64_t seed = 1;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strncmp(argv[i], "--layouts=", 10) == 0) layouts = std::atoi(argv[i] + 10);
+    else if (std::strncmp(argv[i], "--exact-n=", 10) == 0) exact_n = std::atoi(argv[i] + 10);
+    else if (std::strncmp(argv[i], "--greedy-n=", 11) == 0) greedy_n = parse_list(argv[i] + 11);
+    else if (std::strncmp(argv[i], "--seed=", 7) == 0) seed = std::strtoull(argv[i] + 7, nullptr, 10);
+    else {
+      std::fprintf(stderr, "usage: %s [--layouts=20] [--exact-n=20] [--greedy-n=50,100] [--seed=1]\n", argv[0]);
+      return 2;
+    }
+  }
+  if (layouts < 1 || exact_n < 0 || exact_n > 24) {
+    std::fprintf(stderr, "--layouts must be >= 1 and --exact-n in 0..24 (0: no exact comparison)\n");
+    return 2;
+  }
+  const IlsSettings settings;  // the defaults
+  std::printf("ils defaults: restarts %d, iterations %d, time limit %g s; %d layouts per row, seed %llu\n\n",
+              settings.restarts, settings.iterations, settings.time_limit_s, layouts, static_cast<unsigned long long>(seed));
+
+  if (exact_n > 0) {
+    Rng layout_rng = Rng::for_stream(seed, "plan-quality-exact");
+    Summary gap;
+    Summary greedy_gap;
+    Summary plan_s;
+    int optimal = 0;
+    int limited = 0;
+    for (int k = 0; k < layouts; ++k) {
+      const TourProblem p = test::grid_layout_problem(layout_rng, exact_n);
+      const double optimum = test::exact_optimum(p);
+      Rng rng = Rng::for_stream(seed + k, "plan-quality-ils");
+      const IlsResult r = plan_ils(p, settings, rng);
+      // ils and the DP sum in different orders: a plan "above" the optimum by rounding is at the optimum.
+      const double g = std::max(0.0, (optimum - r.discounted_return) / std::abs(optimum));
+      gap.add(100.0 * g, layouts);
+      greedy_gap.add(100.0 * (optimum - tour_return(p, nearest_neighbour(p))) / std::abs(optimum), layouts);
+      plan_s.add(r.elapsed_s, layouts);
+      optimal += g <= 1e-9 ? 1 : 0;
+      limited += r.time_limit_hit ? 1 : 0;
+      std::fprintf(stderr, "n = %d layout %d: J* = %.6f, ils %.6f, gap %.3g%%\n", exact_n, k, optimum, r.discounted_return,
+                   100.0 * g);
+    }
+    std::printf("| n | layouts | ils: mean gap to optimum | max gap | optimum found (1e-9) | time limit hit | mean plan time |"
+                " greedy NN: mean gap |\n");
+    std::printf("|---|---|---|---|---|---|---|---|\n");
+    std::printf("| %d | %d | %.4f%% | %.4f%% | %d of %d | %d | %.1f ms | %.2f%% |\n\n", exact_n, layouts, gap.mean, gap.max,
+                optimal, layouts, limited, 1e3 * plan_s.mean, greedy_gap.mean);
+  }
+
+  if (!greedy_n.empty()) {
+    std::printf("| n | layouts | mean gain over greedy NN | min gain | max gain | ils better | time limit hit | mean plan time |\n");
+    std::printf("|---|---|---|---|---|---|---|---|\n");
+  }
+  for (const int n : greedy_n) {
+    Rng layout_rng = Rng::for_stream(seed, "plan-quality-greedy-" + std::to_string(n));
+    Summary gain;
+    Summary plan_s;
+    int better = 0;
+    int limited = 0;
+    for (int k = 0; k < layouts; ++k) {
+      const TourProblem p = test::grid_layout_problem(layout_rng, n);
+      const double greedy = tour_return(p, nearest_neighbour(p));
+      Rng rng = Rng::for_stream(seed + k, "plan-quality-ils");
+      const IlsResult r = plan_ils(p, settings, rng);
+      const double g = (r.discounted_return - greedy) / std::abs(greedy);
+      gain.add(100.0 * g, layouts);
+      plan_s.add(r.elapsed_s, layouts);
+      better += r.discounted_return > greedy ? 1 : 0;
+      limited += r.time_limit_hit ? 1 : 0;
+    }
+    std::printf("| %d | %d | %.2f%% | %.2f%% | %.2f%% | %d of %d | %d | %.1f ms |\n", n, layouts, gain.mean, gain.min,
+                gain.max, better, layouts, limited, 1e3 * plan_s.mean);
+  }
+  return 0;
+}
