@@ -283,8 +283,8 @@ TEST(Ils, IsDeterministicForASeedAndNeverWorseThanItsStart) {
     const IlsResult r = plan_ils(p, untimed(), rng);
     EXPECT_GE(r.discounted_return, greedy) << "seed " << seed;
     EXPECT_GE(r.discounted_return, r.initial_return) << "seed " << seed;
-    EXPECT_EQ(r.restarts_run, IlsSettings{}.restarts);
-    EXPECT_GE(r.iterations_run, IlsSettings{}.restarts * IlsSettings{}.iterations);  // I_ILS per restart at least
+    EXPECT_EQ(r.restarts_run, 7);           // ceil(250 / 40)
+    EXPECT_GE(r.iterations_run, 7 * 25);    // I_ILS = min(40, 25) per restart at least
   }
   // The randomized constructions differ from the greedy, and are no better than what ils makes of them.
   Rng draws(8);
@@ -345,12 +345,22 @@ TEST(Ils, RejectsBadInputNamingIt) {
     }
     return std::string("no error");
   };
-  IlsSettings settings;
-  settings.iterations = 0;  // auto: the paper's min(n, 100)
-  EXPECT_EQ(settings.iterations_for(30), 30);
-  EXPECT_EQ(settings.iterations_for(300), 100);
-  settings.restarts = 0;
-  EXPECT_NE(message(good, settings).find("ils.restarts = 0"), std::string::npos) << message(good, settings);
+  IlsSettings settings;  // automatic: the paper's budget up to 25 nodes, less beyond
+  EXPECT_EQ(settings.iterations_for(20), 20);
+  EXPECT_EQ(settings.iterations_for(300), 25);
+  EXPECT_EQ(settings.restarts_for(1), 10);
+  EXPECT_EQ(settings.restarts_for(25), 10);
+  EXPECT_EQ(settings.restarts_for(26), 10);
+  EXPECT_EQ(settings.restarts_for(50), 5);
+  EXPECT_EQ(settings.restarts_for(63), 4);
+  EXPECT_EQ(settings.restarts_for(1000), 4);
+  settings.iterations = 7;
+  settings.restarts = 3;
+  EXPECT_EQ(settings.iterations_for(300), 7);
+  EXPECT_EQ(settings.restarts_for(300), 3);
+  settings = {};
+  settings.restarts = -1;
+  EXPECT_NE(message(good, settings).find("ils.restarts = -1"), std::string::npos) << message(good, settings);
   settings = {};
   settings.iterations = -2;
   EXPECT_NE(message(good, settings).find("ils.iterations = -2"), std::string::npos);

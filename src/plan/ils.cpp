@@ -128,11 +128,21 @@ class Search {
 
 }  // namespace
 
-int IlsSettings::iterations_for(int node_count) const { return iterations > 0 ? iterations : std::min(node_count, 100); }
+// The automatic budget: the paper's (I_ILS = min(n, 100), I_max = 10) up to 25 nodes, where a plan takes
+// milliseconds; beyond, what bench_plan_quality found as good as the paper's within 0.02% at n = 100 for a
+// seventh of the time (bench/README-plan.md).
+int IlsSettings::iterations_for(int node_count) const { return iterations > 0 ? iterations : std::min(node_count, 25); }
+
+int IlsSettings::restarts_for(int node_count) const {
+  if (restarts > 0) return restarts;
+  return node_count <= 25 ? 10 : std::clamp((250 + node_count - 1) / node_count, 4, 10);
+}
 
 void check_ils_settings(const IlsSettings& settings) {
-  if (settings.iterations < 0) bad_setting("ils.iterations", std::to_string(settings.iterations), "must be >= 0 (0: min(n, 100))");
-  if (settings.restarts < 1) bad_setting("ils.restarts", std::to_string(settings.restarts), "must be >= 1");
+  if (settings.iterations < 0) bad_setting("ils.iterations", std::to_string(settings.iterations), "must be >= 0 (0: min(n, 25))");
+  if (settings.restarts < 0) {
+    bad_setting("ils.restarts", std::to_string(settings.restarts), "must be >= 0 (0: ceil(250 / n) clamped to 4..10)");
+  }
   if (!(settings.time_limit_s >= 0.0) || !std::isfinite(settings.time_limit_s)) {
     bad_setting("ils.time_limit_s", number(settings.time_limit_s), "must be finite and >= 0 (0: no limit)");
   }
@@ -210,8 +220,9 @@ IlsResult plan_ils(const TourProblem& problem, const IlsSettings& settings, Rng&
   Search search(problem, rng, Deadline(start, settings.time_limit_s));
   TourNeighbourhoods& tour = search.tour();
   const int iterations = settings.iterations_for(n);
+  const int restarts = settings.restarts_for(n);
   result.discounted_return = -std::numeric_limits<double>::infinity();
-  for (int restart = 0; restart < settings.restarts; ++restart) {
+  for (int restart = 0; restart < restarts; ++restart) {
     ++result.restarts_run;
     if (restart == 0 && !initial_order.empty()) {
       tour.set_order(initial_order);

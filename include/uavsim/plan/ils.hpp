@@ -17,14 +17,12 @@ namespace uavsim {
 
 /// The settings of plan_ils; defaults here and nowhere else.
 struct IlsSettings {
-  /// I_ILS: ILS iterations in a row without improvement before a restart, >= 0; 0: min(n, 100), the
-  /// paper's. 100 for every n by default: with 2 restarts, min(n, 100) missed the exact optimum on 8 of
-  /// 1130 random problems of 2..15 nodes, 100 on none of them, for a few milliseconds more (n <= 20).
-  int iterations = 100;
-  /// I_max: the restarts (each one construction and its ILS), >= 1. The paper's 10 takes about 2 s at
-  /// n = 100 on a 2-core machine; 2 plan n = 100 in about 0.3 s, within 0.1% of what 10 find
-  /// (bench/README-plan.md).
-  int restarts = 2;
+  /// I_ILS: ILS iterations in a row without improvement before a restart, >= 0; 0: automatic, min(n, 25).
+  /// The paper's min(n, 100) is the same up to 25 nodes; at n = 100 it makes a plan take seconds.
+  int iterations = 0;
+  /// I_max: the restarts (each one construction and its ILS), >= 0; 0: automatic, ceil(250 / n) clamped to
+  /// 4..10: the paper's 10 up to 25 nodes, 4 from 63 on (bench/README-plan.md has the measurements).
+  int restarts = 0;
   /// Wall-clock cap on the whole search, s, >= 0; 0: none. When it stops the search, the result is the best
   /// tour found so far and IlsResult::time_limit_hit is set; only then does the result depend on the clock.
   double time_limit_s = 1.0;
@@ -32,8 +30,10 @@ struct IlsSettings {
   /// [0, alpha_max] at each restart (the paper's R = {0, 0.01, ..., 0.25}); in [0, 1].
   double alpha_max = 0.25;
 
-  /// I_ILS for a problem of `node_count` nodes: `iterations`, or min(n, 100) if that is 0.
+  /// I_ILS for a problem of `node_count` nodes: `iterations`, or min(n, 25) if that is 0.
   int iterations_for(int node_count) const;
+  /// I_max for a problem of `node_count` nodes: `restarts`, or ceil(250 / n) clamped to 4..10 if that is 0.
+  int restarts_for(int node_count) const;
 };
 
 /// Throws std::invalid_argument naming the setting ("ils.restarts"), its value and the allowed range.
