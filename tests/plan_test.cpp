@@ -35,7 +35,7 @@ struct Variant {
   double gamma;
 };
 const Variant kVariants[] = {
-    {{30.0, 7.5, 0.1}, 0.95}, {{30.0, 7.5, 0.1}, 1.0}, {{30.0, 7.5, 0.1}, 0.0},
+    {{30.0, 7.5, 0.1}, 0.95}, {{30.0, 7.5, 0.1}, 1.0},   {{30.0, 7.5, 0.1}, 0.0},
     {{-3.0, -2.0, 5.0}, 0.9}, {{12.0, -0.5, -0.3}, 1.0}, {{0.0, 0.0, 0.0}, 0.5},
 };
 
@@ -186,7 +186,8 @@ TEST(Neighbourhoods, EveryMoveValueIsTheDirectReturnOfTheMovedTour) {
           const int length = kind == Neighbourhood::or_opt_3 ? 3 : kind == Neighbourhood::or_opt_2 ? 2 : 1;
           const long expected_moves = kind == Neighbourhood::swap || kind == Neighbourhood::two_opt
                                           ? static_cast<long>(n) * (n - 1) / 2
-                                          : n >= length ? static_cast<long>(n - length + 1) * (n - length) : 0L;
+                                      : n >= length ? static_cast<long>(n - length + 1) * (n - length)
+                                                    : 0L;
           long moves = 0;
           double best = -INFINITY;
           tour.for_each_move(kind, [&](const ValuedMove& m) {
@@ -235,7 +236,8 @@ TEST(Ils, FindsTheBruteForceOptimumUpToEightNodes) {
       Rng rng(100 + trial);
       const IlsResult result = plan_ils(p, untimed(), rng);
       const double optimum = brute_force_optimum(p);
-      expect_close(optimum, result.discounted_return, "ils, n = " + std::to_string(n) + ", trial " + std::to_string(trial));
+      expect_close(optimum, result.discounted_return,
+                   "ils, n = " + std::to_string(n) + ", trial " + std::to_string(trial));
       expect_close(optimum, tour_return(p, result.order), "its tour, n = " + std::to_string(n));
       EXPECT_FALSE(result.time_limit_hit);
     }
@@ -283,8 +285,8 @@ TEST(Ils, IsDeterministicForASeedAndNeverWorseThanItsStart) {
     const IlsResult r = plan_ils(p, untimed(), rng);
     EXPECT_GE(r.discounted_return, greedy) << "seed " << seed;
     EXPECT_GE(r.discounted_return, r.initial_return) << "seed " << seed;
-    EXPECT_EQ(r.restarts_run, 7);           // ceil(250 / 40)
-    EXPECT_GE(r.iterations_run, 7 * 25);    // I_ILS = min(40, 25) per restart at least
+    EXPECT_EQ(r.restarts_run, 7);         // ceil(250 / 40)
+    EXPECT_GE(r.iterations_run, 7 * 25);  // I_ILS = min(40, 25) per restart at least
   }
   // The randomized constructions differ from the greedy, and are no better than what ils makes of them.
   Rng draws(8);

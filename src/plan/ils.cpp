@@ -105,8 +105,8 @@ class Search {
     const int length1 = 1 + static_cast<int>(rng_.below(static_cast<std::uint32_t>(longest)));
     const int length2 = 1 + static_cast<int>(rng_.below(static_cast<std::uint32_t>(longest)));
     const int start1 = static_cast<int>(rng_.below(static_cast<std::uint32_t>(n - length1 - length2 + 1)));
-    const int start2 = start1 + length1 +
-                       static_cast<int>(rng_.below(static_cast<std::uint32_t>(n - length2 - start1 - length1 + 1)));
+    const int start2 =
+        start1 + length1 + static_cast<int>(rng_.below(static_cast<std::uint32_t>(n - length2 - start1 - length1 + 1)));
     std::vector<int> out;
     out.reserve(order.size());
     const auto piece = [&](int from, int to) { out.insert(out.end(), order.begin() + from, order.begin() + to); };
@@ -139,7 +139,8 @@ int IlsSettings::restarts_for(int node_count) const {
 }
 
 void check_ils_settings(const IlsSettings& settings) {
-  if (settings.iterations < 0) bad_setting("ils.iterations", std::to_string(settings.iterations), "must be >= 0 (0: min(n, 25))");
+  if (settings.iterations < 0)
+    bad_setting("ils.iterations", std::to_string(settings.iterations), "must be >= 0 (0: min(n, 25))");
   if (settings.restarts < 0) {
     bad_setting("ils.restarts", std::to_string(settings.restarts), "must be >= 0 (0: ceil(250 / n) clamped to 4..10)");
   }
@@ -178,18 +179,20 @@ std::vector<int> greedy_order(const TourProblem& problem, double alpha, Rng& rng
     candidates.clear();
     for (const int node : waiting) {
       const int sp = problem.priority[node];
-      candidates.push_back({revenue(w, sp, waiting_priority_sum - sp, problem.leg_time_s(from, node),
-                                    problem.leg_energy_j(from, node)),
-                            node});
+      candidates.push_back(
+          {revenue(w, sp, waiting_priority_sum - sp, problem.leg_time_s(from, node), problem.leg_energy_j(from, node)),
+           node});
     }
-    const auto restricted = std::max<std::size_t>(
-        1, static_cast<std::size_t>(std::ceil(alpha * static_cast<double>(candidates.size()))));
+    const auto restricted =
+        std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(alpha * static_cast<double>(candidates.size()))));
     std::size_t pick = 0;
     if (restricted == 1) {
-      pick = static_cast<std::size_t>(std::min_element(candidates.begin(), candidates.end(), better) - candidates.begin());
+      pick =
+          static_cast<std::size_t>(std::min_element(candidates.begin(), candidates.end(), better) - candidates.begin());
     } else {
       pick = rng.below(static_cast<std::uint32_t>(restricted));
-      std::nth_element(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(pick), candidates.end(), better);
+      std::nth_element(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(pick), candidates.end(),
+                       better);
     }
     const int node = candidates[pick].node;
     order.push_back(node);
@@ -208,7 +211,8 @@ std::vector<int> construct_greedy(const TourProblem& problem, double alpha, Rng&
   return greedy_order(problem, alpha, rng);
 }
 
-IlsResult plan_ils(const TourProblem& problem, const IlsSettings& settings, Rng& rng, std::span<const int> initial_order) {
+IlsResult plan_ils(const TourProblem& problem, const IlsSettings& settings, Rng& rng,
+                   std::span<const int> initial_order) {
   check_tour_problem(problem);
   check_ils_settings(settings);
   if (!initial_order.empty()) check_tour_order(problem, initial_order);

@@ -22,11 +22,16 @@ namespace uavsim {
 
 std::string_view neighbourhood_name(Neighbourhood neighbourhood) {
   switch (neighbourhood) {
-    case Neighbourhood::swap: return "swap";
-    case Neighbourhood::two_opt: return "2-opt";
-    case Neighbourhood::reinsertion: return "reinsertion";
-    case Neighbourhood::or_opt_2: return "or-opt-2";
-    case Neighbourhood::or_opt_3: return "or-opt-3";
+    case Neighbourhood::swap:
+      return "swap";
+    case Neighbourhood::two_opt:
+      return "2-opt";
+    case Neighbourhood::reinsertion:
+      return "reinsertion";
+    case Neighbourhood::or_opt_2:
+      return "or-opt-2";
+    case Neighbourhood::or_opt_3:
+      return "or-opt-3";
   }
   return "?";
 }
@@ -35,10 +40,14 @@ namespace {
 
 int segment_length(Neighbourhood neighbourhood) {
   switch (neighbourhood) {
-    case Neighbourhood::reinsertion: return 1;
-    case Neighbourhood::or_opt_2: return 2;
-    case Neighbourhood::or_opt_3: return 3;
-    default: return 0;
+    case Neighbourhood::reinsertion:
+      return 1;
+    case Neighbourhood::or_opt_2:
+      return 2;
+    case Neighbourhood::or_opt_3:
+      return 3;
+    default:
+      return 0;
   }
 }
 
@@ -54,9 +63,9 @@ std::pair<int, int> changed_range(const Move& move) {
 void apply_move(std::vector<int>& order, const Move& move) {
   const int n = static_cast<int>(order.size());
   const int length = segment_length(move.neighbourhood);
-  const bool valid = length == 0 ? 0 <= move.i && move.i < move.j && move.j < n
-                                 : 0 <= move.i && move.i + length <= n && 0 <= move.j && move.j + length <= n &&
-                                       move.i != move.j;
+  const bool valid =
+      length == 0 ? 0 <= move.i && move.i < move.j && move.j < n
+                  : 0 <= move.i && move.i + length <= n && 0 <= move.j && move.j + length <= n && move.i != move.j;
   if (!valid) {
     throw std::invalid_argument("apply_move: " + std::string(neighbourhood_name(move.neighbourhood)) + " (" +
                                 std::to_string(move.i) + ", " + std::to_string(move.j) + ") on a tour of " +
@@ -80,8 +89,8 @@ TourNeighbourhoods::TourNeighbourhoods(const TourProblem& problem)
 void TourNeighbourhoods::set_order(std::span<const int> order) {
   const int n = algebra_.node_count();
   if (order.size() != static_cast<std::size_t>(n)) {
-    throw std::invalid_argument("TourNeighbourhoods: a tour of " + std::to_string(order.size()) + " nodes for a problem of " +
-                                std::to_string(n));
+    throw std::invalid_argument("TourNeighbourhoods: a tour of " + std::to_string(order.size()) +
+                                " nodes for a problem of " + std::to_string(n));
   }
   std::vector<bool> seen(static_cast<std::size_t>(n), false);
   for (const int node : order) {

@@ -53,7 +53,8 @@ void check_tour_problem(const TourProblem& problem) {
     if (sp < 1 || sp > 4) bad("priority[" + std::to_string(i) + "]", std::to_string(sp), "must be in 1..4");
   }
   for (std::size_t i = 0; i < problem.time_s.size(); ++i) {
-    if (!std::isfinite(problem.time_s[i])) bad("time_s[" + std::to_string(i) + "]", number(problem.time_s[i]), "must be finite");
+    if (!std::isfinite(problem.time_s[i]))
+      bad("time_s[" + std::to_string(i) + "]", number(problem.time_s[i]), "must be finite");
     if (!std::isfinite(problem.energy_j[i])) {
       bad("energy_j[" + std::to_string(i) + "]", number(problem.energy_j[i]), "must be finite");
     }
@@ -73,7 +74,8 @@ void check_tour_order(const TourProblem& problem, std::span<const int> order) {
   std::vector<bool> seen(static_cast<std::size_t>(n), false);
   for (std::size_t k = 0; k < order.size(); ++k) {
     const int node = order[k];
-    if (node < 0 || node >= n) bad("order[" + std::to_string(k) + "]", std::to_string(node), "must be in 0.." + std::to_string(n - 1));
+    if (node < 0 || node >= n)
+      bad("order[" + std::to_string(k) + "]", std::to_string(node), "must be in 0.." + std::to_string(n - 1));
     if (seen[node]) bad("order[" + std::to_string(k) + "]", std::to_string(node), "serves that node a second time");
     seen[node] = true;
   }

@@ -42,8 +42,8 @@ struct Move {
 
 /// A move and the return J of the tour it leads to.
 struct ValuedMove {
-  Move move;            ///< the move
-  double value = 0.0;   ///< J after it
+  Move move;           ///< the move
+  double value = 0.0;  ///< J after it
 };
 
 /// `order` after `move`, in place. The move must be valid for a tour of order.size() nodes.
@@ -62,7 +62,7 @@ class TourNeighbourhoods {
   void apply(const Move& move);
 
   const std::vector<int>& order() const { return order_; }  ///< the current tour (empty before set_order)
-  double value() const { return prefix_.back().a; }  ///< its J, from the concatenation of its nodes (0 if empty)
+  double value() const { return prefix_.back().a; }         ///< its J, from the concatenation of its nodes (0 if empty)
   const SubsequenceAlgebra& algebra() const { return algebra_; }  ///< the algebra it values moves with
 
   /// The move of `neighbourhood` with the highest value (the first such, in scan order), or none if the

@@ -40,13 +40,13 @@ namespace uavsim {
 
 /// The summary of a subsequence of a tour: enough to place it anywhere in O(1).
 struct Subsequence {
-  double a = 0.0;               ///< A: discounted revenue of its own steps from its first node, nothing after it
-  double w = 0.0;               ///< W = w2 B: the waiting penalty per unit of priority mass after it
-  double priority_sum = 0.0;    ///< P: sum of its nodes' sp
-  double after_first = 0.0;     ///< Q: P less its first node's sp (P itself if it begins at the start)
-  int length = 0;               ///< m: its nodes (the start is not one)
-  int first = -1;               ///< its first node (local index; -1 if it begins at the start or is empty)
-  int last = -1;                ///< the location it ends at (0: the start, i + 1: node i; -1 if empty)
+  double a = 0.0;             ///< A: discounted revenue of its own steps from its first node, nothing after it
+  double w = 0.0;             ///< W = w2 B: the waiting penalty per unit of priority mass after it
+  double priority_sum = 0.0;  ///< P: sum of its nodes' sp
+  double after_first = 0.0;   ///< Q: P less its first node's sp (P itself if it begins at the start)
+  int length = 0;             ///< m: its nodes (the start is not one)
+  int first = -1;             ///< its first node (local index; -1 if it begins at the start or is empty)
+  int last = -1;              ///< the location it ends at (0: the start, i + 1: node i; -1 if empty)
 
   /// Whether it holds neither node nor start: the neutral element of the concatenation.
   bool empty() const { return last < 0; }
@@ -71,7 +71,7 @@ class SubsequenceAlgebra {
     }
   }
 
-  int node_count() const { return n_; }  ///< n
+  int node_count() const { return n_; }                        ///< n
   double gamma_power(int k) const { return gamma_power_[k]; }  ///< gamma^k, k in 0..n
 
   /// The start alone: where every tour begins.

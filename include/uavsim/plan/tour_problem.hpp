@@ -21,12 +21,12 @@ namespace uavsim {
 /// and energy. Rows of the matrices are where a leg starts (0: the start, i + 1: node i), columns the node
 /// it ends at, so that element [from * n + to] is the leg from location `from` to node `to`.
 struct TourProblem {
-  int node_count = 0;              ///< n, the nodes to serve (0: nothing to plan)
-  std::vector<int> priority;       ///< sp of each node, 1..4; n entries
-  std::vector<double> time_s;      ///< t(from, to): flight plus hover, s; (n + 1) x n, row-major
-  std::vector<double> energy_j;    ///< e(from, to): what the UAV spends over that time, J; (n + 1) x n
-  RevenueWeights weights;          ///< w1, w2, w3 of eq. 5; any finite reals
-  double gamma = 0.95;             ///< the discount factor, in [0, 1]
+  int node_count = 0;            ///< n, the nodes to serve (0: nothing to plan)
+  std::vector<int> priority;     ///< sp of each node, 1..4; n entries
+  std::vector<double> time_s;    ///< t(from, to): flight plus hover, s; (n + 1) x n, row-major
+  std::vector<double> energy_j;  ///< e(from, to): what the UAV spends over that time, J; (n + 1) x n
+  RevenueWeights weights;        ///< w1, w2, w3 of eq. 5; any finite reals
+  double gamma = 0.95;           ///< the discount factor, in [0, 1]
 
   /// t of the leg from location `from` (0: start, i + 1: node i) to node `to`.
   double leg_time_s(int from, int to) const { return time_s[static_cast<std::size_t>(from) * node_count + to]; }
