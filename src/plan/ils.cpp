@@ -129,8 +129,8 @@ class Search {
 }  // namespace
 
 // The automatic budget: the paper's (I_ILS = min(n, 100), I_max = 10) up to 25 nodes, where a plan takes
-// milliseconds; beyond, what bench_plan_quality found as good as the paper's within 0.02% at n = 100 for a
-// seventh of the time (bench/README-plan.md).
+// milliseconds; beyond, I_ILS = 25 and fewer restarts, which bench_plan_quality found within 0.004% on average
+// of 10 restarts with I_ILS = 100 at n = 50 and 100, for a sixth of their CPU time (bench/README-plan.md).
 int IlsSettings::iterations_for(int node_count) const { return iterations > 0 ? iterations : std::min(node_count, 25); }
 
 int IlsSettings::restarts_for(int node_count) const {
