@@ -4,8 +4,8 @@
 //   J(pi) = sum_k gamma^k R_k,   R_k = w1 sp_{v_k} - w2 t(u_k, v_k) S_{k+1} - w3 e(u_k, v_k).
 //
 //   for r = 1 .. I_max:
-//     s = construction (the warm start, if any, at r = 1); s = RVND(s); s* = s
-//     while fewer than I_ILS iterations in a row improved s*:  s = RVND(perturb(s*)); s* = max(s*, s)
+//     s = construction (at r = 1: the warm start if any, else the myopic greedy, alpha = 0); s = RVND(s)
+//     s* = s; repeat  s = RVND(perturb(s*)); s* = max(s*, s)  until I_ILS iterations in a row leave s* as it was
 //     keep the best s* of all restarts
 //
 // The construction ranks the waiting nodes by the immediate revenue R of serving them next (the paper ranks
