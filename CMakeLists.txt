@@ -48,24 +48,20 @@ file(READ scenarios/paper-scenario1.ini UAVSIM_DEFAULT_SCENARIO)
 configure_file(cmake/default_scenario.hpp.in ${UAVSIM_GENERATED}/default_scenario.hpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS scenarios/paper-scenario1.ini)
 
-# The engine-free model: geometry, energy, revenue, the decision problem, the policies, the episode loop,
-# the scenario as data. No SimGrid, no Boost (Abseil's flat_hash_map indexes hashed Q-tables, privately).
+# The engine-free model: geometry, energy, revenue, the decision problem, the policies, the tour planner
+# (plan/: ils's iterated local search, on eq. 5 alone), the episode loop, the scenario as data. No SimGrid,
+# no Boost (Abseil's flat_hash_map indexes hashed Q-tables, privately).
 add_library(uavsim_model SHARED
   src/model/propulsion.cpp src/model/decision_problem.cpp src/model/faults.cpp
   src/policy/registry.cpp src/policy/q_table.cpp src/policy/greedy.cpp src/policy/random_policy.cpp
   src/policy/q_learning.cpp src/policy/double_q.cpp src/policy/optimal.cpp src/policy/plugin.cpp
   src/policy/ddqn/features.cpp
+  src/plan/tour_problem.cpp src/plan/neighbourhoods.cpp src/plan/ils.cpp src/policy/ils_policy.cpp
   src/run/episode.cpp src/run/training.cpp src/run/mission.cpp src/run/rounds.cpp
   src/scenario/scenario.cpp)
 target_include_directories(uavsim_model PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${UAVSIM_GENERATED}>)
 target_link_libraries(uavsim_model PUBLIC Eigen3::Eigen PRIVATE ${CMAKE_DL_LIBS} absl::flat_hash_map uavsim_warnings)
-
-# The tour planner (ils): iterated local search over the order of service; of uavsim, only the RNG and eq. 5.
-add_library(uavsim_plan SHARED src/plan/tour_problem.cpp src/plan/neighbourhoods.cpp src/plan/ils.cpp)
-target_include_directories(uavsim_plan PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${UAVSIM_GENERATED}>)
-target_link_libraries(uavsim_plan PRIVATE uavsim_warnings)
 
 # Input and output: the scenario reader (Boost.Program_options) and the output writers (nlohmann-json).
 add_library(uavsim_io SHARED src/scenario/scenario_reader.cpp src/output/outputs.cpp src/output/atomic_file.cpp

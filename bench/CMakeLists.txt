@@ -28,7 +28,7 @@ target_link_libraries(bench_hash_index PRIVATE uavsim_model absl::flat_hash_map 
 # gap to the exact optimum at n = 20 and to greedy nearest-neighbour at n = 50, 100; bench/README-plan.md).
 add_executable(bench_plan plan_bench.cpp)
 target_include_directories(bench_plan PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(bench_plan PRIVATE uavsim_plan benchmark::benchmark uavsim_warnings)
+target_link_libraries(bench_plan PRIVATE uavsim_model benchmark::benchmark uavsim_warnings)
 add_executable(bench_plan_quality plan_quality.cpp)
 target_include_directories(bench_plan_quality PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(bench_plan_quality PRIVATE uavsim_plan uavsim_warnings)
+target_link_libraries(bench_plan_quality PRIVATE uavsim_model uavsim_warnings)

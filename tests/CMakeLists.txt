@@ -2,7 +2,7 @@ find_package(GTest 1.12 REQUIRED)
 include(GoogleTest)
 
 # Unit tests of the model and the policies: no SimGrid engine.
-add_executable(model_tests model_test.cpp policy_test.cpp fault_test.cpp dynamics_model_test.cpp)
+add_executable(model_tests model_test.cpp policy_test.cpp fault_test.cpp dynamics_model_test.cpp ils_policy_test.cpp)
 target_link_libraries(model_tests PRIVATE uavsim_model GTest::gtest_main uavsim_warnings)
 gtest_discover_tests(model_tests DISCOVERY_TIMEOUT 30)
 
@@ -66,7 +66,7 @@ target_compile_definitions(dynamics_sim_tests PRIVATE UAVSIM_SOURCE_DIR="${PROJE
 add_dependencies(dynamics_sim_tests uavsim)
 gtest_discover_tests(dynamics_sim_tests DISCOVERY_TIMEOUT 30)
 
-# The tour planner (uavsim_plan) alone: its evaluator, its neighbourhoods and ils against exact optima.
+# The tour planner (uavsim_model) alone: its evaluator, its neighbourhoods and ils against exact optima.
 add_executable(plan_tests plan_test.cpp)
-target_link_libraries(plan_tests PRIVATE uavsim_plan GTest::gtest_main uavsim_warnings)
+target_link_libraries(plan_tests PRIVATE uavsim_model GTest::gtest_main uavsim_warnings)
 gtest_discover_tests(plan_tests DISCOVERY_TIMEOUT 30)

@@ -254,7 +254,7 @@ TEST(Random, ChoosesOnlyWaitingNodesAndAllOfThem) {
 }
 
 TEST(Registry, BuiltInsAreRegistered) {
-  for (const char* name : {"greedy", "double-q", "q-learning", "random", "optimal"}) {
+  for (const char* name : {"greedy", "double-q", "q-learning", "random", "optimal", "ils"}) {
     EXPECT_NE(PolicyRegistry::global().find(name), nullptr) << name;
   }
   EXPECT_EQ(PolicyRegistry::section_of("double-q"), "double_q");
@@ -267,7 +267,7 @@ TEST(Registry, UnknownNameListsTheValidOnes) {
   } catch (const InputError& e) {
     const std::string message = e.what();
     EXPECT_NE(message.find("'dqn'"), std::string::npos);
-    EXPECT_NE(message.find("double-q, greedy, optimal, q-learning, random"), std::string::npos);
+    EXPECT_NE(message.find("double-q, greedy, ils, optimal, q-learning, random"), std::string::npos) << message;
   }
 }
 

@@ -1,0 +1,114 @@
+// ils as a policy: its tours against the exact optimum, replanning after a failed visit, planning each
+// round, and its options. Engine-free (the model world).
+
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+#include "uavsim/common/errors.hpp"
+#include "uavsim/policy/greedy.hpp"
+#include "uavsim/policy/ils_policy.hpp"
+#include "uavsim/policy/optimal.hpp"
+#include "uavsim/policy/registry.hpp"
+#include "uavsim/run/model_world.hpp"
+#include "uavsim/run/training.hpp"
+
+using namespace uavsim;
+
+namespace {
+
+Evaluation evaluate(Policy& policy, const DecisionProblem& problem, const FaultPlan* faults = nullptr) {
+  ModelWorld world(problem, faults);
+  PolicyRecord record;
+  train_and_evaluate(problem, 0.95, TrainingSchedule{0, {}}, policy, world, record);
+  return record.evaluation;
+}
+
+}  // namespace
+
+// On random 12-node grids of the paper's density, ils's tour earns what the exact optimum earns.
+TEST(IlsPolicy, ReachesTheExactOptimumOnTwelveNodes) {
+  Rng layouts(11);
+  for (int i = 0; i < 8; ++i) {
+    const DecisionProblem p(test::random_grid_problem(layouts, 12, 9));
+    OptimalPolicy optimal(p, 0.95);
+    const double optimum = optimal.value(p.initial_state());
+    Rng rng(i);
+    IlsPolicy ils(p, 0.95, IlsSettings{}, rng);
+    const Evaluation e = evaluate(ils, p);
+    EXPECT_NEAR(e.totals.discounted_return, optimum, 1e-9 * std::abs(optimum)) << "layout " << i;
+    EXPECT_NEAR(ils.planned_return(), optimum, 1e-9 * std::abs(optimum)) << "layout " << i;
+  }
+}
+
+// At 60 nodes it beats greedy, and the return it planned is the return the world measured (with a battery
+// that never needs a swap: plans know nothing of the detours home).
+TEST(IlsPolicy, BeatsGreedyAndEarnsWhatItPlanned) {
+  Rng layouts(5);
+  DecisionProblem::Config config = test::random_grid_problem(layouts, 60, 19);
+  config.uav_battery.capacity_j = 1e12;
+  const DecisionProblem p(config);
+  GreedyPolicy greedy(p);
+  Rng rng(1);
+  IlsPolicy ils(p, 0.95, IlsSettings{}, rng);
+  const Evaluation planned = evaluate(ils, p);
+  EXPECT_GT(planned.totals.discounted_return, evaluate(greedy, p).totals.discounted_return);
+  EXPECT_NEAR(planned.totals.discounted_return, ils.planned_return(), 1e-9 * std::abs(ils.planned_return()));
+  Rng again(1);
+  IlsPolicy same(p, 0.95, IlsSettings{}, again);
+  EXPECT_EQ(evaluate(same, p).order, planned.order);  // the same seed, the same tour
+}
+
+// A node that is silent when the UAV arrives fails its visit: ils plans again from there, and the rest of
+// the episode follows that second plan.
+TEST(IlsPolicy, ReplansAfterAFailedVisit) {
+  Rng layouts(3);
+  DecisionProblem::Config config = test::random_grid_problem(layouts, 8);
+  config.hover_timeout_s = 5.0;
+  const DecisionProblem p(config);
+  Rng rng(2);
+  IlsPolicy ils(p, 0.95, IlsSettings{}, rng);
+  const Evaluation clean = evaluate(ils, p);
+  const int second = clean.order[1];
+  FaultPlan faults;
+  faults.add({FaultKind::silent, second, 0.0});
+  Rng rng2(2);
+  IlsPolicy replanning(p, 0.95, IlsSettings{}, rng2);
+  const Evaluation faulty = evaluate(replanning, p, &faults);
+  ASSERT_EQ(faulty.order.size(), 8u);
+  EXPECT_EQ(faulty.order[1], second);
+  EXPECT_EQ(faulty.legs[1].failure, ServiceFailure::timeout);
+  const auto info = replanning.info();
+  EXPECT_EQ(info.at(0), (std::pair<std::string, std::string>{"plans", "2"}));
+}
+
+TEST(IlsPolicy, PlansEveryRoundFromItsStateAndRefusesBadOptions) {
+  Rng layouts(4);
+  const DecisionProblem p(test::random_grid_problem(layouts, 7));
+  Rng rng(1);
+  IlsPolicy ils(p, 0.95, IlsSettings{}, rng);
+  // A round that starts with nodes 2 and 5 given up, priorities changed: the plan covers the others only.
+  const State round = p.initial_state(std::vector<int>{4, 1, 0, 2, 3, 0, 1}, 0);
+  ils.begin_episode({});
+  State s = round;
+  std::vector<int> visited;
+  while (!DecisionProblem::is_terminal(s)) {
+    const int node = ils.choose(s);
+    ASSERT_TRUE(DecisionProblem::is_waiting(s, node));
+    visited.push_back(node);
+    s = p.next_state(s, node);
+  }
+  EXPECT_EQ(visited.size(), 5u);
+  OptimalPolicy optimal(p, 0.95);
+  EXPECT_NEAR(ils.planned_return(), optimal.value(round), 1e-9 * std::abs(optimal.value(round)));
+
+  const PolicyInfo& info = PolicyRegistry::global().at("ils");
+  PolicyOptions bad("ils", {{"iterations", "-1"}, {"restarts", "0"}, {"time_limit_s", "2"}});
+  Rng r(1);
+  LearningParams learning;
+  try {
+    info.make(PolicyContext{p, learning, bad, r});
+    ADD_FAILURE() << "accepted iterations = -1";
+  } catch (const SettingError& e) {
+    EXPECT_EQ(e.key(), "ils.iterations");
+  }
+}
