@@ -8,6 +8,7 @@
 
 #include "uavsim/common/text.hpp"
 #include "uavsim/output/atomic_file.hpp"
+#include "uavsim/run/mission_totals.hpp"
 
 namespace uavsim {
 
@@ -98,53 +99,6 @@ nlohmann::json round_json(const RoundRecord& r) {
           {"mean_age_of_information_s",
            r.age_of_information_s.empty() ? nlohmann::json() : nlohmann::json(r.mean_age_of_information_s())}};
 }
-
-/// The rounds mode's totals over every round, with the keys of an evaluation where they mean the same:
-/// sums of revenue, return, energy, distance and duration (flights home included), each node's mean
-/// service delay over the rounds it was served in, mean delays by planned priority, and the age of
-/// information averaged over every node of every round. One computation for summary.json and the table.
-struct MissionTotals {
-  double revenue = 0.0, discounted_return = 0.0, energy_j = 0.0, distance_m = 0.0, duration_s = 0.0;
-  double collected_bytes = 0.0, lost_bytes = 0.0;
-  int served = 0, failures = 0, battery_swaps = 0, nodes_alive = 0;
-  double age_sum_s = 0.0;
-  int age_count = 0;
-  std::vector<double> delay_sum_s;
-  std::vector<int> delay_count;
-  double class_sum_s[kMaxPriority + 1] = {};
-  int class_count[kMaxPriority + 1] = {};
-
-  MissionTotals(const PolicyRecord& record, int node_count) : delay_sum_s(node_count, 0.0), delay_count(node_count, 0) {
-    for (const RoundRecord& r : record.rounds) {
-      revenue += r.totals.revenue;
-      discounted_return += r.totals.discounted_return;
-      energy_j += r.energy_j();
-      distance_m += r.distance_m();
-      duration_s += r.duration_s();
-      served += r.served();
-      failures += r.totals.failures;
-      battery_swaps += r.totals.battery_swaps;
-      collected_bytes += r.collected_bytes;
-      lost_bytes += r.lost_bytes;
-      for (double a : r.age_of_information_s) age_sum_s += a;
-      age_count += static_cast<int>(r.age_of_information_s.size());
-      for (int i = 0; i < node_count && i < static_cast<int>(r.service_delay_s.size()); ++i) {
-        if (std::isnan(r.service_delay_s[i])) continue;
-        delay_sum_s[i] += r.service_delay_s[i];
-        ++delay_count[i];
-        const int p = r.planned_priority[i];
-        if (p >= 1 && p <= kMaxPriority) {
-          class_sum_s[p] += r.service_delay_s[i];
-          ++class_count[p];
-        }
-      }
-    }
-    for (const NodeReading& n : record.nodes_at_end) nodes_alive += n.alive;
-  }
-
-  /// Mean age of information over every node of every round (0 without rounds).
-  double mean_age_of_information_s() const { return age_count > 0 ? age_sum_s / age_count : 0.0; }
-};
 
 nlohmann::json mission_totals_json(const PolicyRecord& record, int node_count) {
   const MissionTotals t(record, node_count);
