@@ -60,9 +60,12 @@ target_include_directories(uavsim_model PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${UAVSIM_GENERATED}>)
 target_link_libraries(uavsim_model PUBLIC Eigen3::Eigen PRIVATE ${CMAKE_DL_LIBS} absl::flat_hash_map uavsim_warnings)
 
-# Input and output: the scenario reader (Boost.Program_options) and the output writers (nlohmann-json).
-add_library(uavsim_io SHARED src/scenario/scenario_reader.cpp src/output/outputs.cpp src/output/atomic_file.cpp
-  src/persistence/policy_file.cpp)
+# Input and output: the scenario reader (Boost.Program_options: value parsers, the settings schema, INI
+# reading) and the output writers (nlohmann-json). The uavsim command line's parser and help texts
+# (src/cli/command_line.cpp) are here too, not in uavsim_cli: scenario_reader.hpp declares them for library
+# users, and the sweep's check of its runs (uavsim_study) and the fuzz build (no uavsim_cli) call them.
+add_library(uavsim_io SHARED src/scenario/values.cpp src/scenario/settings_schema.cpp src/scenario/scenario_reader.cpp
+  src/cli/command_line.cpp src/output/outputs.cpp src/output/atomic_file.cpp src/persistence/policy_file.cpp)
 target_include_directories(uavsim_io PRIVATE ${UAVSIM_GENERATED} ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(uavsim_io PUBLIC uavsim_model PRIVATE Boost::program_options nlohmann_json::nlohmann_json uavsim_warnings)
 

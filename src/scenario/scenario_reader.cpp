@@ -1,469 +1,40 @@
 // Scenario files are INI files read by Boost.Program_options, which knows the grammar, the sections, the
 // unknown keys and the keys given twice, but not line numbers. A light index of the file's lines (the same
-// grammar: '#' comments, [section], key = value) lets every error name its line.
+// grammar: '#' comments, [section], key = value) lets every error name its line. The keys and their checks
+// are the settings schema's (settings_schema.hpp); the uavsim command line is parsed in
+// src/cli/command_line.cpp, over the same reading.
 
 #include "uavsim/scenario/scenario_reader.hpp"
 
 #include <boost/program_options.hpp>
-#include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <algorithm>
-#include <functional>
 #include <set>
 #include <sstream>
 
 #include "common/program_options_message.hpp"
-#include "uavsim/common/text.hpp"
 #include "default_scenario.hpp"
+#include "scenario/reading.hpp"
+#include "scenario/settings_schema.hpp"
+#include "scenario/values.hpp"
+#include "uavsim/common/text.hpp"
 
 namespace uavsim {
 
 namespace po = boost::program_options;
 
+namespace reader {
+
 namespace {
 
-// ---- values -----------------------------------------------------------------------------------------
-
-std::string trim(const std::string& s) {
-  const auto first = s.find_first_not_of(" \t\r\n");
-  if (first == std::string::npos) return "";
-  const auto last = s.find_last_not_of(" \t\r\n");
-  return s.substr(first, last - first + 1);
+/// A path a scenario file names, relative to its folder unless absolute.
+std::string relative_to(const std::string& base_dir, const std::string& path) {
+  if (base_dir.empty() || std::filesystem::path(path).is_absolute()) return path;
+  return (std::filesystem::path(base_dir) / path).string();
 }
 
-std::vector<std::string> split(const std::string& text, char separator) {
-  std::vector<std::string> parts;
-  std::string part;
-  std::istringstream in(text);
-  if (separator == ' ') {
-    while (in >> part) parts.push_back(part);
-  } else {
-    while (std::getline(in, part, separator)) parts.push_back(trim(part));
-  }
-  return parts;
-}
-
-double parse_real(const std::string& key, const std::string& text) {
-  double value = 0.0;
-  const char* begin = text.data();
-  const char* end = begin + text.size();
-  if (begin != end && *begin == '+') ++begin;
-  auto [stop, ec] = std::from_chars(begin, end, value);
-  if (ec != std::errc() || stop != end || begin == end) throw SettingError(key, text, "not a number");
-  if (!std::isfinite(value)) throw SettingError(key, text, "must be finite");
-  return value;
-}
-
-long long parse_integer(const std::string& key, const std::string& text) {
-  long long value = 0;
-  const char* begin = text.data();
-  const char* end = begin + text.size();
-  if (begin != end && *begin == '+') ++begin;
-  auto [stop, ec] = std::from_chars(begin, end, value);
-  if (ec == std::errc::result_out_of_range) throw SettingError(key, text, "out of range");
-  if (ec != std::errc() || stop != end || begin == end) throw SettingError(key, text, "not an integer");
-  return value;
-}
-
-/// An interval of allowed values; open ends exclude the bound.
-struct Bounds {
-  double min = -INFINITY;
-  double max = INFINITY;
-  bool min_open = false;
-  bool max_open = false;
-
-  bool contains(double v) const {
-    return (min_open ? v > min : v >= min) && (max_open ? v < max : v <= max);
-  }
-  std::string describe() const {
-    if (std::isinf(max)) return std::string(min_open ? "> " : ">= ") + shortest_text(min);
-    if (std::isinf(min)) return std::string(max_open ? "< " : "<= ") + shortest_text(max);
-    return std::string("in ") + (min_open ? "(" : "[") + shortest_text(min) + ", " + shortest_text(max) +
-           (max_open ? ")" : "]");
-  }
-};
-
-const Bounds kAny{};
-const Bounds kPositive{0.0, INFINITY, true, false};
-const Bounds kNonNegative{0.0, INFINITY, false, false};
-
-// ---- the settings table: every scenario key, once ---------------------------------------------------
-
-struct Setting {
-  std::string key;
-  std::string help;
-  std::function<std::string(const Scenario&)> show;  // the value as text (the default, for --help)
-  std::function<void(Scenario&, const std::vector<std::string>&)> apply;  // checks and sets; throws SettingError
-  bool repeated = false;  // given once per item (nodes.node)
-};
-
-template <class Access>
-Setting real(std::string key, std::string help, Access access, Bounds bounds) {
-  auto show = [access](const Scenario& s) { return shortest_text(access(s)); };
-  auto apply = [access, bounds, key](Scenario& s, const std::vector<std::string>& values) {
-    const double v = parse_real(key, values.back());
-    if (!bounds.contains(v)) throw SettingError(key, values.back(), "must be " + bounds.describe());
-    access(s) = v;
-  };
-  return {std::move(key), std::move(help), show, apply};
-}
-
-template <class Access>
-Setting integer(std::string key, std::string help, Access access, long long min, long long max) {
-  auto show = [access](const Scenario& s) { return std::to_string(access(s)); };
-  auto apply = [access, min, max, key](Scenario& s, const std::vector<std::string>& values) {
-    const long long v = parse_integer(key, values.back());
-    if (v < min || v > max) {
-      throw SettingError(key, values.back(), "must be in " + std::to_string(min) + ".." + std::to_string(max));
-    }
-    access(s) = static_cast<std::remove_reference_t<decltype(access(s))>>(v);
-  };
-  return {std::move(key), std::move(help), show, apply};
-}
-
-/// A key whose value is one of `names`, each naming a value of an enum.
-template <class Access, class Enum>
-Setting choice(std::string key, std::string help, Access access, std::vector<std::pair<std::string, Enum>> names) {
-  auto show = [access, names](const Scenario& s) {
-    for (const auto& [name, value] : names) {
-      if (value == access(s)) return name;
-    }
-    return std::string();
-  };
-  auto apply = [access, names, key](Scenario& s, const std::vector<std::string>& values) {
-    std::string listed;
-    for (const auto& [name, value] : names) {
-      if (name == values.back()) {
-        access(s) = value;
-        return;
-      }
-      listed += (listed.empty() ? "" : ", ") + name;
-    }
-    throw SettingError(key, values.back(), "must be one of " + listed);
-  };
-  return {std::move(key), std::move(help), show, apply};
-}
-
-template <class Access>
-Setting flag(std::string key, std::string help, Access access) {
-  return choice(std::move(key), std::move(help), access, std::vector<std::pair<std::string, bool>>{{"true", true}, {"false", false}});
-}
-
-Position parse_position(const std::string& key, const std::string& text) {
-  const auto parts = split(text, ' ');
-  if (parts.size() != 2) throw SettingError(key, text, "expected 'x y' in metres");
-  return {parse_real(key, parts[0]), parse_real(key, parts[1])};
-}
-
-/// A [faults] key: one outage per line, 'NODE [FROM_S [UNTIL_S]]' (from the episode's start, until its
-/// end by default). The lines of one key replace that kind's list (the command line replaces the file's).
-/// The table applies nodes.node first, so the node can be checked here.
-Setting fault_setting(FaultKind kind, const std::string& what) {
-  std::string key = std::string("faults.") + fault_key(kind);
-  auto apply = [kind, key](Scenario& s, const std::vector<std::string>& values) {
-    std::vector<Fault> kept;
-    for (const Fault& f : s.faults.faults()) {
-      if (f.kind != kind) kept.push_back(f);
-    }
-    s.faults = FaultPlan(std::move(kept));
-    for (const std::string& text : values) {
-      const auto parts = split(text, ' ');
-      if (parts.empty() || parts.size() > 3) throw SettingError(key, text, "expected 'NODE [FROM_S [UNTIL_S]]'");
-      const long long node = parse_integer(key, parts[0]);
-      if (node < 1 || (!s.nodes.empty() && node > static_cast<long long>(s.nodes.size()))) {
-        throw SettingError(key, text, "node " + parts[0] + " is not one of the scenario's nodes 1.." +
-                                          std::to_string(s.nodes.size()));
-      }
-      Fault fault;
-      fault.kind = kind;
-      fault.node = static_cast<int>(node - 1);
-      if (parts.size() > 1) fault.from_s = parse_real(key, parts[1]);
-      if (parts.size() > 2) fault.until_s = parse_real(key, parts[2]);
-      if (fault.from_s < 0.0) throw SettingError(key, text, "FROM_S must be >= 0");
-      if (!(fault.until_s > fault.from_s)) throw SettingError(key, text, "UNTIL_S must be > FROM_S");
-      s.faults.add(fault);
-    }
-  };
-  return {std::move(key), "a " + what + ": 'NODE [FROM_S [UNTIL_S]]', one line each",
-          [](const Scenario&) { return std::string(); }, apply, true};
-}
-
-const std::vector<Setting>& settings();
-const Setting& setting(const std::string& key);
-
-/// A node line: 'x_m y_m priority [key=value ...]'. Each key=value is checked as the [nodes] key of the
-/// same name would be.
-NodeSpec parse_node(const std::string& text) {
-  const auto parts = split(text, ' ');
-  if (parts.size() < 3) throw SettingError("nodes.node", text, "expected 'x_m y_m priority [key=value ...]'");
-  NodeSpec spec;
-  spec.position_m = {parse_real("nodes.node", parts[0]), parse_real("nodes.node", parts[1])};
-  const long long priority = parse_integer("nodes.node", parts[2]);
-  if (priority < 1 || priority > kMaxPriority) throw SettingError("nodes.node", text, "priority must be 1..4");
-  spec.priority = static_cast<int>(priority);
-  const auto& keys = node_override_keys();
-  for (std::size_t i = 3; i < parts.size(); ++i) {
-    const auto equals = parts[i].find('=');
-    const std::string key = parts[i].substr(0, equals);
-    if (equals == std::string::npos || std::find(keys.begin(), keys.end(), key) == keys.end()) {
-      std::string listed;
-      for (const auto& k : keys) listed += (listed.empty() ? "" : ", ") + k;
-      throw SettingError("nodes.node", text, "'" + parts[i] + "' is not key=value with a key among " + listed);
-    }
-    const std::string value = parts[i].substr(equals + 1);
-    try {
-      Scenario scratch;
-      setting("nodes." + key).apply(scratch, {value});
-    } catch (const SettingError& e) {
-      throw SettingError("nodes.node", text, key + ": " + e.problem());
-    }
-    spec.overrides[key] = parse_real("nodes.node", value);
-  }
-  return spec;
-}
-
-const Setting& setting(const std::string& key) {
-  for (const Setting& s : settings()) {
-    if (s.key == key) return s;
-  }
-  throw std::logic_error("no setting " + key);
-}
-
-const std::vector<Setting>& settings() {
-  static const std::vector<Setting> table = [] {
-    std::vector<Setting> t;
-    t.push_back({"name", "scenario name, copied into the outputs", [](const Scenario& s) { return s.name; },
-                 [](Scenario& s, const std::vector<std::string>& v) { s.name = v.back(); }});
-    t.push_back({"policy", "policies to run, comma-separated, each from the same initial state (help: list them)",
-                 [](const Scenario& s) {
-                   std::string out;
-                   for (const auto& p : s.policies) out += (out.empty() ? "" : ",") + p;
-                   return out;
-                 },
-                 [](Scenario& s, const std::vector<std::string>& v) {
-                   s.policies = split(v.back(), ',');
-                   if (s.policies.empty()) throw SettingError("policy", v.back(), "names no policy");
-                   for (const auto& p : s.policies) {
-                     if (p != "help" && PolicyRegistry::global().find(p) == nullptr) {
-                       throw SettingError("policy", v.back(),
-                                          "unknown policy '" + p + "': valid policies are " + PolicyRegistry::global().names());
-                     }
-                   }
-                 }});
-    t.push_back(integer("seed", "seed of the run's random generator", [](auto& s) -> auto& { return s.seed; }, 0,
-                        std::numeric_limits<long long>::max()));
-    t.push_back({"platform", "SimGrid XML platform with hosts uav and node-1..node-n (default: built from [radio])",
-                 [](const Scenario& s) { return s.platform_file; },
-                 [](Scenario& s, const std::vector<std::string>& v) { s.platform_file = v.back(); }});
-    t.push_back({"plugin",
-                 "a policy plugin to load, PATH.so relative to the scenario file (one line each; --plugin=PATH "
-                 "on the command line)",
-                 [](const Scenario&) { return std::string(); },
-                 [](Scenario& s, const std::vector<std::string>& v) {
-                   for (const std::string& path : v) {
-                     if (trim(path).empty()) throw SettingError("plugin", path, "needs a path: plugin = PATH.so");
-                   }
-                   s.plugins = v;
-                 },
-                 true});
-
-    t.push_back({"uav.start_m", "start and base of the UAV, 'x y' in metres",
-                 [](const Scenario& s) { return shortest_text(s.uav.start_m.x()) + " " + shortest_text(s.uav.start_m.y()); },
-                 [](Scenario& s, const std::vector<std::string>& v) { s.uav.start_m = parse_position("uav.start_m", v.back()); }});
-    t.push_back(real("uav.speed_mps", "cruise speed V, m/s", [](auto& s) -> auto& { return s.uav.speed_mps; }, kPositive));
-    t.push_back(real("uav.battery_j", "UAV battery capacity, J (P(0) x 18 min)",
-                     [](auto& s) -> auto& { return s.uav.battery.capacity_j; }, kPositive));
-    t.push_back(real("uav.reserve_j", "UAV energy never planned into, J",
-                     [](auto& s) -> auto& { return s.uav.battery.reserve_j; }, kNonNegative));
-    t.push_back(real("uav.swap_time_s", "on the ground at the base to swap the UAV's battery, s",
-                     [](auto& s) -> auto& { return s.uav.battery.swap_time_s; }, kNonNegative));
-    t.push_back(real("uav.blade_profile_power_w", "P0, blade profile power in hover, W",
-                     [](auto& s) -> auto& { return s.uav.rotor.blade_profile_power_w; }, kNonNegative));
-    t.push_back(real("uav.induced_power_w", "Pi, induced power in hover, W",
-                     [](auto& s) -> auto& { return s.uav.rotor.induced_power_w; }, kNonNegative));
-    t.push_back(real("uav.tip_speed_mps", "U, tip speed of the rotor blade, m/s",
-                     [](auto& s) -> auto& { return s.uav.rotor.tip_speed_mps; }, kPositive));
-    t.push_back(real("uav.mean_induced_velocity_mps", "v0, mean rotor induced velocity in hover, m/s",
-                     [](auto& s) -> auto& { return s.uav.rotor.mean_induced_velocity_mps; }, kPositive));
-    t.push_back(real("uav.fuselage_drag_ratio", "d0, fuselage drag ratio",
-                     [](auto& s) -> auto& { return s.uav.rotor.fuselage_drag_ratio; }, kNonNegative));
-    t.push_back(real("uav.air_density_kgpm3", "rho, air density, kg/m^3",
-                     [](auto& s) -> auto& { return s.uav.rotor.air_density_kgpm3; }, kNonNegative));
-    t.push_back(real("uav.rotor_solidity", "s, rotor solidity",
-                     [](auto& s) -> auto& { return s.uav.rotor.rotor_solidity; }, kNonNegative));
-    t.push_back(real("uav.rotor_disc_area_m2", "A, rotor disc area, m^2",
-                     [](auto& s) -> auto& { return s.uav.rotor.rotor_disc_area_m2; }, kNonNegative));
-
-    t.push_back(real("uav.hover_timeout_s", "longest hover over a node for its upload before giving up, s",
-                     [](auto& s) -> auto& { return s.uav.hover_timeout_s; }, kPositive));
-
-    Setting node{"nodes.node",
-                 "a node: 'x_m y_m priority [key=value ...]' (priority 1..4; keys: any of [nodes] data_bytes, "
-                 "generation_bps, buffer_bytes, battery_j, initial_j, idle_power_w, tx_power_w for this node); one line "
-                 "per node, node-1 first",
-                 [](const Scenario&) { return std::string(); },
-                 [](Scenario& s, const std::vector<std::string>& values) {
-                   s.nodes.clear();
-                   for (const std::string& text : values) s.nodes.push_back(parse_node(text));
-                 },
-                 true};
-    t.push_back(node);
-    t.push_back(real("nodes.data_bytes", "data in each node's buffer at the start, bytes (0: the paper's negligible service time)",
-                     [](auto& s) -> auto& { return s.node_settings.data_bytes; }, kNonNegative));
-    t.push_back(real("nodes.battery_j", "node battery capacity, J",
-                     [](auto& s) -> auto& { return s.node_settings.energy.capacity_j; }, kPositive));
-    t.push_back(real("nodes.idle_power_w", "node power while sensing (not transmitting), W",
-                     [](auto& s) -> auto& { return s.node_settings.energy.idle_power_w; }, kNonNegative));
-    t.push_back(real("nodes.tx_power_w", "node power while uploading, W",
-                     [](auto& s) -> auto& { return s.node_settings.energy.tx_power_w; }, kNonNegative));
-
-    t.push_back(real("nodes.generation_bps", "sensing data generated into the buffer, bit/s (0: fixed data)",
-                     [](auto& s) -> auto& { return s.node_settings.generation_bps; }, kNonNegative));
-    t.push_back(real("nodes.buffer_bytes", "node buffer; what does not fit is lost, bytes",
-                     [](auto& s) -> auto& { return s.node_settings.buffer_bytes; }, kPositive));
-    t.push_back({"nodes.initial_j", "node charge at the start, J (default: full)",
-                 [](const Scenario& s) {
-                   return std::isnan(s.node_settings.energy.initial_j) ? std::string() : shortest_text(s.node_settings.energy.initial_j);
-                 },
-                 [](Scenario& s, const std::vector<std::string>& v) {
-                   const double j = parse_real("nodes.initial_j", v.back());
-                   if (j < 0.0) throw SettingError("nodes.initial_j", v.back(), "must be >= 0");
-                   s.node_settings.energy.initial_j = j;
-                 }});
-    t.push_back({"nodes.priority_thresholds",
-                 "residual fractions above which a node's priority is 1, 2, 3 (else 4): 'low medium high'",
-                 [](const Scenario& s) {
-                   const PriorityThresholds& p = s.node_settings.priority_thresholds;
-                   return shortest_text(p.low_above) + " " + shortest_text(p.medium_above) + " " + shortest_text(p.high_above);
-                 },
-                 [](Scenario& s, const std::vector<std::string>& v) {
-                   const auto parts = split(v.back(), ' ');
-                   const std::string key = "nodes.priority_thresholds";
-                   if (parts.size() != 3) throw SettingError(key, v.back(), "expected three fractions 'low medium high'");
-                   const PriorityThresholds p{parse_real(key, parts[0]), parse_real(key, parts[1]), parse_real(key, parts[2])};
-                   if (!p.valid()) throw SettingError(key, v.back(), "must satisfy 1 >= low > medium > high >= 0");
-                   s.node_settings.priority_thresholds = p;
-                 }});
-
-    t.push_back(real("radio.rate_bps", "rate of each node's radio link, bit/s",
-                     [](auto& s) -> auto& { return s.radio.rate_bps; }, kPositive));
-    t.push_back(real("radio.latency_s", "latency of each node's radio link, s",
-                     [](auto& s) -> auto& { return s.radio.latency_s; }, kNonNegative));
-
-    t.push_back(real("revenue.w1", "w1, reward per priority level served", [](auto& s) -> auto& { return s.revenue.w1; }, kAny));
-    t.push_back(real("revenue.w2", "w2, delay penalty per waiting priority level and second, 1/s",
-                     [](auto& s) -> auto& { return s.revenue.w2; }, kAny));
-    t.push_back(real("revenue.w3", "w3, energy penalty per joule, 1/J", [](auto& s) -> auto& { return s.revenue.w3; }, kAny));
-
-    using Mission = Scenario::Mission;
-    t.push_back(choice("mission.mode", "episodes: independent episodes from the initial state; rounds: continuous operation",
-                       [](auto& s) -> auto& { return s.mission.mode; },
-                       std::vector<std::pair<std::string, Mission::Mode>>{{"episodes", Mission::Mode::episodes},
-                                                                          {"rounds", Mission::Mode::rounds}}));
-    t.push_back(integer("mission.rounds", "rounds mode: rounds after training", [](auto& s) -> auto& { return s.mission.rounds; },
-                        1, 100000000));
-    t.push_back(real("mission.round_interval_s", "rounds mode: landed at the base between rounds, s",
-                     [](auto& s) -> auto& { return s.mission.round_interval_s; }, kNonNegative));
-    t.push_back(real("mission.epsilon", "rounds mode: learners' exploration rate, in [0, 1]",
-                     [](auto& s) -> auto& { return s.mission.epsilon; }, Bounds{0.0, 1.0, false, false}));
-    t.push_back(flag("mission.learning", "rounds mode: learners go on learning (true) or are frozen (false)",
-                     [](auto& s) -> auto& { return s.mission.learning; }));
-    t.push_back(choice("mission.priorities",
-                       "rounds mode: residual: from the residual energy each node last reported; fixed: the scenario's",
-                       [](auto& s) -> auto& { return s.mission.priorities; },
-                       std::vector<std::pair<std::string, Mission::Priorities>>{{"residual", Mission::Priorities::residual},
-                                                                                {"fixed", Mission::Priorities::fixed}}));
-    t.push_back(integer("mission.replan_episodes",
-                        "rounds mode: learners train this many model episodes from the new priorities before each round",
-                        [](auto& s) -> auto& { return s.mission.replan_episodes; }, 0, 100000000));
-    t.push_back(integer("mission.drop_after_failures", "rounds mode: consecutive failed visits before a node counts as dead",
-                        [](auto& s) -> auto& { return s.mission.drop_after_failures; }, 1, 1000000));
-
-    t.push_back(integer("training.episodes", "training episodes of each learning policy (0: evaluate only)",
-                        [](auto& s) -> auto& { return s.training.schedule.episodes; }, 0, 100000000));
-    t.push_back(integer("training.epsilon_hold", "episodes at epsilon = 1",
-                        [](auto& s) -> auto& { return s.training.schedule.epsilon.hold_episodes; }, 0, 100000000));
-    t.push_back(integer("training.epsilon_zero", "episode at which epsilon reaches 0, linearly from epsilon_hold",
-                        [](auto& s) -> auto& { return s.training.schedule.epsilon.zero_episode; }, 0, 100000000));
-    t.push_back(real("training.alpha", "learning rate alpha, in (0, 1]",
-                     [](auto& s) -> auto& { return s.training.learning.alpha; }, Bounds{0.0, 1.0, true, false}));
-    t.push_back(real("training.gamma", "discount factor gamma, in [0, 1]",
-                     [](auto& s) -> auto& { return s.training.learning.gamma; }, Bounds{0.0, 1.0, false, false}));
-    t.push_back({"training.engine",
-                 "where learning policies train: simulation (SimGrid actors) or model (the decision problem alone, "
-                 "no SimGrid); both evaluate in the simulation",
-                 [](const Scenario& s) { return std::string(training_engine_name(s.training.engine)); },
-                 [](Scenario& s, const std::vector<std::string>& v) {
-                   for (TrainingEngine engine : {TrainingEngine::simulation, TrainingEngine::model}) {
-                     if (v.back() == training_engine_name(engine)) {
-                       s.training.engine = engine;
-                       return;
-                     }
-                   }
-                   throw SettingError("training.engine", v.back(), "must be simulation or model");
-                 }});
-
-    t.push_back(fault_setting(FaultKind::node_off, "node's host turned off over [FROM_S, UNTIL_S) of each episode"));
-    t.push_back(fault_setting(FaultKind::link_down, "node's radio link down over [FROM_S, UNTIL_S) of each episode"));
-    t.push_back(fault_setting(FaultKind::silent, "node does not answer the UAV over [FROM_S, UNTIL_S) of each episode"));
-    return t;
-  }();
-  return table;
-}
-
-/// Every policy section key: "double_q.selector" -> its declaration.
-std::vector<std::pair<std::string, const PolicyOption*>> policy_keys() {
-  std::vector<std::pair<std::string, const PolicyOption*>> keys;
-  for (const PolicyInfo* info : PolicyRegistry::global().all()) {
-    for (const PolicyOption& option : info->options) {
-      keys.emplace_back(PolicyRegistry::section_of(info->name) + "." + option.key, &option);
-    }
-  }
-  return keys;
-}
-
-po::options_description key_options() {
-  po::options_description keys("Scenario keys");
-  for (const Setting& s : settings()) {
-    if (s.repeated) {
-      keys.add_options()(s.key.c_str(), po::value<std::vector<std::string>>(), s.help.c_str());
-    } else {
-      keys.add_options()(s.key.c_str(), po::value<std::string>(), s.help.c_str());
-    }
-  }
-  for (const auto& [key, option] : policy_keys()) {
-    keys.add_options()(key.c_str(), po::value<std::string>(), option->help.c_str());
-  }
-  return keys;
-}
-
-po::options_description run_options() {
-  po::options_description run("Run options");
-  run.add_options()("output", po::value<std::string>(), "write summary.json, episodes.csv and trajectory.csv into DIR")(
-      "policy-in", po::value<std::string>(), "load the learners' tables from FILE before the run")(
-      "policy-out", po::value<std::string>(), "save the learners' tables to FILE after the run")(
-      "quiet", "no progress or informational messages")("help", "this help")("version", "print the version")(
-      "scenario", po::value<std::string>(), "scenario file (positional)");
-  return run;
-}
-
-constexpr int kCommandLineStyle =
-    po::command_line_style::allow_long | po::command_line_style::long_allow_adjacent |
-    po::command_line_style::long_allow_next;  // no guessing of abbreviations, no short options
+}  // namespace
 
 // ---- the line index -----------------------------------------------------------------------------------
-
-/// Where each key of a file stands (1-based lines; every occurrence).
-struct LineIndex {
-  std::map<std::string, std::vector<int>> lines;
-  std::vector<std::pair<std::string, int>> plugins;  // the `plugin` values, with their lines
-
-  int first(const std::string& key) const {
-    auto it = lines.find(key);
-    return it == lines.end() ? 0 : it->second.front();
-  }
-};
 
 LineIndex index_lines(const std::string& text, const std::string& source) {
   LineIndex index;
@@ -500,13 +71,6 @@ ScenarioPluginLoader& plugin_loader() {
   return loader;
 }
 
-/// A path a scenario file names, relative to its folder unless absolute.
-std::string relative_to(const std::string& base_dir, const std::string& path) {
-  if (base_dir.empty() || std::filesystem::path(path).is_absolute()) return path;
-  return (std::filesystem::path(base_dir) / path).string();
-}
-
-/// Loads the plugins the file names (if a loader is set), before its keys and the command line's are read.
 void load_named_plugins(const LineIndex& index, const std::string& source, const std::string& base_dir) {
   if (!plugin_loader()) return;
   for (const auto& [path, line] : index.plugins) {
@@ -521,7 +85,6 @@ void load_named_plugins(const LineIndex& index, const std::string& source, const
 
 // ---- reading ------------------------------------------------------------------------------------------
 
-/// Stores parsed command-line options; an option given twice is bad input, like any other.
 void store_command_line(const po::parsed_options& cli, po::variables_map& vm) {
   try {
     po::store(cli, vm);
@@ -532,8 +95,6 @@ void store_command_line(const po::parsed_options& cli, po::variables_map& vm) {
   }
 }
 
-
-/// Reads `text` with `cli` (already-parsed command-line options) winning, into a Scenario.
 Scenario read(const std::string& text, const std::string& source, const std::string& base_dir,
               const po::parsed_options* cli, SettingSources& sources) {
   const LineIndex index = index_lines(text, source);
@@ -623,7 +184,7 @@ po::parsed_options parse_overrides(const std::vector<std::string>& args, const p
   }
 }
 
-}  // namespace
+}  // namespace reader
 
 std::string SettingSources::where(const std::string& key) const {
   auto it = where_.find(key);
@@ -636,156 +197,13 @@ Scenario read_scenario(std::istream& in, const std::string& source, const std::v
   text << in.rdbuf();
   std::vector<std::string> args;
   for (const std::string& o : overrides) args.push_back("--" + o);
-  const po::options_description keys = key_options();  // parsed options point into it: keep it alive
-  const po::parsed_options cli = parse_overrides(args, keys, nullptr);
+  const po::options_description keys = reader::key_options();  // parsed options point into it: keep it alive
+  const po::parsed_options cli = reader::parse_overrides(args, keys, nullptr);
   SettingSources local;
-  return read(text.str(), source, "", &cli, sources ? *sources : local);
+  return reader::read(text.str(), source, "", &cli, sources ? *sources : local);
 }
 
-namespace {
-
-/// Loads the plugins the command line's scenario file names, before the command line is parsed for real:
-/// their policies' keys may be given as options too. Anything wrong here is left for that parse to report.
-void preload_scenario_plugins(const std::vector<std::string>& args) {
-  std::string path;
-  try {
-    po::options_description all;
-    all.add(run_options()).add(key_options());
-    po::positional_options_description positional;
-    positional.add("scenario", 1);
-    const po::parsed_options parsed = po::command_line_parser(args)
-                                          .options(all)
-                                          .positional(positional)
-                                          .style(kCommandLineStyle)
-                                          .allow_unregistered()
-                                          .run();
-    for (const po::option& o : parsed.options) {
-      if (o.string_key == "scenario" && !o.value.empty()) path = o.value.front();
-    }
-  } catch (const po::error&) {
-    return;
-  }
-  std::ifstream file(path);
-  if (path.empty() || !file) return;
-  std::ostringstream text;
-  text << file.rdbuf();
-  LineIndex index;
-  try {
-    index = index_lines(text.str(), path);
-  } catch (const InputError&) {
-    return;
-  }
-  const std::string base_dir = std::filesystem::path(path).parent_path().string();
-  load_named_plugins(index, path, base_dir.empty() ? "." : base_dir);
-}
-
-}  // namespace
-
-void set_scenario_plugin_loader(ScenarioPluginLoader loader) { plugin_loader() = std::move(loader); }
-
-Invocation parse_command_line(const std::vector<std::string>& args) {
-  Invocation invocation;
-  std::vector<std::string> ours;
-  for (const std::string& arg : args) {
-    if (arg.rfind("--cfg=", 0) == 0 || arg.rfind("--log=", 0) == 0) {
-      invocation.options.simgrid_args.push_back(arg);
-    } else {
-      ours.push_back(arg);
-    }
-  }
-
-  if (plugin_loader()) preload_scenario_plugins(ours);
-  po::options_description all;
-  all.add(run_options()).add(key_options());
-  po::positional_options_description positional;
-  positional.add("scenario", 1);
-  const po::parsed_options cli = parse_overrides(ours, all, &positional);
-
-  po::variables_map vm;
-  store_command_line(cli, vm);
-  RunOptions& options = invocation.options;
-  options.help = vm.count("help") > 0;
-  options.version = vm.count("version") > 0;
-  options.quiet = vm.count("quiet") > 0;
-  options.list_policies = vm.count("policy") && vm["policy"].as<std::string>() == "help";
-  if (vm.count("output")) {
-    options.output_dir = vm["output"].as<std::string>();
-    if (options.output_dir.empty()) throw InputError("command line: --output needs a directory");
-  }
-  for (const auto& [name, target] : {std::pair{"policy-in", &options.policy_in}, std::pair{"policy-out", &options.policy_out}}) {
-    if (!vm.count(name)) continue;
-    *target = vm[name].as<std::string>();
-    if (target->empty()) throw InputError(std::string("command line: --") + name + " needs a file");
-  }
-  if (options.help || options.version || options.list_policies) return invocation;
-
-  if (vm.count("scenario")) {
-    const std::string path = vm["scenario"].as<std::string>();
-    std::ifstream file(path);
-    if (!file) throw InputError("cannot read scenario file '" + path + "'");
-    std::ostringstream text;
-    text << file.rdbuf();
-    if (file.bad()) throw InputError("cannot read scenario file '" + path + "'");
-    const std::string base_dir = std::filesystem::path(path).parent_path().string();
-    invocation.scenario = read(text.str(), path, base_dir.empty() ? "." : base_dir, &cli, invocation.sources);
-  } else {
-    invocation.scenario = read(default_scenario_text(), "embedded paper-scenario1.ini", "", &cli, invocation.sources);
-  }
-  return invocation;
-}
-
-std::string help_text() {
-  std::ostringstream out;
-  out << "usage: uavsim [SCENARIO.ini] [--key=value ...] [--output=DIR] [--cfg=simgrid/option:value ...]\n"
-         "       uavsim sweep ...     runs of many settings and seeds (uavsim sweep --help)\n"
-         "       uavsim generate ...  a random scenario file (uavsim generate --help)\n\n"
-         "Simulates a UAV base station that collects data from IoT nodes with service priorities, choosing\n"
-         "the next node with a policy (--policy=help lists them). Without SCENARIO, runs the embedded paper\n"
-         "scenario 1 with greedy and double-q. Every scenario key is also an option: --section.key=value.\n\n"
-         "Run options:\n"
-         "  --output=DIR      write summary.json, episodes.csv and trajectory.csv (and rounds.csv) into DIR\n"
-         "  --policy-in=FILE  load the learners' tables (saved by --policy-out) before the run\n"
-         "  --policy-out=FILE save the learners' tables after the run (docs/dynamics.md: the format)\n"
-         "  --quiet           no progress or informational messages\n"
-         "  --plugin=PATH.so  load the policies of a plugin (repeatable; docs/module.md)\n"
-         "  --cfg=NAME:VALUE  a SimGrid configuration (for example --cfg=network/model:LV08)\n"
-         "  --log=SPEC        a SimGrid log setting (for example --log=uavsim.thres:verbose)\n"
-         "  --help, --version\n\n"
-         "Scenario keys (default in brackets):\n";
-  const Scenario defaults;
-  std::string section;
-  // A key's [section] heading, when it starts a new one (the policies' keys have sections of their own).
-  auto heading = [&out, &section](const std::string& key) {
-    const auto dot = key.find('.');
-    const std::string this_section = dot == std::string::npos ? "" : key.substr(0, dot);
-    if (this_section != section) {
-      section = this_section;
-      out << "  [" << section << "]\n";
-    }
-  };
-  for (const Setting& s : settings()) {
-    heading(s.key);
-    const std::string value = s.show(defaults);
-    out << "    " << s.key << (value.empty() ? "" : " [" + value + "]") << "\n        " << s.help << "\n";
-  }
-  for (const auto& [key, option] : policy_keys()) {
-    heading(key);
-    out << "    " << key << " [" << option->default_value << "]\n        " << option->help << "\n";
-  }
-  return out.str();
-}
-
-std::string policy_help_text() {
-  std::ostringstream out;
-  for (const PolicyInfo* info : PolicyRegistry::global().all()) {
-    out << info->name << "\n    " << info->summary << "\n";
-    for (const PolicyOption& option : info->options) {
-      out << "    [" << PolicyRegistry::section_of(info->name) << "] " << option.key << " = " << option.default_value
-          << " (the default)\n        " << option.help << "\n";
-    }
-  }
-  return out.str();
-}
+void set_scenario_plugin_loader(ScenarioPluginLoader loader) { reader::plugin_loader() = std::move(loader); }
 
 const char* default_scenario_text() { return kDefaultScenarioText; }
 

@@ -1,0 +1,28 @@
+#pragma once
+// The scenario reader's value parsers: what a key's text means as a number, a list or a position. Each
+// throws a SettingError naming the key and the text, so that the reader can add the file and line.
+// Private to libuavsim_io (not installed).
+
+#include <string>
+#include <vector>
+
+#include "uavsim/model/geometry.hpp"
+
+namespace uavsim::reader {
+
+/// `s` without leading and trailing blanks.
+std::string trim(const std::string& s);
+
+/// The parts of `text` between `separator`s, each trimmed; for ' ', the words (runs of blanks separate).
+std::vector<std::string> split(const std::string& text, char separator);
+
+/// A finite number (a leading '+' allowed, nothing after it).
+double parse_real(const std::string& key, const std::string& text);
+
+/// An integer that fits a long long (a leading '+' allowed, nothing after it).
+long long parse_integer(const std::string& key, const std::string& text);
+
+/// 'x y' in metres.
+Position parse_position(const std::string& key, const std::string& text);
+
+}  // namespace uavsim::reader
