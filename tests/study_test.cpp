@@ -166,6 +166,41 @@ TEST(SweepPlan, BadSettingsStopTheSweepBeforeAnythingRuns) {
             std::string::npos);
 }
 
+TEST(SweepPlan, WhatOnlyTheRunsStartWouldRefuseStopsTheSweepToo) {
+  // Values the reader accepts but the run refuses when it builds its decision problem or its policies:
+  // the combination's first seed names them, after a good combination that must not have hidden them.
+  SweepSpec spec;
+  spec.output_dir = "/tmp/s";
+  spec.uavsim = "/opt/uavsim";
+  spec.seeds = {1, 2};
+  for (const auto& [setting, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"double_q.selector=bogus", "run bad seed 1: command line: double_q.selector = 'bogus': must be one of"},
+           {"uav.battery_j=10", "run bad seed 1: command line: uav.battery_j = '10': node-"},
+           {"double_q.bogus=1", "run bad seed 1: command line: unrecognised option '--double_q.bogus=1'"}}) {
+    spec.cases = {parse_case("good:revenue.w1=30"), parse_case("bad:" + setting)};
+    EXPECT_EQ(error_of([&] { plan_sweep(spec); }).rfind(expected, 0), 0u) << error_of([&] { plan_sweep(spec); });
+  }
+  // A key set in the scenario file is named with its file and line.
+  const fs::path file = fs::temp_directory_path() / ("uavsim-sweep-check-" + std::to_string(::getpid()) + ".ini");
+  {
+    std::ifstream paper(kScenario1);
+    std::ofstream(file) << paper.rdbuf() << "\n[double_q]\nselector = bogus\n";
+  }
+  int line = 0;
+  {
+    std::ifstream in(file);
+    for (std::string text; std::getline(in, text);) ++line;
+  }
+  spec.cases = {};
+  spec.scenarios = {file.string()};
+  EXPECT_EQ(error_of([&] { plan_sweep(spec); }).rfind("run base seed 1: " + file.string() + ":" + std::to_string(line) +
+                                                          ": double_q.selector = 'bogus'",
+                                                      0),
+            0u)
+      << error_of([&] { plan_sweep(spec); });
+  fs::remove(file);
+}
+
 TEST(SweepPlan, ResumeRuleAndFailureReport) {
   const fs::path dir = fs::temp_directory_path() / ("uavsim-resume-" + std::to_string(::getpid()));
   fs::remove_all(dir);

@@ -158,6 +158,15 @@ check_bad "revenue.w1 is set both by --revenue.w1 and by --vary revenue.w1" --ou
 check_bad "--submit needs --engine=slurm" --output="$work/b" --submit
 check_bad "not a writable directory" --output="$work/table.txt/x"
 [[ -e "$work/b" ]] && fail "a refused sweep wrote $work/b"
+# Values that only a run's own start refuses (its policies' options, its decision problem) stop the sweep
+# too, before the good combination ahead of them runs: one line naming the combination, the seed and the
+# key; no directory at all.
+for bad in "double_q.selector=bogus|run bad seed 1: command line: double_q.selector = 'bogus': must be one of" \
+           "uav.battery_j=10|run bad seed 1: command line: uav.battery_j = '10': node-" \
+           "double_q.bogus=1|run bad seed 1: command line: unrecognised option '--double_q.bogus=1'"; do
+  expect_bad "${bad#*|}" "$work/c" "$uavsim" sweep --output="$work/c" --case good:revenue.w1=30 --case "bad:${bad%%|*}" \
+    --seeds=1-2 "${quick[@]}"
+done
 help_text=$("$uavsim" sweep --help) || fail "sweep --help exited $?"
 grep -q -- '--vary' <<<"$help_text" || fail "sweep --help lacks --vary"
 help_text=$("$uavsim" generate --help) || fail "generate --help exited $?"

@@ -9,7 +9,9 @@
 
 #include "text.hpp"
 #include "uavsim/common/errors.hpp"
+#include "uavsim/model/decision_problem.hpp"
 #include "uavsim/output/atomic_file.hpp"
+#include "uavsim/run/mission.hpp"
 #include "uavsim/scenario/scenario_reader.hpp"
 #include "uavsim/version.hpp"
 
@@ -73,6 +75,25 @@ std::string content_hash(const std::string& text) {
   char buffer[17];
   std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(hash));
   return buffer;
+}
+
+/// Checks a run as the run checks itself before it starts, and returns the seed it uses: its command line
+/// and scenario, and with `build`, its decision problem and each of its policies built with its options.
+/// A platform file's routes need SimGrid, which the sweep does not start: with one, the problem is built
+/// without the service times, which the run checks with the platform itself.
+std::uint64_t check_run(const std::vector<std::string>& args, bool build) {
+  const Invocation invocation = parse_command_line(args);
+  const Scenario& scenario = invocation.scenario;
+  if (!build) return scenario.seed;
+  try {
+    const DecisionProblem problem(scenario.platform_file.empty() ? problem_config(scenario)
+                                                                  : problem_config(scenario, {}));
+    Recorder recorder;
+    make_policy_runs(scenario, problem, recorder);
+  } catch (const SettingError& e) {
+    throw InputError(invocation.sources.describe(e));  // where the key was set: the file and line, or the command line
+  }
+  return scenario.seed;
 }
 
 }  // namespace
@@ -218,7 +239,9 @@ std::vector<SweepRun> plan_sweep(const SweepSpec& spec) {
       for (const std::string& o : overrides) run.args.push_back("--" + o);
       if (seed) run.args.push_back("--seed=" + std::to_string(*seed));
 
-      // Checked as uavsim would check it, so a bad value stops the sweep before anything runs.
+      // Checked as uavsim would check it, so a bad value stops the sweep before anything runs. The runs of a
+      // combination differ only in their seed, which builds nothing: the problem and the policies are built
+      // once per combination, with its first seed.
       std::uint64_t effective_seed = 0;
       try {
         // --plugin is the command's, read before its parser (the sweep has loaded the plugins).
@@ -226,7 +249,7 @@ std::vector<SweepRun> plan_sweep(const SweepSpec& spec) {
         for (const std::string& a : run.args) {
           if (a.rfind("--plugin=", 0) != 0) checked.push_back(a);
         }
-        effective_seed = parse_command_line(checked).scenario.seed;
+        effective_seed = check_run(checked, &seed == &seeds.front());
       } catch (const InputError& e) {
         throw InputError("run " + run.combination + (seed ? " seed " + std::to_string(*seed) : "") + ": " + e.what());
       }

@@ -63,8 +63,10 @@ SweepDimension parse_dimension(const std::string& text);
 /// Parses "NAME:key=value[,key=value...]".
 SweepCase parse_case(const std::string& text);
 
-/// Every run of `spec`, in order (scenario, case, varied keys, seed), each checked by parsing its command
-/// line as uavsim would: bad keys or values are InputErrors naming the run, before anything runs.
+/// Every run of `spec`, in order (scenario, case, varied keys, seed), each checked as uavsim checks it
+/// before it starts: its command line parsed, and (once per combination) its decision problem and each of
+/// its policies built with their options. A bad key or value is an InputError naming the run and the key,
+/// before anything runs.
 std::vector<SweepRun> plan_sweep(const SweepSpec& spec);
 
 /// True if `run` has its outputs, its command.txt matches and its summary.json does not say it was
