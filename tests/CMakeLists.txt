@@ -54,7 +54,7 @@ set_tests_properties(slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400)
 
 # Saving and loading learned tables.
 add_executable(policy_file_tests policy_file_test.cpp)
-target_link_libraries(policy_file_tests PRIVATE uavsim_io GTest::gtest_main uavsim_warnings)
+target_link_libraries(policy_file_tests PRIVATE uavsim_io nlohmann_json::nlohmann_json GTest::gtest_main uavsim_warnings)
 target_compile_definitions(policy_file_tests PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(policy_file_tests DISCOVERY_TIMEOUT 30)
 

@@ -246,9 +246,11 @@ PY
 
 "$uavsim" "${quick[@]}" --policy=double-q,q-learning --policy-out="$work/tables.json" --output="$work/trained" ||
   fail "--policy-out run exited $?"
-"$uavsim" --policy=double-q,q-learning --training.episodes=0 --policy-in="$work/tables.json" --output="$work/loaded" ||
-  fail "--policy-in run exited $?"
-/usr/bin/python3 - "$work/trained/summary.json" "$work/loaded/summary.json" <<'PY' || fail "loaded tables give another evaluation"
+"$uavsim" --policy=double-q,q-learning --training.episodes=0 --policy-in="$work/tables.json" --output="$work/loaded" \
+  --policy-out="$work/reloaded.json" || fail "--policy-in run exited $?"
+# What was loaded is what was saved, table for table (an evaluation learns nothing).
+cmp -s "$work/tables.json" "$work/reloaded.json" || fail "--policy-in then --policy-out gives another file"
+/usr/bin/python3 - "$work/trained/summary.json" "$work/loaded/summary.json" "$work/tables.json" <<'PY' || fail "loaded tables give another evaluation"
 import json, sys
 trained, loaded = (json.load(open(p)) for p in sys.argv[1:3])
 for a, b in zip(trained["runs"], loaded["runs"]):
@@ -257,9 +259,30 @@ for a, b in zip(trained["runs"], loaded["runs"]):
     # the clock's rounding.
     assert abs(a["evaluation"]["revenue"] - b["evaluation"]["revenue"]) <= 1e-9 * abs(a["evaluation"]["revenue"])
     assert b["episodes"] == 0
+assert "policy_in" not in trained
+assert loaded["policy_in"] == {"file": sys.argv[3], "version": 2, "transfer": False, "differences": []}, loaded["policy_in"]
 PY
 check_bad "--policy-in=$work/none.json: cannot read the file" --policy-in="$work/none.json"
 check_bad "saved for another layout" --policy-in="$work/tables.json" --uav.start_m="5 5"
+# The tables mean what they mean under the settings they were learned with: another weight, speed or
+# selector is refused by name...
+check_bad "--policy-in=$work/tables.json: saved with revenue.w1 = 30, this run has revenue.w1 = 300; --policy-in-transfer loads it anyway" \
+  --policy-in="$work/tables.json" --revenue.w1=300
+check_bad "saved with double_q.selector = random, this run has double_q.selector = alternate" \
+  --policy-in="$work/tables.json" --double_q.selector=alternate
+check_bad "command line: --policy-in-transfer needs --policy-in=FILE" --policy-in-transfer
+# ...unless the transfer is asked for: then it runs, and says what differs (stderr and summary.json).
+"$uavsim" --policy=double-q,q-learning --training.episodes=0 --policy-in="$work/tables.json" --policy-in-transfer \
+  --revenue.w1=300 --uav.speed_mps=6 --output="$work/transfer" 2>"$work/err.txt" || fail "--policy-in-transfer run exited $?"
+grep -qF "uavsim: --policy-in=$work/tables.json loaded as a transfer (saved under other settings: revenue.w1, uav.speed_mps)" \
+  "$work/err.txt" || fail "transfer: stderr says $(cat "$work/err.txt")"
+/usr/bin/python3 - "$work/transfer/summary.json" "$work/tables.json" <<'PY' || fail "transfer: summary.json's policy_in"
+import json, sys
+policy_in = json.load(open(sys.argv[1]))["policy_in"]
+assert policy_in == {"file": sys.argv[2], "version": 2, "transfer": True,
+                     "differences": [{"key": "revenue.w1", "saved": "30", "run": "300"},
+                                     {"key": "uav.speed_mps", "saved": "5", "run": "6"}]}, policy_in
+PY
 fi
 
 finish "CLI"

@@ -16,6 +16,7 @@
 #include "study/statistics.hpp"
 #include "study/sweep.hpp"
 #include "uavsim/common/errors.hpp"
+#include "uavsim/persistence/policy_file.hpp"
 #include "uavsim/run/mission.hpp"
 #include "uavsim/run/model_world.hpp"
 #include "uavsim/run/monitor_chain.hpp"
@@ -199,6 +200,31 @@ TEST(SweepPlan, WhatOnlyTheRunsStartWouldRefuseStopsTheSweepToo) {
             0u)
       << error_of([&] { plan_sweep(spec); });
   fs::remove(file);
+}
+
+TEST(SweepPlan, EachCombinationLoadsItsPolicyFile) {
+  // A policy file saved under the embedded scenario's settings: the combination with another w1 is refused
+  // by name before anything runs, unless the runs ask for the transfer.
+  const fs::path policy = fs::temp_directory_path() / ("uavsim-sweep-policy-" + std::to_string(::getpid()) + ".json");
+  {
+    const Scenario scenario = parse_command_line({"--policy=double-q"}).scenario;
+    const DecisionProblem problem(problem_config(scenario));
+    Recorder recorder;
+    std::vector<PolicyRun> runs = make_policy_runs(scenario, problem, recorder);
+    save_policies(policy.string(), scenario, runs);
+  }
+  SweepSpec spec;
+  spec.output_dir = "/tmp/s";
+  spec.uavsim = "/opt/uavsim";
+  spec.seeds = {1, 2};
+  spec.vary = {parse_dimension("revenue.w1=30,300")};
+  spec.run_args = {"--policy=double-q", "--policy-in=" + policy.string()};
+  EXPECT_EQ(error_of([&] { plan_sweep(spec); }),
+            "run revenue.w1=300 seed 1: --policy-in=" + policy.string() +
+                ": saved with revenue.w1 = 30, this run has revenue.w1 = 300; --policy-in-transfer loads it anyway");
+  spec.run_args.push_back("--policy-in-transfer");
+  EXPECT_EQ(plan_sweep(spec).size(), 4u);
+  fs::remove(policy);
 }
 
 TEST(SweepPlan, ResumeRuleAndFailureReport) {

@@ -34,6 +34,7 @@ po::options_description run_options() {
   po::options_description run("Run options");
   run.add_options()("output", po::value<std::string>(), "write summary.json, episodes.csv and trajectory.csv into DIR")(
       "policy-in", po::value<std::string>(), "load the learners' tables from FILE before the run")(
+      "policy-in-transfer", "with --policy-in: load the tables even if saved under other settings")(
       "policy-out", po::value<std::string>(), "save the learners' tables to FILE after the run")(
       "quiet", "no progress or informational messages")("help", "this help")("version", "print the version")(
       "scenario", po::value<std::string>(), "scenario file (positional)");
@@ -111,7 +112,11 @@ Invocation parse_command_line(const std::vector<std::string>& args) {
     *target = vm[name].as<std::string>();
     if (target->empty()) throw InputError(std::string("command line: --") + name + " needs a file");
   }
+  options.policy_in_transfer = vm.count("policy-in-transfer") > 0;
   if (options.help || options.version || options.list_policies) return invocation;
+  if (options.policy_in_transfer && options.policy_in.empty()) {
+    throw InputError("command line: --policy-in-transfer needs --policy-in=FILE");
+  }
 
   if (vm.count("scenario")) {
     const std::string path = vm["scenario"].as<std::string>();
@@ -138,7 +143,11 @@ std::string help_text() {
          "scenario 1 with greedy and double-q. Every scenario key is also an option: --section.key=value.\n\n"
          "Run options:\n"
          "  --output=DIR      write summary.json, episodes.csv and trajectory.csv (and rounds.csv) into DIR\n"
-         "  --policy-in=FILE  load the learners' tables (saved by --policy-out) before the run\n"
+         "  --policy-in=FILE  load the learners' tables (saved by --policy-out) before the run; the file must\n"
+         "                    have been saved under the same settings (weights, gamma, speed, ...)\n"
+         "  --policy-in-transfer\n"
+         "                    with --policy-in: load a file saved under other settings too, listing them in\n"
+         "                    summary.json (policy_in)\n"
          "  --policy-out=FILE save the learners' tables after the run (docs/dynamics.md: the format)\n"
          "  --quiet           no progress or informational messages\n"
          "  --plugin=PATH.so  load the policies of a plugin (repeatable; docs/module.md)\n"

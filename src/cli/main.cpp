@@ -4,6 +4,7 @@
 // the run succeeded or was stopped cleanly.
 
 #include <iostream>
+#include <optional>
 
 #include "commands.hpp"
 #include "progress.hpp"
@@ -47,7 +48,20 @@ int main(int argc, char** argv) {
     }
 
     uavsim::Simulation simulation(invocation.scenario, options.simgrid_args);
-    if (!options.policy_in.empty()) uavsim::load_policies(options.policy_in, invocation.scenario, simulation.policy_runs());
+    std::optional<uavsim::PolicyLoad> policy_in;
+    if (!options.policy_in.empty()) {
+      policy_in = uavsim::load_policies(options.policy_in, invocation.scenario, simulation.policy_runs(),
+                                        options.policy_in_transfer ? uavsim::PolicyLoadCheck::transfer
+                                                                   : uavsim::PolicyLoadCheck::strict);
+      // A transfer is the user's choice, but a table on stdout would not show it: say what differs.
+      if (!options.quiet && (!policy_in->settings_recorded || !policy_in->differences.empty())) {
+        std::string what = policy_in->settings_recorded ? "saved under other settings: " : "format version 1 records no settings";
+        for (std::size_t i = 0; i < policy_in->differences.size(); ++i) {
+          what += (i == 0 ? "" : ", ") + policy_in->differences[i].key;
+        }
+        std::cerr << "uavsim: --policy-in=" << options.policy_in << " loaded as a transfer (" << what << ")\n";
+      }
+    }
     uavsim::MonitorChain monitors;
     uavsim::TrainingProgress progress(std::cerr);
     if (uavsim::progress_wanted(options.quiet)) monitors.add(progress);
@@ -57,7 +71,7 @@ int main(int argc, char** argv) {
     if (options.output_dir.empty()) {
       std::cout << uavsim::comparison_table(invocation.scenario, recorder);
     } else {
-      uavsim::write_outputs(options.output_dir, invocation.scenario, recorder);
+      uavsim::write_outputs(options.output_dir, invocation.scenario, recorder, policy_in ? &*policy_in : nullptr);
     }
     if (!options.policy_out.empty()) uavsim::save_policies(options.policy_out, invocation.scenario, simulation.policy_runs());
     return uavsim::InterruptMonitor::exit_status();

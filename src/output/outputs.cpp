@@ -8,6 +8,7 @@
 
 #include "uavsim/common/text.hpp"
 #include "uavsim/output/atomic_file.hpp"
+#include "uavsim/persistence/policy_file.hpp"
 #include "uavsim/run/mission_totals.hpp"
 
 namespace uavsim {
@@ -153,11 +154,25 @@ nlohmann::json evaluation_json(const Scenario& scenario, const Evaluation& e) {
           {"mean_delay_s_by_priority", mean_delay_by_priority(e.service_delay_s, scenario_priorities(scenario))}};
 }
 
+/// What --policy-in loaded: the file, its version, whether it was a transfer, and each setting that differs
+/// (null where one side has no such key; differences null for a version-1 file, which records none).
+nlohmann::json policy_in_json(const PolicyLoad& load) {
+  auto text_or_null = [](const std::optional<std::string>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); };
+  nlohmann::json differences = nlohmann::json::array();
+  for (const SettingDifference& d : load.differences) {
+    differences.push_back({{"key", d.key}, {"saved", text_or_null(d.saved)}, {"run", text_or_null(d.run)}});
+  }
+  return {{"file", load.path},
+          {"version", load.version},
+          {"transfer", load.transfer},
+          {"differences", load.settings_recorded ? differences : nlohmann::json()}};
+}
+
 bool rounds_mode(const Scenario& scenario) { return scenario.mission.mode == Scenario::Mission::Mode::rounds; }
 
 }  // namespace
 
-std::string summary_json(const Scenario& scenario, const Recorder& recorder) {
+std::string summary_json(const Scenario& scenario, const Recorder& recorder, const PolicyLoad* policy_in) {
   nlohmann::json nodes = nlohmann::json::array();
   for (const NodeSpec& n : scenario.nodes) {
     nodes.push_back({{"x_m", n.position_m.x()}, {"y_m", n.position_m.y()}, {"priority", n.priority}});
@@ -209,6 +224,7 @@ std::string summary_json(const Scenario& scenario, const Recorder& recorder) {
                             {"hover_timeout_s", scenario.uav.hover_timeout_s},
                             {"faults", faults},
                             {"runs", runs}};
+  if (policy_in != nullptr) summary["policy_in"] = policy_in_json(*policy_in);
   return summary.dump(2) + "\n";
 }
 
@@ -328,9 +344,10 @@ std::string comparison_table(const Scenario& scenario, const Recorder& recorder)
   return out.str();
 }
 
-void write_outputs(const std::filesystem::path& dir, const Scenario& scenario, const Recorder& recorder) {
+void write_outputs(const std::filesystem::path& dir, const Scenario& scenario, const Recorder& recorder,
+                   const PolicyLoad* policy_in) {
   // Everything is formatted before the first file is written, so a failure leaves nothing behind.
-  const std::string summary = summary_json(scenario, recorder);
+  const std::string summary = summary_json(scenario, recorder, policy_in);
   const std::string episodes = episodes_csv(recorder);
   const std::string trajectory = trajectory_csv(scenario, recorder);
   const std::string rounds = rounds_mode(scenario) ? rounds_csv(recorder) : std::string();

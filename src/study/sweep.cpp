@@ -8,9 +8,11 @@
 #include <sstream>
 
 #include "text.hpp"
+#include "uavsim/common/content_hash.hpp"
 #include "uavsim/common/errors.hpp"
 #include "uavsim/model/decision_problem.hpp"
 #include "uavsim/output/atomic_file.hpp"
+#include "uavsim/persistence/policy_file.hpp"
 #include "uavsim/run/mission.hpp"
 #include "uavsim/scenario/scenario_reader.hpp"
 #include "uavsim/version.hpp"
@@ -68,19 +70,11 @@ std::string read_text(const fs::path& path) {
   return text.str();
 }
 
-/// FNV-1a, 64 bit, in hex: the scenario's content, so that an edited scenario file redoes its runs.
-std::string content_hash(const std::string& text) {
-  std::uint64_t hash = 14695981039346656037ull;
-  for (unsigned char c : text) hash = (hash ^ c) * 1099511628211ull;
-  char buffer[17];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(hash));
-  return buffer;
-}
-
 /// Checks a run as the run checks itself before it starts, and returns the seed it uses: its command line
-/// and scenario, and with `build`, its decision problem and each of its policies built with its options.
-/// A platform file's routes need SimGrid, which the sweep does not start: with one, the problem is built
-/// without the service times, which the run checks with the platform itself.
+/// and scenario, and with `build`, its decision problem, each of its policies built with its options, and
+/// its --policy-in file loaded into them. A platform file's routes need SimGrid, which the sweep does not
+/// start: with one, the problem is built without the service times, which the run checks with the
+/// platform itself.
 std::uint64_t check_run(const std::vector<std::string>& args, bool build) {
   const Invocation invocation = parse_command_line(args);
   const Scenario& scenario = invocation.scenario;
@@ -89,7 +83,12 @@ std::uint64_t check_run(const std::vector<std::string>& args, bool build) {
     const DecisionProblem problem(scenario.platform_file.empty() ? problem_config(scenario)
                                                                   : problem_config(scenario, {}));
     Recorder recorder;
-    make_policy_runs(scenario, problem, recorder);
+    std::vector<PolicyRun> runs = make_policy_runs(scenario, problem, recorder);
+    const RunOptions& options = invocation.options;
+    if (!options.policy_in.empty()) {
+      load_policies(options.policy_in, scenario, runs,
+                    options.policy_in_transfer ? PolicyLoadCheck::transfer : PolicyLoadCheck::strict);
+    }
   } catch (const SettingError& e) {
     throw InputError(invocation.sources.describe(e));  // where the key was set: the file and line, or the command line
   }
@@ -191,7 +190,8 @@ std::vector<SweepRun> plan_sweep(const SweepSpec& spec) {
   }();
   std::map<std::string, std::string> hashes;  // scenario -> content hash
   for (const std::string& scenario : scenarios) {
-    hashes[scenario] = content_hash(scenario.empty() ? std::string(default_scenario_text()) : read_text(scenario));
+    // The scenario's content, so that an edited scenario file redoes its runs.
+    hashes[scenario] = fnv1a64_hex(scenario.empty() ? std::string(default_scenario_text()) : read_text(scenario));
   }
 
   // The cartesian product, the last dimension fastest: scenarios, cases, each --vary, seeds.

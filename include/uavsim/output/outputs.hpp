@@ -11,8 +11,11 @@
 
 namespace uavsim {
 
-/// summary.json: scenario, seed and one object per policy run.
-std::string summary_json(const Scenario& scenario, const Recorder& recorder);
+struct PolicyLoad;  // uavsim/persistence/policy_file.hpp
+
+/// summary.json: scenario, seed and one object per policy run; with `policy_in` (what --policy-in loaded),
+/// a policy_in object: the file, its version, whether it was a transfer and the settings that differ.
+std::string summary_json(const Scenario& scenario, const Recorder& recorder, const PolicyLoad* policy_in = nullptr);
 /// episodes.csv: one row per training episode per policy.
 std::string episodes_csv(const Recorder& recorder);
 /// trajectory.csv: the legs of each policy's evaluation round.
@@ -22,7 +25,8 @@ std::string rounds_csv(const Recorder& recorder);
 /// The stdout table: one line per policy.
 std::string comparison_table(const Scenario& scenario, const Recorder& recorder);
 
-/// Writes the three files into `dir` (created if needed), each atomically.
-void write_outputs(const std::filesystem::path& dir, const Scenario& scenario, const Recorder& recorder);
+/// Writes the three files into `dir` (created if needed), each atomically; `policy_in` as for summary_json.
+void write_outputs(const std::filesystem::path& dir, const Scenario& scenario, const Recorder& recorder,
+                   const PolicyLoad* policy_in = nullptr);
 
 }  // namespace uavsim

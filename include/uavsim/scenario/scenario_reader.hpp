@@ -40,6 +40,9 @@ class SettingSources {
 struct RunOptions {
   std::string output_dir;                 ///< --output: write the three files there
   std::string policy_in;                  ///< --policy-in: load the learners' tables from this file
+  /// --policy-in-transfer: load --policy-in's tables even if the file was saved under other settings
+  /// (they are listed in summary.json's policy_in).
+  bool policy_in_transfer = false;
   std::string policy_out;                 ///< --policy-out: save the learners' tables to this file
   bool help = false;                      ///< --help
   bool version = false;                   ///< --version
