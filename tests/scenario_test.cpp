@@ -235,8 +235,24 @@ TEST(CommandLine, RunOptionsAndSimGridArguments) {
   EXPECT_EQ(i.scenario.revenue.w2, 750.0);
   EXPECT_TRUE(parse_command_line({"--policy=help"}).options.list_policies);
   EXPECT_TRUE(parse_command_line({"--help"}).options.help);
-  EXPECT_THROW(parse_command_line({"a.ini", "b.ini"}), InputError);
-  EXPECT_THROW(parse_command_line({"/no/such/file.ini"}), InputError);
+  // Each refusal for its own reason (a throw for any reason would pass an EXPECT_THROW).
+  auto error_of_command_line = [](const std::vector<std::string>& args) {
+    try {
+      parse_command_line(args);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error_of_command_line({"a.ini", "b.ini"}),
+            "command line: too many positional options have been specified on the command line");
+  EXPECT_EQ(error_of_command_line({"/no/such/file.ini"}), "cannot read scenario file '/no/such/file.ini'");
+  // --policy-in-transfer goes with --policy-in, which the command opens (not the parser).
+  const Invocation transfer = parse_command_line({"--policy-in=t.json", "--policy-in-transfer"});
+  EXPECT_EQ(transfer.options.policy_in, "t.json");
+  EXPECT_TRUE(transfer.options.policy_in_transfer);
+  EXPECT_FALSE(parse_command_line({"--policy-in=t.json"}).options.policy_in_transfer);
+  EXPECT_EQ(error_of_command_line({"--policy-in-transfer"}), "command line: --policy-in-transfer needs --policy-in=FILE");
 }
 
 TEST(CommandLine, PlatformPathsAreRelativeToTheScenarioFile) {
@@ -271,7 +287,7 @@ TEST(CommandLine, PluginLinesAreLoadedRelativeToTheScenarioFileFirst) {
   ASSERT_GE(loaded.size(), 2u);
   EXPECT_EQ(loaded[0], dir + "/mine.so");
   EXPECT_EQ(loaded[1], "/abs/other.so");
-  EXPECT_THROW(read_text("plugin =\n" + std::string(kMinimal)), InputError) << "no loader: an empty path is still bad input";
+  EXPECT_EQ(error_of("plugin =\n" + std::string(kMinimal)), "test.ini:1: plugin = '': needs a path: plugin = PATH.so") << "no loader: an empty path is still bad input";
 }
 
 TEST(ScenarioReader, NodeLinesOverrideTheNodeDefaults) {
