@@ -16,6 +16,7 @@
 #include "study/statistics.hpp"
 #include "study/sweep.hpp"
 #include "uavsim/common/errors.hpp"
+#include "uavsim/persistence/policy_file.hpp"
 #include "uavsim/run/mission.hpp"
 #include "uavsim/run/model_world.hpp"
 #include "uavsim/run/monitor_chain.hpp"
@@ -164,6 +165,66 @@ TEST(SweepPlan, BadSettingsStopTheSweepBeforeAnythingRuns) {
   spec.cases = {parse_case("a/b:revenue.w2=1"), parse_case("a_b:revenue.w2=2")};
   EXPECT_NE(error_of([&] { plan_sweep(spec); }).find("would share the directory runs/a_b,revenue.w1=1"),
             std::string::npos);
+}
+
+TEST(SweepPlan, WhatOnlyTheRunsStartWouldRefuseStopsTheSweepToo) {
+  // Values the reader accepts but the run refuses when it builds its decision problem or its policies:
+  // the combination's first seed names them, after a good combination that must not have hidden them.
+  SweepSpec spec;
+  spec.output_dir = "/tmp/s";
+  spec.uavsim = "/opt/uavsim";
+  spec.seeds = {1, 2};
+  for (const auto& [setting, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"double_q.selector=bogus", "run bad seed 1: command line: double_q.selector = 'bogus': must be one of"},
+           {"uav.battery_j=10", "run bad seed 1: command line: uav.battery_j = '10': node-"},
+           {"double_q.bogus=1", "run bad seed 1: command line: unrecognised option '--double_q.bogus=1'"}}) {
+    spec.cases = {parse_case("good:revenue.w1=30"), parse_case("bad:" + setting)};
+    EXPECT_EQ(error_of([&] { plan_sweep(spec); }).rfind(expected, 0), 0u) << error_of([&] { plan_sweep(spec); });
+  }
+  // A key set in the scenario file is named with its file and line.
+  const fs::path file = fs::temp_directory_path() / ("uavsim-sweep-check-" + std::to_string(::getpid()) + ".ini");
+  {
+    std::ifstream paper(kScenario1);
+    std::ofstream(file) << paper.rdbuf() << "\n[double_q]\nselector = bogus\n";
+  }
+  int line = 0;
+  {
+    std::ifstream in(file);
+    for (std::string text; std::getline(in, text);) ++line;
+  }
+  spec.cases = {};
+  spec.scenarios = {file.string()};
+  EXPECT_EQ(error_of([&] { plan_sweep(spec); }).rfind("run base seed 1: " + file.string() + ":" + std::to_string(line) +
+                                                          ": double_q.selector = 'bogus'",
+                                                      0),
+            0u)
+      << error_of([&] { plan_sweep(spec); });
+  fs::remove(file);
+}
+
+TEST(SweepPlan, EachCombinationLoadsItsPolicyFile) {
+  // A policy file saved under the embedded scenario's settings: the combination with another w1 is refused
+  // by name before anything runs, unless the runs ask for the transfer.
+  const fs::path policy = fs::temp_directory_path() / ("uavsim-sweep-policy-" + std::to_string(::getpid()) + ".json");
+  {
+    const Scenario scenario = parse_command_line({"--policy=double-q"}).scenario;
+    const DecisionProblem problem(problem_config(scenario));
+    Recorder recorder;
+    std::vector<PolicyRun> runs = make_policy_runs(scenario, problem, recorder);
+    save_policies(policy.string(), scenario, runs);
+  }
+  SweepSpec spec;
+  spec.output_dir = "/tmp/s";
+  spec.uavsim = "/opt/uavsim";
+  spec.seeds = {1, 2};
+  spec.vary = {parse_dimension("revenue.w1=30,300")};
+  spec.run_args = {"--policy=double-q", "--policy-in=" + policy.string()};
+  EXPECT_EQ(error_of([&] { plan_sweep(spec); }),
+            "run revenue.w1=300 seed 1: --policy-in=" + policy.string() +
+                ": saved with revenue.w1 = 30, this run has revenue.w1 = 300; --policy-in-transfer loads it anyway");
+  spec.run_args.push_back("--policy-in-transfer");
+  EXPECT_EQ(plan_sweep(spec).size(), 4u);
+  fs::remove(policy);
 }
 
 TEST(SweepPlan, ResumeRuleAndFailureReport) {

@@ -8,6 +8,8 @@
 
 #include "uavsim/common/text.hpp"
 #include "uavsim/output/atomic_file.hpp"
+#include "uavsim/persistence/policy_file.hpp"
+#include "uavsim/run/mission_totals.hpp"
 
 namespace uavsim {
 
@@ -109,53 +111,6 @@ nlohmann::json round_json(const RoundRecord& r) {
            r.age_of_information_s.empty() ? nlohmann::json() : nlohmann::json(r.mean_age_of_information_s())}};
 }
 
-/// The rounds mode's totals over every round, with the keys of an evaluation where they mean the same:
-/// sums of revenue, return, energy, distance and duration (flights home included), each node's mean
-/// service delay over the rounds it was served in, mean delays by planned priority, and the age of
-/// information averaged over every node of every round. One computation for summary.json and the table.
-struct MissionTotals {
-  double revenue = 0.0, discounted_return = 0.0, energy_j = 0.0, distance_m = 0.0, duration_s = 0.0;
-  double collected_bytes = 0.0, lost_bytes = 0.0;
-  int served = 0, failures = 0, battery_swaps = 0, nodes_alive = 0;
-  double age_sum_s = 0.0;
-  int age_count = 0;
-  std::vector<double> delay_sum_s;
-  std::vector<int> delay_count;
-  double class_sum_s[kMaxPriority + 1] = {};
-  int class_count[kMaxPriority + 1] = {};
-
-  MissionTotals(const PolicyRecord& record, int node_count) : delay_sum_s(node_count, 0.0), delay_count(node_count, 0) {
-    for (const RoundRecord& r : record.rounds) {
-      revenue += r.totals.revenue;
-      discounted_return += r.totals.discounted_return;
-      energy_j += r.energy_j();
-      distance_m += r.distance_m();
-      duration_s += r.duration_s();
-      served += r.served();
-      failures += r.totals.failures;
-      battery_swaps += r.totals.battery_swaps;
-      collected_bytes += r.collected_bytes;
-      lost_bytes += r.lost_bytes;
-      for (double a : r.age_of_information_s) age_sum_s += a;
-      age_count += static_cast<int>(r.age_of_information_s.size());
-      for (int i = 0; i < node_count && i < static_cast<int>(r.service_delay_s.size()); ++i) {
-        if (std::isnan(r.service_delay_s[i])) continue;
-        delay_sum_s[i] += r.service_delay_s[i];
-        ++delay_count[i];
-        const int p = r.planned_priority[i];
-        if (p >= 1 && p <= kMaxPriority) {
-          class_sum_s[p] += r.service_delay_s[i];
-          ++class_count[p];
-        }
-      }
-    }
-    for (const NodeReading& n : record.nodes_at_end) nodes_alive += n.alive;
-  }
-
-  /// Mean age of information over every node of every round (0 without rounds).
-  double mean_age_of_information_s() const { return age_count > 0 ? age_sum_s / age_count : 0.0; }
-};
-
 nlohmann::json mission_totals_json(const PolicyRecord& record, int node_count) {
   const MissionTotals t(record, node_count);
   nlohmann::json delays = nlohmann::json::array();
@@ -209,11 +164,25 @@ nlohmann::json evaluation_json(const Scenario& scenario, const Evaluation& e) {
           {"mean_delay_s_by_priority", mean_delay_by_priority(e.service_delay_s, scenario_priorities(scenario))}};
 }
 
+/// What --policy-in loaded: the file, its version, whether it was a transfer, and each setting that differs
+/// (null where one side has no such key; differences null for a version-1 file, which records none).
+nlohmann::json policy_in_json(const PolicyLoad& load) {
+  auto text_or_null = [](const std::optional<std::string>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); };
+  nlohmann::json differences = nlohmann::json::array();
+  for (const SettingDifference& d : load.differences) {
+    differences.push_back({{"key", d.key}, {"saved", text_or_null(d.saved)}, {"run", text_or_null(d.run)}});
+  }
+  return {{"file", load.path},
+          {"version", load.version},
+          {"transfer", load.transfer},
+          {"differences", load.settings_recorded ? differences : nlohmann::json()}};
+}
+
 bool rounds_mode(const Scenario& scenario) { return scenario.mission.mode == Scenario::Mission::Mode::rounds; }
 
 }  // namespace
 
-std::string summary_json(const Scenario& scenario, const Recorder& recorder) {
+std::string summary_json(const Scenario& scenario, const Recorder& recorder, const PolicyLoad* policy_in) {
   nlohmann::json nodes = nlohmann::json::array();
   for (const NodeSpec& n : scenario.nodes) {
     nodes.push_back({{"x_m", n.position_m.x()}, {"y_m", n.position_m.y()}, {"priority", n.priority}});
@@ -265,6 +234,7 @@ std::string summary_json(const Scenario& scenario, const Recorder& recorder) {
                             {"hover_timeout_s", scenario.uav.hover_timeout_s},
                             {"faults", faults},
                             {"runs", runs}};
+  if (policy_in != nullptr) summary["policy_in"] = policy_in_json(*policy_in);
   return summary.dump(2) + "\n";
 }
 
@@ -384,9 +354,10 @@ std::string comparison_table(const Scenario& scenario, const Recorder& recorder)
   return out.str();
 }
 
-void write_outputs(const std::filesystem::path& dir, const Scenario& scenario, const Recorder& recorder) {
+void write_outputs(const std::filesystem::path& dir, const Scenario& scenario, const Recorder& recorder,
+                   const PolicyLoad* policy_in) {
   // Everything is formatted before the first file is written, so a failure leaves nothing behind.
-  const std::string summary = summary_json(scenario, recorder);
+  const std::string summary = summary_json(scenario, recorder, policy_in);
   const std::string episodes = episodes_csv(recorder);
   const std::string trajectory = trajectory_csv(scenario, recorder);
   const std::string rounds = rounds_mode(scenario) ? rounds_csv(recorder) : std::string();
