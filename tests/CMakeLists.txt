@@ -6,8 +6,9 @@ add_executable(model_tests model_test.cpp policy_test.cpp fault_test.cpp dynamic
 target_link_libraries(model_tests PRIVATE uavsim_model GTest::gtest_main uavsim_warnings)
 gtest_discover_tests(model_tests DISCOVERY_TIMEOUT 30)
 
-# Whole-simulation tests: one SimGrid engine per test process.
-add_executable(sim_tests sim_test.cpp interrupt_test.cpp ${PROJECT_SOURCE_DIR}/src/cli/interrupt.cpp)
+# Whole-simulation tests: one SimGrid engine per test process; hand_values_test.cpp holds the simulation and
+# the model world to numbers worked out by hand from the paper's formulas.
+add_executable(sim_tests sim_test.cpp hand_values_test.cpp interrupt_test.cpp ${PROJECT_SOURCE_DIR}/src/cli/interrupt.cpp)
 target_include_directories(sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
 target_link_libraries(sim_tests PRIVATE uavsim_sim uavsim_io GTest::gtest_main uavsim_warnings)
 target_compile_definitions(sim_tests PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

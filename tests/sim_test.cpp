@@ -75,6 +75,9 @@ void expect_same_records(const Recorder& simulated, const Recorder& model) {
 
 }  // namespace
 
+// The two engines agree (the simulation's measured clock and the model world's analytic legs). They share
+// the cost code (P(V), eq. 5), so a mistake in it would pass these; tests/hand_values_test.cpp (ByHand.*)
+// holds each engine to numbers worked out from the paper's formulas instead.
 TEST(Simulation, ZeroDataEqualsTheAnalyticModel) {
   const Scenario scenario = paper_scenario({"policy=greedy,optimal,double-q,q-learning,random", "training.episodes=1500",
                                             "training.epsilon_hold=200", "training.epsilon_zero=1200"});

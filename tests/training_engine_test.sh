@@ -5,6 +5,8 @@
 # episodes and the same evaluation (orders exactly, numbers to 1e-9), and say which engine trained. And
 # with data that the nodes sense while they wait (the model's service time follows what each node holds
 # on the UAV's arrival, the simulation's node uploads its buffer): the same again, on a shorter schedule.
+# Both engines share the cost code, so their agreement alone would not catch a mistake in it: each is also
+# held to values worked out by hand from the paper's formulas on a three-node layout (below).
 # Usage: training_engine_test.sh BUILD/uavsim SOURCE_DIR
 set -uo pipefail
 uavsim=$1
@@ -55,6 +57,40 @@ for a, b in zip(*rows):
     assert a[:3] == b[:3] and a[7] == b[7], (a, b)
     for x, y in zip(a[3:7], b[3:7]):
         assert close(float(x), float(y)), (a, b)
+PY
+done
+
+# Both engines against numbers worked out here from the paper's formulas, not from uavsim's cost code (so
+# that the agreement above is not the only check): three nodes at chosen coordinates, greedy and the exact
+# optimum, summary.json's evaluation against P(V) with Table I, eq. 5 and gamma = 0.95 written out below
+# (tests/hand_values_test.cpp does the same for the simulation's records, leg by leg).
+hand=(--nodes.node="0 60 1" --nodes.node="80 60 2" --nodes.node="80 0 4" --nodes.data_bytes=12500
+      --radio.rate_bps=250000 --radio.latency_s=0.01 --policy=greedy,optimal,double-q)
+for engine in simulation model; do
+  "$uavsim" "${hand[@]}" --training.engine=$engine --output="$work/hand-$engine" || fail "hand engine=$engine exited $?"
+  /usr/bin/python3 - "$work/hand-$engine/summary.json" <<'PY' || fail "engine=$engine: not the values worked out by hand"
+import itertools, json, math, sys
+def power_w(v):  # Zeng et al. eq. 12, the paper's Table I
+    p0, pi, u, v0, d0, rho, s, a = 29.4, 206.5, 96.0, 7.5, 0.9, 1.225, 0.1, 0.181
+    return (p0 * (1 + 3 * v * v / u**2) + pi * math.sqrt(math.sqrt(1 + v**4 / (4 * v0**4)) - v * v / (2 * v0**2))
+            + 0.5 * d0 * rho * s * a * v**3)
+where, priority, hover_s = [(0, 0), (0, 60), (80, 60), (80, 0)], [1, 2, 4], 12500 * 8 / 250000 + 0.01
+def tour(order):  # 1-based nodes; eq. 5 per step, each step's flight at P(5), hover at P(0)
+    at, waiting, t, out = 0, list(priority), 0.0, dict(revenue=0.0, discounted_return=0.0, energy_j=0.0, distance_m=0.0)
+    for k, node in enumerate(order):
+        d = math.dist(where[at], where[node]); t_s = d / 5 + hover_s; e = power_w(5) * d / 5 + power_w(0) * hover_s
+        r = 30 * waiting[node - 1] - 7.5 * (sum(waiting) - waiting[node - 1]) * t_s - 0.1 * e
+        out["revenue"] += r; out["discounted_return"] += 0.95**k * r; out["energy_j"] += e; out["distance_m"] += d
+        t += t_s; waiting[node - 1] = 0; at = node
+    out["duration_s"] = t
+    return out
+best = max(itertools.permutations([1, 2, 3]), key=lambda o: tour(o)["discounted_return"])
+assert list(best) == [3, 2, 1], best
+runs = {r["policy"]: r["evaluation"] for r in json.load(open(sys.argv[1]))["runs"]}
+for policy, order in (("greedy", [1, 2, 3]), ("optimal", [3, 2, 1]), ("double-q", [3, 2, 1])):
+    assert runs[policy]["order"] == order, (policy, runs[policy]["order"], order)
+    for key, value in tour(order).items():
+        assert math.isclose(runs[policy][key], value, rel_tol=1e-9), (policy, key, runs[policy][key], value)
 PY
 done
 
