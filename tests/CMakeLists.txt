@@ -43,9 +43,11 @@ gtest_discover_tests(study_tests DISCOVERY_TIMEOUT 30)
 add_test(NAME sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR}
          $<TARGET_FILE:plugin-fixture-good>)
 
-# scripts/reproduce-paper, reduced, and the committed results in sync with their data.
+# scripts/reproduce-paper rerun in full, its data compared with docs/results/data, and the committed results
+# in sync with their data.
 add_test(NAME reproduce_paper COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})
-# scripts/reproduce-dynamics, reduced, and docs/dynamics.md in sync with its data.
+# scripts/reproduce-dynamics, reduced; its deterministic cases and a same-seed subset of its learners rerun
+# and compared with docs/dynamics/data; docs/dynamics.md in sync with its data.
 add_test(NAME reproduce_dynamics COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_dynamics_test.sh $<TARGET_FILE:uavsim>
          ${PROJECT_SOURCE_DIR})
 

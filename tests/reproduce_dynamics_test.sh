@@ -1,8 +1,15 @@
 #!/usr/bin/env bash
-# scripts/reproduce-dynamics cannot rot: a reduced run (--quick: 2 seeds, 20 and 100 rounds) writes the
-# data, the figure and the block of a copy of docs/dynamics.md; the committed block is what the committed
-# data in docs/dynamics/data render to; rounds.py refuses a run that has no rounds, in one line.
-# Usage: reproduce_dynamics_test.sh BUILD/uavsim SOURCE_DIR
+# scripts/reproduce-dynamics cannot rot, and its committed data is what uavsim gives:
+# - a reduced run (--quick: 2 seeds, 20 and 100 rounds) writes the data, the figure and the block of a copy
+#   of docs/dynamics.md; the committed block is what the committed data in docs/dynamics/data render to;
+# - the sweep's own cases run again with --cases (the script's command lines), and their rows are compared
+#   with docs/dynamics/data (tests/compare_data.py): greedy and the optimum of the fault-free plan over all
+#   10 seeds, runs.csv, summary.csv and their rounds, exactly as text; the learners (double-q frozen, from the
+#   rounds alone, with 2000 and 8000 replanning episodes; q-learning) on seeds 1-2 of the 150-round mission,
+#   and the 2000-round mission's frozen and rounds-only double-q on seed 1, with the same service counts and
+#   every number within a relative 1e-6 (deterministic on one build; the tolerance is for another compiler's
+#   last digits). Not rerun: long-replanning (about 10 s a seed), and the learners' other seeds.
+# - rounds.py refuses a run that has no rounds, in one line.
 set -uo pipefail
 uavsim=$1
 source_dir=$2
@@ -29,6 +36,29 @@ grep -q 'over 100 rounds with drains 12 times slower' "$md" || fail "dynamics.md
 # The committed block is what its committed data render to.
 (cd "$source_dir/scripts/plots" && /usr/bin/python3 dynamics.py render --results "$source_dir/docs/dynamics" \
   --doc "$source_dir/docs/dynamics.md" --check) || fail "docs/dynamics.md is out of date with docs/dynamics/data"
+
+# The committed data against reruns of the same cases on the same seeds.
+committed=$source_dir/docs/dynamics/data
+rerun() {  # NAME SEEDS CASES: scripts/reproduce-dynamics --cases into $work/NAME
+  "$source_dir/scripts/reproduce-dynamics" --jobs=2 --uavsim="$uavsim" --seeds="$2" --cases="$3" --out="$work/$1" \
+    --work="$work/$1-runs" 2>"$work/$1-err.txt" || fail "reproduce-dynamics --cases=$3 exited $?: $(cat "$work/$1-err.txt")"
+}
+compare() {  # NAME FILE...: the rerun NAME's data against the committed data
+  local name=$1
+  shift
+  /usr/bin/python3 "$source_dir/tests/compare_data.py" "$committed" "$work/$name/data" "$@" --subset \
+    --learners=double-q,q-learning --rel-tol=1e-6 >"$work/$name-compare.txt" &&
+    echo "$name: $(tail -1 "$work/$name-compare.txt")" ||
+    fail "the rerun of $name differs from docs/dynamics/data: $(cat "$work/$name-compare.txt")"
+}
+rerun deterministic 10 greedy,optimal
+compare deterministic runs.csv summary.csv cases.csv rounds-greedy.csv rounds-optimal.csv
+rerun learners 2 frozen,rounds-only,replanning,replanning-8000,q-learning
+compare learners runs.csv cases.csv rounds-frozen.csv rounds-rounds-only.csv rounds-replanning.csv
+rerun long 1 long-frozen,long-rounds-only
+compare long runs.csv cases.csv
+[[ $(grep -c ',greedy,\|,optimal,' "$work/deterministic/data/runs.csv") -eq 20 ]] ||
+  fail "the deterministic rerun does not hold 10 seeds of greedy and of the optimum"
 
 # rounds.py on a run without rounds: one line naming the file, no figure.
 "$uavsim" --training.episodes=0 --policy=greedy --output="$work/episodes" >/dev/null || fail "an episodes run exited $?"

@@ -4,6 +4,8 @@
     dynamics.py figures --sweep SWEEP --out docs/dynamics
         OUT/data/ (the sweep's runs.csv and summary.csv, and the first seed's rounds.csv of every case) and
         the figure OUT/rounds.png and .svg, drawn from OUT/data/ alone
+    dynamics.py data --sweep SWEEP --out DIR
+        OUT/data/ alone, of whichever cases the sweep holds (a subset, for the test suite's rerun)
     dynamics.py render --results docs/dynamics --doc docs/dynamics.md [--check]
         the block of DOC between its dynamics markers, from OUT/data/ alone; with --check, fails if it
         differs from what is committed
@@ -42,22 +44,30 @@ FIGURE = [("replanning", "Double Q, online + replanning"), ("frozen", "Double Q,
           ("rounds-only", "Double Q, online, rounds only"), ("greedy", "Greedy"), ("optimal", "Optimal")]
 
 
-def figures(args):
+def data(args):
+    """OUT/data from the sweep: of every case it holds (scripts/reproduce-dynamics --cases runs a subset)."""
     data = os.path.join(args.out, "data")
     os.makedirs(data, exist_ok=True)
     sweep = ur.Sweep(args.sweep)
+    present = set(sweep.combinations())
     shutil.copyfile(os.path.join(args.sweep, "runs.csv"), os.path.join(data, "runs.csv"))
     shutil.copyfile(os.path.join(args.sweep, "summary.csv"), os.path.join(data, "summary.csv"))
     # Per case, the mission's length (from its first run); the first seed's rounds of the figure's cases.
     cases = []
     for case, (policy, _, _) in {**CASES, **LONG_CASES}.items():
-        first = sweep.run_dirs(case, policy)[0]
-        cases.append([case, policy, ur.policy_run(ur.read_summary(first), policy)["mission_totals"]["rounds"]])
+        if case in present:
+            first = sweep.run_dirs(case, policy)[0]
+            cases.append([case, policy, ur.policy_run(ur.read_summary(first), policy)["mission_totals"]["rounds"]])
     ur.write_csv(os.path.join(data, "cases.csv"), ["case", "policy", "rounds"], cases)
     for case, _ in FIGURE:
-        policy = CASES[case][0]
-        rows = rounds.read_rounds(sweep.run_dirs(case, policy)[0], policy)
-        ur.write_csv(os.path.join(data, f"rounds-{case}.csv"), list(rows[0]), [list(r.values()) for r in rows])
+        if case in present:
+            policy = CASES[case][0]
+            rows = rounds.read_rounds(sweep.run_dirs(case, policy)[0], policy)
+            ur.write_csv(os.path.join(data, f"rounds-{case}.csv"), list(rows[0]), [list(r.values()) for r in rows])
+
+
+def figures(args):
+    data(args)
     draw(args.out)
 
 
@@ -173,15 +183,16 @@ def render(args):
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
-    f = sub.add_parser("figures")
-    f.add_argument("--sweep", required=True, help="the directory of scripts/reproduce-dynamics's sweep")
-    f.add_argument("--out", required=True)
+    for name in ("figures", "data"):
+        f = sub.add_parser(name)
+        f.add_argument("--sweep", required=True, help="the directory of scripts/reproduce-dynamics's sweep")
+        f.add_argument("--out", required=True)
     r = sub.add_parser("render")
     r.add_argument("--results", required=True, help="the directory that figures wrote")
     r.add_argument("--doc", required=True, help="the markdown file whose dynamics block to write")
     r.add_argument("--check", action="store_true", help="compare instead of writing; fail if they differ")
     args = parser.parse_args()
-    (figures if args.command == "figures" else render)(args)
+    {"figures": figures, "data": data, "render": render}[args.command](args)
 
 
 if __name__ == "__main__":
