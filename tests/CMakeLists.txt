@@ -51,6 +51,12 @@ add_test(NAME reproduce_paper COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce
 add_test(NAME reproduce_dynamics COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_dynamics_test.sh $<TARGET_FILE:uavsim>
          ${PROJECT_SOURCE_DIR})
 
+# Every sample output in README.md, docs/ and the examples' READMEs is what its command prints now
+# (scripts/render-samples --check; docs/samples.md). The examples' samples need the examples built against
+# an installed uavsim: the install test (tests/module) checks those.
+add_test(NAME samples COMMAND ${PROJECT_SOURCE_DIR}/scripts/render-samples --check --skip-examples --jobs=2
+         --uavsim=$<TARGET_FILE:uavsim>)
+
 # uavsim sweep --engine=slurm against a single-node Slurm that the test starts (skips without root or Slurm).
 add_test(NAME slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400)

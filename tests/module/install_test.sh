@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # uavsim as a consumer gets it: install into a temporary prefix, check what the prefix holds, then use it
 # from the prefix alone: the CMake package (tests/module/consumer), pkg-config, the installed command with
-# the out-of-tree plugin of examples/custom-policy, and the SimGrid program of examples/embed.
+# the out-of-tree plugin of examples/custom-policy, and the SimGrid program of examples/embed, whose sample
+# outputs in the documents are checked against what they print (scripts/render-samples --only=examples).
 # Usage: install_test.sh BUILD_DIR SOURCE_DIR CMAKE CXX VERSION
 set -uo pipefail
 build=$1
@@ -152,6 +153,12 @@ for n, (_, h, p) in hover.items():
 assert re.search(r"uav: energy [\d.]+ kJ", out)
 PY
   done
+fi
+
+step "the examples' sample outputs in their READMEs and docs/module.md (scripts/render-samples)"
+if [[ -e $work/custom-policy/priority_policies.so && -x $work/embed/embed ]]; then
+  "$source_dir/scripts/render-samples" --check --only=examples --examples="$work" --uavsim="$prefix/bin/uavsim" \
+    --jobs=2 || fail "an example's sample output is out of date (run scripts/render-samples)"
 fi
 
 step "the prefix moved elsewhere still works"
