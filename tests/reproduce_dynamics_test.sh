@@ -27,7 +27,7 @@ done
   fail "rounds-frozen.csv: expected a header and 20 rounds"
 md=$work/out/dynamics.md
 grep -q '^Mean over 2 seeds (1-2)' "$md" || fail "dynamics.md: not over 2 seeds"
-for row in "double-q, frozen" "double-q, online with replanning" "optimal, rebuilt for each round's priorities"; do
+for row in "double-q, frozen" "double-q, online with replanning" "optimal: each round's fault-free plan, solved exactly"; do
   [[ $(grep -c "^| $row | " "$md") -ge 1 ]] || fail "dynamics.md: no row '$row'"
 done
 grep -q 'over 100 rounds with drains 12 times slower' "$md" || fail "dynamics.md: no long mission"

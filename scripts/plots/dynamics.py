@@ -32,7 +32,7 @@ CASES = {
     "replanning-8000": ("double-q", "double-q, online with longer replanning", "`--mission.replan_episodes=8000`"),
     "q-learning": ("q-learning", "q-learning, online with replanning", "`--policy=q-learning`"),
     "greedy": ("greedy", "greedy", "`--policy=greedy`"),
-    "optimal": ("optimal", "optimal, rebuilt for each round's priorities", "`--policy=optimal`"),
+    "optimal": ("optimal", "optimal: each round's fault-free plan, solved exactly", "`--policy=optimal`"),
 }
 LONG_CASES = {
     "long-frozen": ("double-q", "double-q, frozen", "`--mission.learning=false`"),
@@ -41,7 +41,8 @@ LONG_CASES = {
 }
 # The figure's lines: case, label.
 FIGURE = [("replanning", "Double Q, online + replanning"), ("frozen", "Double Q, frozen"),
-          ("rounds-only", "Double Q, online, rounds only"), ("greedy", "Greedy"), ("optimal", "Optimal")]
+          ("rounds-only", "Double Q, online, rounds only"), ("greedy", "Greedy"),
+          ("optimal", "Optimal, fault-free plan")]
 
 
 def data(args):
@@ -104,7 +105,7 @@ def render(args):
         head = "| policy | options | total revenue | energy (MJ) | battery swaps | nodes alive at the end | mean AoI (s) |"
         rule = "|---|---|---:|---:|---:|---:|---:|"
         if with_optimum:
-            head = head.replace("| total revenue |", "| total revenue | below the optimum |")
+            head = head.replace("| total revenue |", "| total revenue | below the fault-free plan's optimum |")
             rule += "---:|"
         lines = [head, rule]
         for case, (_, what, options) in cases.items():
@@ -137,11 +138,13 @@ def render(args):
     long_replan, long_replan_seeds, _ = compared("long-replanning", "long-frozen")
     findings = [
         f"- Double-q with replanning ends {replan} the frozen policy's total revenue ({replan_seeds}), and "
-        f"{percent_text(-percent_above(mean('replanning', 'revenue'), optimum))} below the optimum's; q-learning "
+        f"{percent_text(-percent_above(mean('replanning', 'revenue'), optimum))} below optimal's (the optimum of the "
+        "fault-free plan); q-learning "
         f"with replanning {percent_text(-percent_above(mean('q-learning', 'revenue'), optimum))} below it. Against "
         f"greedy, double-q with replanning ends {against_greedy} ({against_greedy_seeds}); with 8000 replanning "
         f"episodes (the paper's training length) it ends {long_plan} greedy ({long_plan_seeds}) and "
-        f"{percent_text(-percent_above(mean('replanning-8000', 'revenue'), optimum))} below the optimum. Over "
+        f"{percent_text(-percent_above(mean('replanning-8000', 'revenue'), optimum))} below the optimum of the "
+        "fault-free plan. Over "
         f"{long_rounds} rounds, replanning ends {long_replan} the frozen policy ({long_replan_seeds}). The test "
         "`Rounds.OnlineLearningBeatsAFrozenPolicyWhenPrioritiesChange` holds double-q with replanning at least 10% "
         "ahead of the frozen policy on seed 1.",
@@ -159,7 +162,11 @@ def render(args):
         BEGIN,
         f"Mean over {n} seeds ({seeds[0]}-{seeds[-1]}) with its 95% confidence interval (Student t, computed by "
         f"`uavsim sweep`), {rounds_count} rounds of `scenarios/dynamic-priorities.ini`; the mean age of information "
-        "is over every node of every round. Greedy and the optimum use no random numbers: their intervals are 0.",
+        "is over every node of every round. Greedy and optimal use no random numbers: their intervals are 0. "
+        "Optimal solves each round exactly as planned: the largest discounted return of the round for the priorities "
+        "of the nodes' last reports, with no fault, no node death and no battery swap, and nothing of the rounds "
+        "after (the optimum of the fault-free plan). It is a reference, not a bound on a mission's total revenue, "
+        "which another policy may exceed.",
         "",
         table(CASES, True),
         "",

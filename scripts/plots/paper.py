@@ -30,6 +30,16 @@ PAPER_ENERGY_KJ = {"DQL1": 33.5, "DQL2": 24.3, "DQL3": 22.6}
 PAPER_CROSSOVER_EPISODES = 5000  # "after around 5000 episodes, Double Q-learning outperforms Greedy"
 
 SCENARIO2_CASES = ["DQL1", "DQL2", "DQL3"]
+# How the layouts were chosen (docs/scenarios.md): a verdict that the choice makes likely says so beside it.
+SCENARIO1_CHOSEN = ("*Selection:* scenario 1 was chosen, among random layouts, for the largest energy gap between "
+                    "greedy's tour and the optimal tour under the default weights (docs/scenarios.md), so a learner "
+                    "that reaches the optimum beats greedy here by the choice of layout.")
+SCENARIO2_CHOSEN = ("*Selection:* scenario 2 was chosen, among random layouts, for three different tours under DQL1-3 "
+                    "(and greedy's different from all three) with energies falling from DQL1 to DQL3, and of those for "
+                    "the energies closest to the paper's (docs/scenarios.md), so this holds by the choice of layout.")
+# The learner, named: double-q's default selector is not the paper's Algorithm 1 as printed (docs/model.md).
+DOUBLE_Q = ("double-q (the default `[double_q] selector = random`: van Hasselt's fair coin picks the table each "
+            "update; the paper's Algorithm 1 as printed is `selector = alternate`)")
 README_BEGIN = "<!-- results:begin (scripts/reproduce-paper writes this block from docs/results/data) -->"
 README_END = "<!-- results:end -->"
 
@@ -169,7 +179,7 @@ def render_tables(data):
     p2 = sorted(set(data.layout["scenario2"].values()))
     out = []
     out.append(f"Every number below is the mean over {n1} seeds with its 95% confidence interval (Student t, "
-               f"computed by `uavsim sweep`); double-q trained for {episodes} episodes under the paper's schedule. "
+               f"computed by `uavsim sweep`); {DOUBLE_Q} trained for {episodes} episodes under the paper's schedule. "
                "Delays are from the UAV's departure to the end of each node's service, averaged per priority class "
                "(p1 low .. p4 very high). A service order is the most common one, with the number of seeds that "
                "gave it when they differ.")
@@ -178,7 +188,7 @@ def render_tables(data):
     out.append(policy_table(s1, [("greedy", "base", "greedy"), ("double-q", "base", "double-q")], p1))
     out.append("")
     out.append("**Scenario 2** (greedy's tour does not depend on the weights; the paper's energies are for its own, "
-               "unpublished, layout):\n")
+               "unpublished, layout, and ours was chosen for energies near them):\n")
     entries = [("greedy", "DQL1", "greedy")] + [(c, c, "double-q") for c in SCENARIO2_CASES] + \
               [("shortest tour", "shortest", "optimal")]
     out.append(policy_table(s2, entries, p2, PAPER_ENERGY_KJ))
@@ -209,7 +219,7 @@ def render_claims(data):
         return f"episode {statistics.median(values):.0f} (median; {min(values)}–{max(values)} over {len(values)} seeds)"
 
     lines.append(f"- *Scenario 1: double-q beats greedy in revenue and in energy.* Revenue higher in {k_rev}/{n} seeds, "
-                 f"energy lower in {k_energy}/{n}: {verdict(k_rev == n and k_energy == n)}.")
+                 f"energy lower in {k_energy}/{n}: {verdict(k_rev == n and k_energy == n)}. {SCENARIO1_CHOSEN}")
     lines.append(f"- *…after around {PAPER_CROSSOVER_EPISODES} episodes.* The 100-episode moving average stays above "
                  f"greedy's revenue from {spread(rc)}, and below its energy from {spread(ec)} "
                  f"({len(rc)}/{len(data.learning)} and {len(ec)}/{len(data.learning)} seeds get there).")
@@ -232,7 +242,7 @@ def render_claims(data):
     mean_delay = {c: st(c, "mean_delay_s")["mean"] for c in SCENARIO2_CASES}
     lowest = all(less(mean_delay["DQL2"], mean_delay[c]) for c in ("DQL1", "DQL3"))
     lines.append(f"- *DQL2 (balanced) uses less energy than DQL1* ({e['DQL2'] / 1000:.2f} vs {e['DQL1'] / 1000:.2f} kJ): "
-                 f"{verdict(less(e['DQL2'], e['DQL1']))}; *with lower delays for low and medium priorities than DQL1*: "
+                 f"{verdict(less(e['DQL2'], e['DQL1']))}, as scenario 2 was chosen for (below); *with lower delays for low and medium priorities than DQL1*: "
                  f"{verdict(better_low)}; *an overall better QoE*, read as the lowest mean delay over all nodes of the "
                  f"three weight sets: DQL2 {mean_delay['DQL2']:.1f} s, DQL1 {mean_delay['DQL1']:.1f} s, DQL3 "
                  f"{mean_delay['DQL3']:.1f} s: {verdict(lowest)}.")
@@ -253,7 +263,7 @@ def render_claims(data):
                  f"DQL2 {hd['DQL2']:.1f} s: {verdict(less(max(hd['DQL1'], hd['DQL2']), hd['DQL3']))}.")
     lines.append(f"- *Energies fall from DQL1 through DQL2 to DQL3* (paper: 33.5 > 24.3 > 22.6 kJ); ours "
                  f"{e['DQL1'] / 1000:.2f} > {e['DQL2'] / 1000:.2f} > {e['DQL3'] / 1000:.2f} kJ: "
-                 f"{verdict(less(e['DQL3'], e['DQL2']) and less(e['DQL2'], e['DQL1']))}.")
+                 f"{verdict(less(e['DQL3'], e['DQL2']) and less(e['DQL2'], e['DQL1']))}. {SCENARIO2_CHOSEN}")
     if data.random:
         lines.append(render_random(data.random))
     return "\n".join(lines)
