@@ -6,8 +6,9 @@ add_executable(model_tests model_test.cpp policy_test.cpp fault_test.cpp dynamic
 target_link_libraries(model_tests PRIVATE uavsim_model GTest::gtest_main uavsim_warnings)
 gtest_discover_tests(model_tests DISCOVERY_TIMEOUT 30)
 
-# Whole-simulation tests: one SimGrid engine per test process.
-add_executable(sim_tests sim_test.cpp interrupt_test.cpp ${PROJECT_SOURCE_DIR}/src/cli/interrupt.cpp)
+# Whole-simulation tests: one SimGrid engine per test process; hand_values_test.cpp holds the simulation and
+# the model world to numbers worked out by hand from the paper's formulas.
+add_executable(sim_tests sim_test.cpp hand_values_test.cpp interrupt_test.cpp ${PROJECT_SOURCE_DIR}/src/cli/interrupt.cpp)
 target_include_directories(sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
 target_link_libraries(sim_tests PRIVATE uavsim_sim uavsim_io GTest::gtest_main uavsim_warnings)
 target_compile_definitions(sim_tests PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -42,11 +43,19 @@ gtest_discover_tests(study_tests DISCOVERY_TIMEOUT 30)
 add_test(NAME sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR}
          $<TARGET_FILE:plugin-fixture-good>)
 
-# scripts/reproduce-paper, reduced, and the committed results in sync with their data.
+# scripts/reproduce-paper rerun in full, its data compared with docs/results/data, and the committed results
+# in sync with their data.
 add_test(NAME reproduce_paper COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})
-# scripts/reproduce-dynamics, reduced, and docs/dynamics.md in sync with its data.
+# scripts/reproduce-dynamics, reduced; its deterministic cases and a same-seed subset of its learners rerun
+# and compared with docs/dynamics/data; docs/dynamics.md in sync with its data.
 add_test(NAME reproduce_dynamics COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_dynamics_test.sh $<TARGET_FILE:uavsim>
          ${PROJECT_SOURCE_DIR})
+
+# Every sample output in README.md, docs/ and the examples' READMEs is what its command prints now
+# (scripts/render-samples --check; docs/samples.md). The examples' samples need the examples built against
+# an installed uavsim: the install test (tests/module) checks those.
+add_test(NAME samples COMMAND ${PROJECT_SOURCE_DIR}/scripts/render-samples --check --skip-examples --jobs=2
+         --uavsim=$<TARGET_FILE:uavsim>)
 
 # uavsim sweep --engine=slurm against a single-node Slurm that the test starts (skips without root or Slurm).
 add_test(NAME slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})

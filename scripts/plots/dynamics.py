@@ -4,6 +4,8 @@
     dynamics.py figures --sweep SWEEP --out docs/dynamics
         OUT/data/ (the sweep's runs.csv and summary.csv, and the first seed's rounds.csv of every case) and
         the figure OUT/rounds.png and .svg, drawn from OUT/data/ alone
+    dynamics.py data --sweep SWEEP --out DIR
+        OUT/data/ alone, of whichever cases the sweep holds (a subset, for the test suite's rerun)
     dynamics.py render --results docs/dynamics --doc docs/dynamics.md [--check]
         the block of DOC between its dynamics markers, from OUT/data/ alone; with --check, fails if it
         differs from what is committed
@@ -30,7 +32,7 @@ CASES = {
     "replanning-8000": ("double-q", "double-q, online with longer replanning", "`--mission.replan_episodes=8000`"),
     "q-learning": ("q-learning", "q-learning, online with replanning", "`--policy=q-learning`"),
     "greedy": ("greedy", "greedy", "`--policy=greedy`"),
-    "optimal": ("optimal", "optimal, rebuilt for each round's priorities", "`--policy=optimal`"),
+    "optimal": ("optimal", "optimal: each round's fault-free plan, solved exactly", "`--policy=optimal`"),
 }
 LONG_CASES = {
     "long-frozen": ("double-q", "double-q, frozen", "`--mission.learning=false`"),
@@ -39,25 +41,34 @@ LONG_CASES = {
 }
 # The figure's lines: case, label.
 FIGURE = [("replanning", "Double Q, online + replanning"), ("frozen", "Double Q, frozen"),
-          ("rounds-only", "Double Q, online, rounds only"), ("greedy", "Greedy"), ("optimal", "Optimal")]
+          ("rounds-only", "Double Q, online, rounds only"), ("greedy", "Greedy"),
+          ("optimal", "Optimal, fault-free plan")]
 
 
-def figures(args):
+def data(args):
+    """OUT/data from the sweep: of every case it holds (scripts/reproduce-dynamics --cases runs a subset)."""
     data = os.path.join(args.out, "data")
     os.makedirs(data, exist_ok=True)
     sweep = ur.Sweep(args.sweep)
+    present = set(sweep.combinations())
     shutil.copyfile(os.path.join(args.sweep, "runs.csv"), os.path.join(data, "runs.csv"))
     shutil.copyfile(os.path.join(args.sweep, "summary.csv"), os.path.join(data, "summary.csv"))
     # Per case, the mission's length (from its first run); the first seed's rounds of the figure's cases.
     cases = []
     for case, (policy, _, _) in {**CASES, **LONG_CASES}.items():
-        first = sweep.run_dirs(case, policy)[0]
-        cases.append([case, policy, ur.policy_run(ur.read_summary(first), policy)["mission_totals"]["rounds"]])
+        if case in present:
+            first = sweep.run_dirs(case, policy)[0]
+            cases.append([case, policy, ur.policy_run(ur.read_summary(first), policy)["mission_totals"]["rounds"]])
     ur.write_csv(os.path.join(data, "cases.csv"), ["case", "policy", "rounds"], cases)
     for case, _ in FIGURE:
-        policy = CASES[case][0]
-        rows = rounds.read_rounds(sweep.run_dirs(case, policy)[0], policy)
-        ur.write_csv(os.path.join(data, f"rounds-{case}.csv"), list(rows[0]), [list(r.values()) for r in rows])
+        if case in present:
+            policy = CASES[case][0]
+            rows = rounds.read_rounds(sweep.run_dirs(case, policy)[0], policy)
+            ur.write_csv(os.path.join(data, f"rounds-{case}.csv"), list(rows[0]), [list(r.values()) for r in rows])
+
+
+def figures(args):
+    data(args)
     draw(args.out)
 
 
@@ -94,7 +105,7 @@ def render(args):
         head = "| policy | options | total revenue | energy (MJ) | battery swaps | nodes alive at the end | mean AoI (s) |"
         rule = "|---|---|---:|---:|---:|---:|---:|"
         if with_optimum:
-            head = head.replace("| total revenue |", "| total revenue | below the optimum |")
+            head = head.replace("| total revenue |", "| total revenue | below the fault-free plan's optimum |")
             rule += "---:|"
         lines = [head, rule]
         for case, (_, what, options) in cases.items():
@@ -127,11 +138,13 @@ def render(args):
     long_replan, long_replan_seeds, _ = compared("long-replanning", "long-frozen")
     findings = [
         f"- Double-q with replanning ends {replan} the frozen policy's total revenue ({replan_seeds}), and "
-        f"{percent_text(-percent_above(mean('replanning', 'revenue'), optimum))} below the optimum's; q-learning "
+        f"{percent_text(-percent_above(mean('replanning', 'revenue'), optimum))} below optimal's (the optimum of the "
+        "fault-free plan); q-learning "
         f"with replanning {percent_text(-percent_above(mean('q-learning', 'revenue'), optimum))} below it. Against "
         f"greedy, double-q with replanning ends {against_greedy} ({against_greedy_seeds}); with 8000 replanning "
         f"episodes (the paper's training length) it ends {long_plan} greedy ({long_plan_seeds}) and "
-        f"{percent_text(-percent_above(mean('replanning-8000', 'revenue'), optimum))} below the optimum. Over "
+        f"{percent_text(-percent_above(mean('replanning-8000', 'revenue'), optimum))} below the optimum of the "
+        "fault-free plan. Over "
         f"{long_rounds} rounds, replanning ends {long_replan} the frozen policy ({long_replan_seeds}). The test "
         "`Rounds.OnlineLearningBeatsAFrozenPolicyWhenPrioritiesChange` holds double-q with replanning at least 10% "
         "ahead of the frozen policy on seed 1.",
@@ -149,7 +162,11 @@ def render(args):
         BEGIN,
         f"Mean over {n} seeds ({seeds[0]}-{seeds[-1]}) with its 95% confidence interval (Student t, computed by "
         f"`uavsim sweep`), {rounds_count} rounds of `scenarios/dynamic-priorities.ini`; the mean age of information "
-        "is over every node of every round. Greedy and the optimum use no random numbers: their intervals are 0.",
+        "is over every node of every round. Greedy and optimal use no random numbers: their intervals are 0. "
+        "Optimal solves each round exactly as planned: the largest discounted return of the round for the priorities "
+        "of the nodes' last reports, with no fault, no node death and no battery swap, and nothing of the rounds "
+        "after (the optimum of the fault-free plan). It is a reference, not a bound on a mission's total revenue, "
+        "which another policy may exceed.",
         "",
         table(CASES, True),
         "",
@@ -173,15 +190,16 @@ def render(args):
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
-    f = sub.add_parser("figures")
-    f.add_argument("--sweep", required=True, help="the directory of scripts/reproduce-dynamics's sweep")
-    f.add_argument("--out", required=True)
+    for name in ("figures", "data"):
+        f = sub.add_parser(name)
+        f.add_argument("--sweep", required=True, help="the directory of scripts/reproduce-dynamics's sweep")
+        f.add_argument("--out", required=True)
     r = sub.add_parser("render")
     r.add_argument("--results", required=True, help="the directory that figures wrote")
     r.add_argument("--doc", required=True, help="the markdown file whose dynamics block to write")
     r.add_argument("--check", action="store_true", help="compare instead of writing; fail if they differ")
     args = parser.parse_args()
-    (figures if args.command == "figures" else render)(args)
+    {"figures": figures, "data": data, "render": render}[args.command](args)
 
 
 if __name__ == "__main__":
