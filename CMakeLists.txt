@@ -26,6 +26,7 @@ find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(absl REQUIRED CONFIG)
+find_package(Threads REQUIRED)
 
 if(UAVSIM_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
@@ -59,6 +60,19 @@ add_library(uavsim_model SHARED
 target_include_directories(uavsim_model PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${UAVSIM_GENERATED}>)
 target_link_libraries(uavsim_model PUBLIC Eigen3::Eigen PRIVATE ${CMAKE_DL_LIBS} absl::flat_hash_map uavsim_warnings)
+
+# The neural networks (a set Q-network on Eigen, Adam, Huber) and the Double DQN update: no SimGrid, nothing
+# of the model but the random generator. Its own symbols only are exported (Eigen's stay inside).
+include(cmake/nn_simd.cmake)
+add_library(uavsim_nn SHARED src/nn/set_batch.cpp src/nn/set_q_network.cpp src/nn/optim.cpp src/nn/init.cpp
+  src/nn/worker_pool.cpp src/nn/batch_runner.cpp src/learn/double_q_update.cpp)
+target_include_directories(uavsim_nn PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(uavsim_nn PUBLIC Eigen3::Eigen PRIVATE Threads::Threads uavsim_warnings)
+target_compile_options(uavsim_nn PRIVATE ${UAVSIM_NN_SIMD_FLAGS})
+# Every product through Eigen's GEMM, whose rounding depends on indices only (its coefficient-based path for
+# small products depends on addresses): results independent of the thread count (src/nn/set_q_network.cpp).
+target_compile_definitions(uavsim_nn PRIVATE EIGEN_MAX_ALIGN_BYTES=16 EIGEN_GEMM_TO_COEFFBASED_THRESHOLD=0)
+set_target_properties(uavsim_nn PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
 # Input and output: the scenario reader (Boost.Program_options) and the output writers (nlohmann-json).
 add_library(uavsim_io SHARED src/scenario/scenario_reader.cpp src/output/outputs.cpp src/output/atomic_file.cpp

@@ -6,6 +6,11 @@ add_executable(model_tests model_test.cpp policy_test.cpp fault_test.cpp dynamic
 target_link_libraries(model_tests PRIVATE uavsim_model GTest::gtest_main uavsim_warnings)
 gtest_discover_tests(model_tests DISCOVERY_TIMEOUT 30)
 
+# The neural networks and the Double DQN update (uavsim_nn): no model, no engine.
+add_executable(nn_tests nn_test.cpp)
+target_link_libraries(nn_tests PRIVATE uavsim_nn GTest::gtest_main uavsim_warnings)
+gtest_discover_tests(nn_tests DISCOVERY_TIMEOUT 30)
+
 # Whole-simulation tests: one SimGrid engine per test process.
 add_executable(sim_tests sim_test.cpp interrupt_test.cpp ${PROJECT_SOURCE_DIR}/src/cli/interrupt.cpp)
 target_include_directories(sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
