@@ -409,11 +409,15 @@ void SetQNetwork<Scalar>::forward(const Scalar* items, const int* offsets, const
   // Encoder.
   const CMat<Scalar> x(t.items, f, n);
   Mat<Scalar> a1(sized(t.a1, product(h, n)), h, n);
-  a1.noalias() = weight(o.enc1_w, h, f, f) * x;
-  a1 = (a1.colwise() + bias(o.enc1_b, h)).cwiseMax(Scalar(0));
+  // Each layer's output starts as its bias and the GEMM adds into it: Eigen would otherwise zero the
+  // output first, then the bias would take another pass.
+  a1.colwise() = bias(o.enc1_b, h);
+  a1.noalias() += weight(o.enc1_w, h, f, f) * x;
+  a1 = a1.cwiseMax(Scalar(0));
   Mat<Scalar> e(sized(t.e, product(h, n)), h, n);
-  e.noalias() = weight(o.enc2_w, h, h, h) * a1;
-  e = (e.colwise() + bias(o.enc2_b, h)).cwiseMax(Scalar(0));
+  e.colwise() = bias(o.enc2_b, h);
+  e.noalias() += weight(o.enc2_w, h, h, h) * a1;
+  e = e.cwiseMax(Scalar(0));
 
   // Self-attention, set by set.
   const Scalar* hf_data = e.data();
@@ -465,22 +469,22 @@ void SetQNetwork<Scalar>::forward(const Scalar* items, const int* offsets, const
       std::fill_n(arg, h, 0);
       for (int j = 1; j < m; ++j) {
         item += h;
-        for (int r = 0; r < h; ++r) {
-          if (item[r] > best[r]) {  // strict: a tie keeps the first item
-            best[r] = item[r];
-            arg[r] = j;
-          }
+        for (int r = 0; r < h; ++r) {  // branch-free, so that it vectorises
+          const bool larger = item[r] > best[r];  // strict: a tie keeps the first item
+          best[r] = larger ? item[r] : best[r];
+          arg[r] = larger ? j : arg[r];
         }
       }
     }
     if (g > 0) column.tail(g) = CVec<Scalar>(globals + product(first + b, g), g);
   }
   Mat<Scalar> ctx(sized(t.ctx, product(c, sets)), c, sets);
-  ctx.noalias() = weight(o.ctx_w, c, p, p) * pool;
-  ctx = (ctx.colwise() + bias(o.ctx_b, c)).cwiseMax(Scalar(0));
+  ctx.colwise() = bias(o.ctx_b, c);
+  ctx.noalias() += weight(o.ctx_w, c, p, p) * pool;
+  ctx = ctx.cwiseMax(Scalar(0));
   Mat<Scalar> u(sized(t.u, product(s, sets)), s, sets);
-  u.noalias() = weight(o.s1_w + static_cast<std::size_t>(h), s, c, h + c) * ctx;
-  u.colwise() += bias(o.s1_b, s);
+  u.colwise() = bias(o.s1_b, s);
+  u.noalias() += weight(o.s1_w + static_cast<std::size_t>(h), s, c, h + c) * ctx;
 
   // Scorer: on the chosen items only, or on every item.
   const int columns = chosen != nullptr ? sets : n;
@@ -499,22 +503,23 @@ void SetQNetwork<Scalar>::forward(const Scalar* items, const int* offsets, const
         gathered.col(b) = hf.col(chosen_column[b]);
       }
     }
-    z1.noalias() = ws1h * gathered;
-    z1 += u;
+    z1 = u;
+    z1.noalias() += ws1h * gathered;
   } else {
-    z1.noalias() = ws1h * hf;
     for (int b = 0; b < sets; ++b) {
       const int begin = t.offsets[b], m = t.offsets[b + 1] - begin;
-      if (m > 0) z1.middleCols(begin, m).colwise() += u.col(b);
+      if (m > 0) z1.middleCols(begin, m).colwise() = u.col(b);
     }
+    z1.noalias() += ws1h * hf;
   }
   z1 = z1.cwiseMax(Scalar(0));
   Mat<Scalar> z2(sized(t.z2, product(s, columns)), s, columns);
-  z2.noalias() = weight(o.s2_w, s, s, s) * z1;
-  z2 = (z2.colwise() + bias(o.s2_b, s)).cwiseMax(Scalar(0));
+  z2.colwise() = bias(o.s2_b, s);
+  z2.noalias() += weight(o.s2_w, s, s, s) * z1;
+  z2 = z2.cwiseMax(Scalar(0));
   RowVec<Scalar> qv(q, columns);
-  qv.noalias() = weight(o.out_w, 1, s, s) * z2;
-  qv.array() += w[o.out_b];
+  qv.setConstant(w[o.out_b]);
+  qv.noalias() += weight(o.out_w, 1, s, s) * z2;
   if (chosen != nullptr) {
     for (int b = 0; b < sets; ++b) {
       if (t.chosen[static_cast<std::size_t>(b)] < 0) q[b] = Scalar(0);
