@@ -23,3 +23,8 @@ target_link_libraries(bench_scaling PRIVATE uavsim_model uavsim_warnings)
 # Which hash map indexes hashed Q-tables (docs/performance.md).
 add_executable(bench_hash_index hash_index_bench.cpp)
 target_link_libraries(bench_hash_index PRIVATE uavsim_model absl::flat_hash_map benchmark::benchmark uavsim_warnings)
+
+# The Double DQN training step and the acting forward pass of uavsim_nn (scripts/bench --ddqn, against
+# PyTorch in baselines/ddqn_torch.py).
+add_executable(bench_ddqn ddqn_bench.cpp)
+target_link_libraries(bench_ddqn PRIVATE uavsim_nn benchmark::benchmark uavsim_warnings)
