@@ -26,7 +26,7 @@ for f in bin/uavsim include/uavsim/version.hpp "$libdir/cmake/uavsim/uavsimConfi
          "$libdir/cmake/uavsim/uavsimConfigVersion.cmake" "$libdir/pkgconfig/uavsim.pc"; do
   [[ -e "$prefix/$f" ]] || fail "the prefix lacks $f"
 done
-for c in model io sim; do
+for c in model io sim nn; do
   [[ -e "$prefix/$libdir/libuavsim_$c.so" ]] || fail "the prefix lacks $libdir/libuavsim_$c.so"
   [[ -e "$prefix/$libdir/pkgconfig/uavsim-$c.pc" ]] || fail "the prefix lacks $libdir/pkgconfig/uavsim-$c.pc"
 done

@@ -59,6 +59,14 @@ check("model_includes MATCHES \"^${UAVSIM_PREFIX}/include\"" "uavsim::model incl
 get_target_property(model_features uavsim::model INTERFACE_COMPILE_FEATURES)
 check("\"cxx_std_20\" IN_LIST model_features" "uavsim::model does not ask for C++20: ${model_features}")
 
+# The neural networks alone: Eigen, no SimGrid, no model.
+find_package(uavsim ${major}.${minor} CONFIG REQUIRED COMPONENTS nn)
+check("TARGET uavsim::nn" "no uavsim::nn")
+link_closure(uavsim::nn nn_links)
+string(TOLOWER "${nn_links}" nn_links_lower)
+string(REGEX MATCH "simgrid|uavsim::model" leaked "${nn_links_lower}")
+check("NOT leaked" "uavsim::nn links ${leaked}: ${nn_links}")
+
 # Everything: sim brings SimGrid through pkg-config; io keeps Boost and nlohmann-json private.
 find_package(uavsim ${major}.${minor} CONFIG REQUIRED)
 check("TARGET uavsim::io AND TARGET uavsim::sim" "no uavsim::io or uavsim::sim")
