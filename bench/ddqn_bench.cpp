@@ -121,14 +121,19 @@ void BM_DdqnUpdate(benchmark::State& state, nn::Architecture architecture) {
   const auto batches = make_batches(n);
   Trainer trainer(static_cast<int>(state.range(1)), architecture);
   int next = 0;
-  for (int i = 0; i < kWarmupSteps; ++i) trainer.step(batches[static_cast<std::size_t>(next++ % kBatchCount)]);
+  // Warm-up; its second half counts the library's allocations per step (none once warm), apart from
+  // the benchmark library's own.
+  for (int i = 0; i < kWarmupSteps / 2; ++i) trainer.step(batches[static_cast<std::size_t>(next++ % kBatchCount)]);
   const auto before = bench::allocations();
+  for (int i = kWarmupSteps / 2; i < kWarmupSteps; ++i) {
+    trainer.step(batches[static_cast<std::size_t>(next++ % kBatchCount)]);
+  }
+  const auto allocations = static_cast<double>(bench::allocations().count - before.count) / (kWarmupSteps / 2);
   double loss = 0.0;
   for (auto _ : state) loss += trainer.step(batches[static_cast<std::size_t>(next++ % kBatchCount)]).loss;
   benchmark::DoNotOptimize(loss);
-  const auto steps = static_cast<double>(state.iterations());
   state.counters["steps_per_s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["allocs_per_step"] = static_cast<double>(bench::allocations().count - before.count) / steps;
+  state.counters["allocs_per_step"] = allocations;
 }
 
 // Every (architecture, n, workers) case with its own step count: a repetition times the same steps as
@@ -154,6 +159,8 @@ void BM_ActingForward(benchmark::State& state) {
   for (int i = 0; i < globals.size(); ++i) globals[i] = uniform(rng, -1, 1);
   network.q_values(items, globals);  // warm: the scratch memory is allocated once
   const auto before = bench::allocations();
+  for (int i = 0; i < 10; ++i) benchmark::DoNotOptimize(network.q_values(items, globals).data());
+  const auto allocations = static_cast<double>(bench::allocations().count - before.count) / 10;
   for (auto _ : state) {
     const auto q = network.q_values(items, globals);
     int best = 0;
@@ -162,8 +169,7 @@ void BM_ActingForward(benchmark::State& state) {
   }
   state.counters["time_per_decision"] =
       benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.counters["allocs_per_decision"] =
-      static_cast<double>(bench::allocations().count - before.count) / static_cast<double>(state.iterations());
+  state.counters["allocs_per_decision"] = allocations;
 }
 BENCHMARK(BM_ActingForward)->ArgNames({"n", "attention"})->Args({100, 0})->Args({20, 0})->Args({100, 1})
     ->Unit(benchmark::kMicrosecond);
