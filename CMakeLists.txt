@@ -62,7 +62,9 @@ target_include_directories(uavsim_model PUBLIC
 target_link_libraries(uavsim_model PUBLIC Eigen3::Eigen PRIVATE ${CMAKE_DL_LIBS} absl::flat_hash_map uavsim_warnings)
 
 # The neural networks (a set Q-network on Eigen, Adam, Huber) and the Double DQN update: no SimGrid, nothing
-# of the model but the random generator. Its own symbols only are exported (Eigen's stay inside).
+# of the model but the random generator. Its own symbols only are exported (Eigen's stay inside). Not in the
+# fuzz build, which reads scenarios only.
+if(NOT UAVSIM_FUZZ)
 include(cmake/nn_simd.cmake)
 add_library(uavsim_nn SHARED src/nn/set_batch.cpp src/nn/set_q_network.cpp src/nn/optim.cpp src/nn/init.cpp
   src/nn/worker_pool.cpp src/nn/batch_runner.cpp src/learn/double_q_update.cpp)
@@ -73,6 +75,7 @@ target_compile_options(uavsim_nn PRIVATE ${UAVSIM_NN_SIMD_FLAGS})
 # small products depends on addresses): results independent of the thread count (src/nn/set_q_network.cpp).
 target_compile_definitions(uavsim_nn PRIVATE EIGEN_MAX_ALIGN_BYTES=16 EIGEN_GEMM_TO_COEFFBASED_THRESHOLD=0)
 set_target_properties(uavsim_nn PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+endif()
 
 # Input and output: the scenario reader (Boost.Program_options) and the output writers (nlohmann-json).
 add_library(uavsim_io SHARED src/scenario/scenario_reader.cpp src/output/outputs.cpp src/output/atomic_file.cpp
