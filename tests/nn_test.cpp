@@ -410,6 +410,8 @@ TEST(NnWorkerPool, ChunkBoundsCoverTheBatchInOrder) {
   // Costs 6, 1, 26, 2, 10, 21 (items + 1), 66 in all; the cost before each set is 0, 6, 7, 33, 35, 45, 66:
   // chunk 1 starts at the first set with 22 before it (set 3), chunk 2 at the first with 44 (set 5).
   EXPECT_EQ(bounds, (std::vector<int>{0, 3, 5, 6}));
+  nn::chunk_bounds(std::vector<int>{0}, {}, 2, bounds);  // no set
+  EXPECT_EQ(bounds, (std::vector<int>{0, 0, 0}));
   nn::chunk_bounds(offsets, {}, 10, bounds);  // more chunks than sets: some are empty
   EXPECT_EQ(bounds.back(), 6);
   EXPECT_TRUE(std::is_sorted(bounds.begin(), bounds.end()));

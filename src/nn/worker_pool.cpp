@@ -5,6 +5,7 @@
 
 #include "uavsim/nn/worker_pool.hpp"
 
+#include <stdexcept>
 #include <string>
 
 #include "uavsim/common/errors.hpp"
@@ -95,7 +96,15 @@ void chunk_bounds(std::span<const int> offsets, std::span<const int> other_offse
                   std::vector<int>& bounds) {
   if (chunk_count < 1) throw InputError("chunk count " + std::to_string(chunk_count) + ", must be >= 1");
   const int sets = offsets.empty() ? 0 : static_cast<int>(offsets.size()) - 1;
+  if (sets == 0) {
+    bounds.assign(static_cast<std::size_t>(chunk_count) + 1, 0);
+    return;
+  }
   const bool other = !other_offsets.empty();
+  if (other && other_offsets.size() != offsets.size()) {
+    throw std::invalid_argument("chunk_bounds: " + std::to_string(offsets.size()) + " offsets and " +
+                                std::to_string(other_offsets.size()) + " other offsets");
+  }
   auto cumulative = [&](int b) {  // the cost of sets [0, b)
     std::int64_t cost = static_cast<std::int64_t>(offsets[b] - offsets[0]) + b;
     if (other) cost += other_offsets[b] - other_offsets[0];
