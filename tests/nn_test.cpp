@@ -512,10 +512,13 @@ TEST(DoubleQUpdate, TargetsMatchTheFormulaWithTheNetworksOwnForwards) {
   learn::TransitionBatch<double> batch(2, 1);
   std::vector<nn::RowMatrix<double>> s, next;
   std::vector<nn::Vector<double>> g, next_g;
-  const std::vector<int> sizes{3, 2, 4}, next_sizes{6, 0, 3};  // transition 1 ends in an empty s'
-  const std::vector<int> actions{2, 0, 1};
-  const std::vector<double> rewards{0.5, -1.0, 2.0}, discounts{0.9, 0.9, 0.0};  // transition 2: d = 0
-  for (int b = 0; b < 3; ++b) {
+  // Transition 1 ends in an empty s' with d = 0.9 (no next state: no bootstrap, whatever d), transition 2
+  // has d = 0 and a non-empty s', transition 3 an empty s' with d = 0 (the usual terminal transition).
+  const std::vector<int> sizes{3, 2, 4, 2}, next_sizes{6, 0, 3, 0};
+  const std::vector<int> actions{2, 0, 1, 1};
+  const std::vector<double> rewards{0.5, -1.0, 2.0, -0.25}, discounts{0.9, 0.9, 0.0, 0.0};
+  const int size = 4;
+  for (int b = 0; b < size; ++b) {
     s.push_back(random_items<double>(sizes[b], 2, rng));
     g.push_back(random_vector<double>(1, rng));
     next.push_back(random_items<double>(next_sizes[b], 2, rng));
@@ -524,13 +527,13 @@ TEST(DoubleQUpdate, TargetsMatchTheFormulaWithTheNetworksOwnForwards) {
   }
   nn::WorkerPool pool(2);
   learn::DoubleQUpdate<double> update({}, pool);
-  std::vector<double> q(3), y(3);
-  std::vector<int> a_star(3);
+  std::vector<double> q(size), y(size);
+  std::vector<int> a_star(size);
   update.evaluate(online, target, batch, q, y, a_star);
 
-  std::vector<double> expected_y(3), expected_q(3);
+  std::vector<double> expected_y(size), expected_q(size);
   bool double_differs_from_single = false;
-  for (int b = 0; b < 3; ++b) {
+  for (int b = 0; b < size; ++b) {
     const auto q_s = online.q_values(s[b], g[b]);
     expected_q[b] = q_s[actions[b]];
     if (next_sizes[b] == 0) {
@@ -549,8 +552,10 @@ TEST(DoubleQUpdate, TargetsMatchTheFormulaWithTheNetworksOwnForwards) {
     double_differs_from_single = double_differs_from_single || target_max != q_target_next[best];
   }
   EXPECT_TRUE(double_differs_from_single) << "the batch cannot tell Double DQN from DQN";
-  EXPECT_DOUBLE_EQ(y[2], 2.0);  // d = 0
-  for (int b = 0; b < 3; ++b) {
+  EXPECT_DOUBLE_EQ(y[1], -1.0);   // empty s'
+  EXPECT_DOUBLE_EQ(y[2], 2.0);    // d = 0
+  EXPECT_DOUBLE_EQ(y[3], -0.25);  // empty s', d = 0
+  for (int b = 0; b < size; ++b) {
     EXPECT_NEAR(q[b], expected_q[b], 1e-12) << b;
     EXPECT_NEAR(y[b], expected_y[b], 1e-12) << b;
   }
@@ -564,16 +569,16 @@ TEST(DoubleQUpdate, TargetsMatchTheFormulaWithTheNetworksOwnForwards) {
   const SetQNetwork<double> before = online;
   const auto stats = learner.update(online, target, adam, batch);
   double loss = 0.0, abs_td = 0.0;
-  std::vector<double> dq(3);
-  for (int b = 0; b < 3; ++b) {
-    loss += nn::huber(expected_q[b] - expected_y[b], 1.0) / 3;
-    abs_td += std::abs(expected_q[b] - expected_y[b]) / 3;
-    dq[b] = nn::huber_gradient(expected_q[b] - expected_y[b], 1.0) / 3;
+  std::vector<double> dq(size);
+  for (int b = 0; b < size; ++b) {
+    loss += nn::huber(expected_q[b] - expected_y[b], 1.0) / size;
+    abs_td += std::abs(expected_q[b] - expected_y[b]) / size;
+    dq[b] = nn::huber_gradient(expected_q[b] - expected_y[b], 1.0) / size;
   }
   EXPECT_NEAR(stats.loss, loss, 1e-12);
   EXPECT_NEAR(stats.mean_abs_td_error, abs_td, 1e-12);
   std::vector<double> gradient(before.parameter_count(), 0.0);
-  for (int b = 0; b < 3; ++b) {
+  for (int b = 0; b < size; ++b) {
     nn::SetQTape<double> tape;
     std::vector<double> qb(1);
     nn::SetBatch<double> one(2, 1);
