@@ -32,3 +32,8 @@ target_link_libraries(bench_plan PRIVATE uavsim_model benchmark::benchmark uavsi
 add_executable(bench_plan_quality plan_quality.cpp)
 target_include_directories(bench_plan_quality PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(bench_plan_quality PRIVATE uavsim_model uavsim_warnings)
+
+# The Double DQN training step and the acting forward pass of uavsim_nn (scripts/bench --ddqn, against
+# PyTorch in baselines/ddqn_torch.py).
+add_executable(bench_ddqn ddqn_bench.cpp)
+target_link_libraries(bench_ddqn PRIVATE uavsim_nn benchmark::benchmark uavsim_warnings)
