@@ -49,25 +49,8 @@ file(READ scenarios/paper-scenario1.ini UAVSIM_DEFAULT_SCENARIO)
 configure_file(cmake/default_scenario.hpp.in ${UAVSIM_GENERATED}/default_scenario.hpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS scenarios/paper-scenario1.ini)
 
-# The engine-free model: geometry, energy, revenue, the decision problem, the policies, the tour planner
-# (plan/: ils's iterated local search, on eq. 5 alone), the episode loop, the scenario as data. No SimGrid,
-# no Boost (Abseil's flat_hash_map indexes hashed Q-tables, privately).
-add_library(uavsim_model SHARED
-  src/model/propulsion.cpp src/model/decision_problem.cpp src/model/faults.cpp
-  src/policy/registry.cpp src/policy/q_table.cpp src/policy/greedy.cpp src/policy/random_policy.cpp
-  src/policy/q_learning.cpp src/policy/double_q.cpp src/policy/optimal.cpp src/policy/plugin.cpp
-  src/policy/ddqn/features.cpp
-  src/plan/tour_problem.cpp src/plan/neighbourhoods.cpp src/plan/ils.cpp src/policy/ils_policy.cpp
-  src/run/episode.cpp src/run/training.cpp src/run/mission.cpp src/run/rounds.cpp
-  src/scenario/scenario.cpp)
-target_include_directories(uavsim_model PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${UAVSIM_GENERATED}>)
-target_link_libraries(uavsim_model PUBLIC Eigen3::Eigen PRIVATE ${CMAKE_DL_LIBS} absl::flat_hash_map uavsim_warnings)
-
 # The neural networks (a set Q-network on Eigen, Adam, Huber) and the Double DQN update: no SimGrid, nothing
-# of the model but the random generator. Its own symbols only are exported (Eigen's stay inside). Not in the
-# fuzz build, which reads scenarios only.
-if(NOT UAVSIM_FUZZ)
+# of the model but the random generator. Its own symbols only are exported (Eigen's stay inside).
 include(cmake/nn_simd.cmake)
 add_library(uavsim_nn SHARED src/nn/set_batch.cpp src/nn/set_q_network.cpp src/nn/optim.cpp src/nn/init.cpp
   src/nn/worker_pool.cpp src/nn/batch_runner.cpp src/learn/double_q_update.cpp)
@@ -78,7 +61,30 @@ target_compile_options(uavsim_nn PRIVATE ${UAVSIM_NN_SIMD_FLAGS})
 # small products depends on addresses): results independent of the thread count (src/nn/set_q_network.cpp).
 target_compile_definitions(uavsim_nn PRIVATE EIGEN_MAX_ALIGN_BYTES=16 EIGEN_GEMM_TO_COEFFBASED_THRESHOLD=0)
 set_target_properties(uavsim_nn PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-endif()
+
+# The engine-free model: geometry, energy, revenue, the decision problem, the policies (ddqn on uavsim_nn),
+# the tour planner (plan/: ils's iterated local search, on eq. 5 alone), the episode loop, the scenario as
+# data. No SimGrid, no Boost (Abseil's flat_hash_map indexes hashed Q-tables, privately; nlohmann-json reads
+# ddqn's model files, privately).
+add_library(uavsim_model SHARED
+  src/model/propulsion.cpp src/model/decision_problem.cpp src/model/faults.cpp
+  src/policy/registry.cpp src/policy/q_table.cpp src/policy/greedy.cpp src/policy/random_policy.cpp
+  src/policy/q_learning.cpp src/policy/double_q.cpp src/policy/optimal.cpp src/policy/plugin.cpp
+  src/policy/ddqn/features.cpp src/policy/ddqn/ddqn_model.cpp src/policy/ddqn/learner.cpp
+  src/policy/ddqn/ddqn_policy.cpp src/policy/ddqn/trainer.cpp
+  src/plan/tour_problem.cpp src/plan/neighbourhoods.cpp src/plan/ils.cpp src/policy/ils_policy.cpp
+  src/run/episode.cpp src/run/training.cpp src/run/mission.cpp src/run/rounds.cpp
+  src/scenario/scenario.cpp)
+target_include_directories(uavsim_model PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${UAVSIM_GENERATED}>)
+target_link_libraries(uavsim_model PUBLIC Eigen3::Eigen uavsim_nn
+  PRIVATE ${CMAKE_DL_LIBS} absl::flat_hash_map nlohmann_json::nlohmann_json uavsim_warnings)
+# Where ddqn finds the model shipped with uavsim ([ddqn] model = shipped): next to an installed command,
+# else in this source tree, else in the install prefix it was configured for.
+include(GNUInstallDirs)
+target_compile_definitions(uavsim_model PRIVATE UAVSIM_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
+  UAVSIM_INSTALLED_MODELS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/uavsim/models")
+
 
 # Input and output: the scenario reader (Boost.Program_options: value parsers, the settings schema, INI
 # reading) and the output writers (nlohmann-json). The uavsim command line's parser and help texts
@@ -108,10 +114,10 @@ add_library(uavsim_study STATIC src/study/statistics.cpp src/study/generator.cpp
 target_include_directories(uavsim_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(uavsim_study PUBLIC uavsim_io PRIVATE Boost::headers nlohmann_json::nlohmann_json uavsim_warnings)
 
-# The command line: --plugin loading, the subcommands (sweep, generate), the progress display, the
+# The command line: --plugin loading, the subcommands (sweep, generate, train), the progress display, the
 # SIGINT/SIGTERM monitor.
 add_library(uavsim_cli STATIC src/cli/commands.cpp src/cli/plugins.cpp src/cli/progress.cpp src/cli/interrupt.cpp
-  src/cli/sweep_command.cpp src/cli/generate_command.cpp)
+  src/cli/sweep_command.cpp src/cli/generate_command.cpp src/cli/train_command.cpp)
 target_include_directories(uavsim_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/cli)
 target_link_libraries(uavsim_cli PUBLIC uavsim_study Boost::program_options PRIVATE uavsim_warnings)
 

@@ -2,7 +2,8 @@ find_package(GTest 1.12 REQUIRED)
 include(GoogleTest)
 
 # Unit tests of the model and the policies: no SimGrid engine.
-add_executable(model_tests model_test.cpp policy_test.cpp fault_test.cpp dynamics_model_test.cpp ils_policy_test.cpp)
+add_executable(model_tests model_test.cpp policy_test.cpp fault_test.cpp dynamics_model_test.cpp ils_policy_test.cpp
+  ddqn_test.cpp)
 target_link_libraries(model_tests PRIVATE uavsim_model GTest::gtest_main uavsim_warnings)
 gtest_discover_tests(model_tests DISCOVERY_TIMEOUT 30)
 
@@ -26,7 +27,7 @@ target_compile_definitions(scenario_tests PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_S
 gtest_discover_tests(scenario_tests DISCOVERY_TIMEOUT 30)
 
 # The command end to end: outputs, reproducibility, exit statuses.
-foreach(section basic determinism faults interrupt dynamics scale)
+foreach(section basic determinism faults interrupt dynamics scale learned)
   add_test(NAME cli.${section}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR} ${section})
 endforeach()

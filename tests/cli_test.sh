@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end tests of the uavsim command: outputs, reproducibility, exit statuses, nothing written on
 # failure, faults in the outputs, interruption. Usage: cli_test.sh BUILD/uavsim SOURCE_DIR [SECTION], where
-# SECTION is basic, determinism, faults, interrupt, dynamics or scale (default: all); ctest runs each as its own test.
+# SECTION is basic, determinism, faults, interrupt, dynamics, scale or learned (default: all); ctest runs each as its own test.
 # (Sections are not indented: their here-documents must start at the beginning of the line.)
 set -uo pipefail
 uavsim=$1
@@ -285,7 +285,6 @@ assert policy_in == {"file": sys.argv[2], "version": 2, "transfer": True,
 PY
 fi
 
-finish "CLI"
 
 if section scale; then
 # Any size: 1000 nodes on the paper's density (uavsim generate --nodes=1000 --cells=78), through the
@@ -295,7 +294,8 @@ if section scale; then
 "$uavsim" generate --nodes=1000 --cells=78 --output="$work/g1000.ini" || fail "generate --nodes=1000 --cells=78 exited $?"
 [[ $(grep -c '^node = ' "$work/g1000.ini") -eq 1000 ]] || fail "the generated file lacks 1000 nodes"
 check_bad "uav.battery_j = '254772': node-" "$work/g1000.ini" --policy=greedy
-out=$("$uavsim" "$work/g1000.ini" --policy=greedy --uav.battery_j=1e9 --output="$work/n1000") || fail "1000-node run exited $?"
+"$uavsim" "$work/g1000.ini" --policy=greedy --uav.battery_j=1e9 --output="$work/n1000" || fail "1000-node run exited $?"
+out=$("$uavsim" "$work/g1000.ini" --policy=greedy --uav.battery_j=1e9) || fail "1000-node run to stdout exited $?"
 grep -q '^random-1000-seed-1: 1000 nodes' <<<"$out" || fail "1000-node run: header: $out"
 grep -q ' ... (980 more)$' <<<"$out" || fail "1000-node run: the table's order is not cut short: $out"
 /usr/bin/python3 - "$work/g1000.ini" "$work/n1000" <<'PY' || fail "1000-node run: greedy's tour"
@@ -316,3 +316,72 @@ legs = [row for row in csv.DictReader(open(sys.argv[2] + "/trajectory.csv"))]
 assert len(legs) == 1000 and [int(r["to"]) for r in legs] == order
 PY
 fi
+
+if section learned; then
+# uavsim train, then the model served by --policy=ddqn: files, determinism, the settings check, refusals.
+tiny=(--nodes=5-8 --ddqn.steps=3000 --ddqn.validate_every=1000 --ddqn.learning_starts=200 --ddqn.batch=16
+      --ddqn.encoder_width=16 --ddqn.context_width=16 --ddqn.scorer_width=16 --uav.battery_j=1e12 --quiet)
+train_bad() { local expect=$1; shift; expect_bad "$expect" "$work/bad.json" "$uavsim" train "$@"; }
+train_bad "--nodes=MIN-MAX is required" --model-out="$work/bad.json"
+train_bad "--model-out=FILE is required" --nodes=5-8
+train_bad "--nodes=8-5: must be MIN-MAX with 2 <= MIN <= MAX" --nodes=8-5 --model-out="$work/bad.json"
+train_bad "--nodes=x: not a number" --nodes=x --model-out="$work/bad.json"
+train_bad "ddqn.batch = '0': must be in 1..65536" --nodes=5-8 --ddqn.batch=0 --model-out="$work/bad.json"
+train_bad "ddqn.replay_capacity = '8': must hold at least a batch" --nodes=5-8 --ddqn.replay_capacity=8 --model-out="$work/bad.json"
+train_bad "unrecognised option '--uav.wings=4'" --nodes=5-8 --uav.wings=4 --model-out="$work/bad.json"
+train_bad "--placement=grid: must be mixed, cells or uniform" --nodes=5-8 --placement=grid --model-out="$work/bad.json"
+
+for run in a b; do
+  "$uavsim" train "${tiny[@]}" --seed=3 --model-out="$work/m-$run.json" --output="$work/train-$run" 2>/dev/null ||
+    fail "train $run exited $?"
+done
+cmp -s "$work/m-a.json" "$work/m-b.json" || fail "the same seed gave different models"
+cmp -s "$work/train-a/validation.csv" "$work/train-b/validation.csv" || fail "the same seed gave different validations"
+for f in training.csv validation.csv summary.json checkpoints/best.json checkpoints/last.json; do
+  [[ -s "$work/train-a/$f" ]] || fail "train wrote no $f"
+done
+/usr/bin/python3 - "$work/train-a" "$work/m-a.json" <<'PY' || fail "train's outputs"
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1] + "/training.csv")))
+assert [int(r["step"]) for r in rows] == sorted(int(r["step"]) for r in rows) and len(rows) == 3, rows
+assert 3000 <= int(rows[-1]["step"]) < 3010  # the last episode ends past the 3000th step
+model = json.load(open(sys.argv[2]))
+assert model["format"] == "uavsim-ddqn-model" and model["settings"]["revenue.w1"] == "30"
+assert len(model["parameters"].split()) == model["parameter_count"]
+best = min(float(r["validation_gap"]) for r in rows)
+assert abs(float(model["training"]["validation_gap"]) - best) < 1e-12, (model["training"], best)
+PY
+
+# Served: on the paper's scenario 1 (6 nodes, inside the 5-8 it was trained on), in a run and in the rounds mode.
+"$uavsim" "$source_dir/scenarios/paper-scenario1.ini" --policy=greedy,ddqn --ddqn.model="$work/m-a.json" \
+  --output="$work/served" || fail "serving the model exited $?"
+/usr/bin/python3 - "$work/served/summary.json" "$work/m-a.json" <<'PY' || fail "the served run's summary"
+import json, sys
+summary = json.load(open(sys.argv[1]))
+ddqn = summary["runs"][1]
+assert ddqn["policy"] == "ddqn" and ddqn["episodes"] == 0
+assert sorted(ddqn["evaluation"]["order"]) == [1, 2, 3, 4, 5, 6]
+assert ddqn["policy_info"]["model"] == sys.argv[2], ddqn["policy_info"]
+assert ddqn["policy_info"]["trained.nodes"] == "5-8"
+PY
+"$uavsim" "$source_dir/scenarios/paper-scenario1.ini" --policy=ddqn --ddqn.model="$work/m-a.json" --mission.mode=rounds \
+  --mission.rounds=3 --quiet >/dev/null || fail "ddqn in the rounds mode exited $?"
+
+# A model is found from the scenario file's folder.
+mkdir -p "$work/proj"
+cp "$work/m-a.json" "$work/proj/m.json"
+{ cat "$source_dir/scenarios/paper-scenario1.ini"; printf '\n[ddqn]\nmodel = m.json\n'; } > "$work/proj/s.ini"
+(cd "$work" && "$uavsim" proj/s.ini --policy=ddqn >/dev/null) || fail "a model named relative to its scenario file"
+
+# Settings the model was not trained with: refused in one line, unless transferred, which the summary says.
+check_bad "ddqn.model = '$work/m-a.json': the model was trained with revenue.w1 = 30, this run has 300" \
+  --policy=ddqn --ddqn.model="$work/m-a.json" --revenue.w1=300
+check_bad "ddqn.model = '$work/none.json': $work/none.json: cannot read the model file" --policy=ddqn --ddqn.model="$work/none.json"
+printf '{"format": "something else"}\n' > "$work/not-a-model.json"
+check_bad "not a uavsim ddqn model file" --policy=ddqn --ddqn.model="$work/not-a-model.json"
+"$uavsim" --policy=ddqn --ddqn.model="$work/m-a.json" --revenue.w1=300 --ddqn.transfer=true --output="$work/moved" ||
+  fail "a transferred model exited $?"
+grep -q '"transfer.revenue.w1": "30 -> 300"' "$work/moved/summary.json" || fail "the transfer is not in summary.json"
+fi
+
+finish "CLI"

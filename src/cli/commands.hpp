@@ -1,5 +1,6 @@
 #pragma once
-// uavsim's subcommands: `uavsim sweep ...` (docs/studies.md) and `uavsim generate ...`. Each returns the
+// uavsim's subcommands: `uavsim sweep ...` (docs/studies.md), `uavsim generate ...` and `uavsim train ...`
+// (docs/scaling.md). Each returns the
 // process's exit status: 0 success, 2 bad arguments (one line on stderr), 1 anything else.
 
 #include <boost/program_options.hpp>
@@ -29,5 +30,6 @@ SubcommandLine parse_subcommand_line(const std::vector<std::string>& args,
 
 int sweep_command(const std::vector<std::string>& args);
 int generate_command(const std::vector<std::string>& args);
+int train_command(const std::vector<std::string>& args);
 
 }  // namespace uavsim

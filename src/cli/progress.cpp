@@ -91,7 +91,7 @@ void TrainingProgress::on_episode(const std::string& policy, int done, int total
     bar_.reset();
     policy_ = policy;
     ProgressBar::Style style;
-    style.unit = "episodes";
+    style.unit = unit_;
     style.show_after_s = 1.0;
     bar_.emplace(out_, policy, total, style, clock_);
   }

@@ -62,13 +62,15 @@ class ProgressBar {
 /// for a second.
 class TrainingProgress final : public TrainingMonitor {
  public:
-  explicit TrainingProgress(std::ostream& out, ProgressBar::Clock clock = &ProgressBar::steady_seconds)
-      : out_(out), clock_(std::move(clock)) {}
+  explicit TrainingProgress(std::ostream& out, ProgressBar::Clock clock = &ProgressBar::steady_seconds,
+                            std::string unit = "episodes")
+      : out_(out), clock_(std::move(clock)), unit_(std::move(unit)) {}
   void on_episode(const std::string& policy, int done, int total) override;
 
  private:
   std::ostream& out_;
   ProgressBar::Clock clock_;
+  std::string unit_;  // what the count counts: "episodes", "steps"
   std::string policy_;
   std::optional<ProgressBar> bar_;
 };

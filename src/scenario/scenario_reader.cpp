@@ -143,6 +143,11 @@ Scenario read(const std::string& text, const std::string& source, const std::str
       for (const PolicyOption& option : info->options) {
         const std::string key = section + "." + option.key;
         values[option.key] = vm.count(key) ? vm[key].as<std::string>() : option.default_value;
+        // A file named in the scenario file is found from the file's folder (the command line's, from the
+        // working directory); the default is a keyword, not a path.
+        if (option.path && vm.count(key) && !from_cli.count(key) && values[option.key] != option.default_value) {
+          values[option.key] = relative_to(base_dir, values[option.key]);
+        }
       }
       scenario.policy_options[section] = PolicyOptions(section, std::move(values));
     }

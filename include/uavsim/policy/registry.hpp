@@ -62,6 +62,9 @@ struct PolicyOption {
   std::string key;            ///< "selector"
   std::string default_value;  ///< "random"
   std::string help;           ///< one line
+  /// A file: a relative path given in a scenario file is taken from the file's folder (one given on the
+  /// command line, from the working directory). The default value is never a path (a keyword: "shipped").
+  bool path = false;
 };
 
 /// A registered policy: what --policy=help says of it and how to build it.

@@ -24,8 +24,9 @@ DdqnFeatures::DdqnFeatures(const DecisionProblem& problem) : problem_(problem) {
   neighbours_ = std::min(kNeighbours, n - 1);
   neighbour_.resize(static_cast<std::size_t>(n) * neighbours_);
   neighbour_m_.resize(neighbour_.size());
-  std::vector<int> others(n);
+  std::vector<int> others;
   for (int i = 0; i < n; ++i) {
+    others.resize(n);
     std::iota(others.begin(), others.end(), 0);
     others.erase(others.begin() + i);
     const auto closer = [&](int a, int b) {

@@ -1,0 +1,66 @@
+#pragma once
+// ddqn: a set Q-network (uavsim/nn/set_q_network.hpp) scores every waiting node from that node's features
+// and a summary of the whole state (ddqn/features.hpp), with the same weights for every node, so that one
+// trained network serves any number of nodes and any layout. It picks the best-scoring waiting node
+// (greedy decoding), or, while it explores, a uniformly random waiting node with probability epsilon.
+//
+// In a uavsim run it serves a trained model (`[ddqn] model`, the shipped one by default; `uavsim train`
+// makes others) and does not learn: in the rounds mode it serves each round with the round's priorities,
+// with no retraining. Under `uavsim train` the same class acts for a DdqnLearner, and hands it each step.
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "uavsim/common/rng.hpp"
+#include "uavsim/nn/set_q_network.hpp"
+#include "uavsim/policy/ddqn/features.hpp"
+#include "uavsim/policy/ddqn/learner.hpp"
+#include "uavsim/policy/policy.hpp"
+
+namespace uavsim {
+
+/// Deep Double Q-learning's policy on one layout; registered as "ddqn", options in [ddqn].
+class DdqnPolicy final : public Policy {
+ public:
+  /// Serves `network` (owned) on `problem`; exploration draws come from `rng`, which must outlive it.
+  /// `info` is what info() reports (the model, any transfer of settings).
+  DdqnPolicy(const DecisionProblem& problem, std::unique_ptr<nn::SetQNetwork<float>> network, Rng& rng,
+             std::vector<std::pair<std::string, std::string>> info = {});
+  /// Acts for `learner` on `layout` (kept alive by it), with the learner's online network, and hands it
+  /// every step of the episodes in which it learns.
+  DdqnPolicy(std::shared_ptr<const DdqnLayout> layout, DdqnLearner& learner);
+
+  bool learns() const override { return learner_ != nullptr; }
+  void begin_episode(const EpisodeContext& context) override { epsilon_ = context.epsilon; }
+  int choose(const State& state) override;
+  void learn(const Transition& transition) override;
+  void end_episode() override;
+  std::vector<std::pair<std::string, std::string>> info() const override { return info_; }
+
+  /// The network's Q-value estimates, Q(s, a) / c(s), for every waiting node of `state`, in index order.
+  std::vector<float> q_values(const State& state);
+
+ private:
+  std::shared_ptr<const DdqnLayout> layout_;  // training: the layout, shared with the replay memory
+  const DdqnFeatures* features_;
+  std::unique_ptr<DdqnFeatures> own_features_;  // serving: the features of the problem served
+  std::unique_ptr<nn::SetQNetwork<float>> own_network_;
+  nn::SetQNetwork<float>* network_;
+  DdqnLearner* learner_ = nullptr;
+  Rng* rng_;
+  double epsilon_ = 0.0;
+  std::vector<std::pair<std::string, std::string>> info_;
+  // Scratch, reused from decision to decision.
+  std::vector<int> nodes_;
+  std::vector<float> node_features_;
+  std::vector<float> state_features_;
+};
+
+/// Where the model shipped with uavsim is ([ddqn] model = shipped): next to an installed uavsim
+/// (PREFIX/share/uavsim/models/ddqn.json), or in the source tree it was built from. Throws InputError if
+/// neither exists.
+std::string shipped_ddqn_model_path();
+
+}  // namespace uavsim

@@ -1,0 +1,137 @@
+#pragma once
+// Deep Double Q-learning (van Hasselt, Guez and Silver, AAAI 2016) of a set Q-network over the waiting
+// nodes (uavsim/nn/set_q_network.hpp): experience replay, an online and a target network, and the target
+// r + gamma Q_target(s', argmax_a Q_online(s', a)) (uavsim/learn/double_q_update.hpp), here with N-step
+// returns and per-state value scaling:
+//
+//   the network learns Q~(s, a) = Q(s, a) / c(s), c(s) the state's reward scale (ddqn/features.hpp);
+//   an N-step transition (s_0, a_0, r_0 .. r_{N-1}, s_N) trains on
+//     y = (sum_{k<N} gamma^k r_k) / c(s_0) + gamma^N (c(s_N) / c(s_0)) Q~_target(s_N, argmax_a Q~_online(s_N, a))
+//   which is the Double DQN target of Q divided by c(s_0) (0 for the bootstrap when s_N is terminal).
+//
+// The learner owns the networks, Adam's state, the replay memory and the schedules (epsilon, learning
+// rate); a DdqnPolicy acts for it on one layout at a time and hands it every step. Replay entries keep the
+// layout they came from (shared), and their states; features are computed when a batch is drawn.
+
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <vector>
+
+#include "uavsim/common/rng.hpp"
+#include "uavsim/learn/double_q_update.hpp"
+#include "uavsim/model/decision_problem.hpp"
+#include "uavsim/nn/optim.hpp"
+#include "uavsim/nn/set_q_network.hpp"
+#include "uavsim/nn/worker_pool.hpp"
+#include "uavsim/policy/ddqn/features.hpp"
+
+namespace uavsim {
+
+/// The hyper-parameters of ddqn's learning ([ddqn] keys; defaults in the policy's registration).
+struct DdqnLearningSettings {
+  nn::SetQConfig network;          ///< widths and architecture (the feature sizes are set by the learner)
+  long steps = 200000;             ///< environment steps of training (each a decision in a layout)
+  int batch = 64;                  ///< transitions per update
+  int replay_capacity = 100000;    ///< transitions kept
+  int learning_starts = 2000;      ///< transitions stored before the first update
+  int train_every = 1;             ///< environment steps per update
+  int n_step = 3;                  ///< N of the N-step return
+  double learning_rate = 1e-3;     ///< Adam's at the start
+  double final_learning_rate = 1e-4;  ///< at the end: linear in between
+  double epsilon_start = 1.0;      ///< exploration at the start
+  double epsilon_end = 0.05;       ///< after epsilon_fraction of the steps
+  double epsilon_fraction = 0.2;   ///< of the steps over which epsilon falls linearly
+  double target_tau = 0.01;        ///< Polyak averaging of the target after each update (0: hard updates)
+  int target_period = 1000;        ///< with target_tau = 0: updates between hard copies
+  double huber_delta = 1.0;        ///< the loss's
+  double max_gradient_norm = 10.0; ///< global gradient norm clipped to it
+  int threads = 2;                 ///< worker threads of an update (the results do not depend on them)
+  double gamma = 0.95;             ///< the discount (the scenario's [training] gamma)
+};
+
+/// One problem the learner gathers experience on: the decision problem and its features, kept alive by
+/// the replay entries that refer to it.
+struct DdqnLayout {
+  /// The layout of `config`.
+  explicit DdqnLayout(DecisionProblem::Config config) : problem(std::move(config)), features(problem) {}
+  DecisionProblem problem;  ///< the problem
+  DdqnFeatures features;    ///< its features
+};
+
+/// One transition of the replay memory: an N-step transition of one layout, its return and bootstrap
+/// discount already scaled by c(from).
+struct DdqnReplayEntry {
+  std::shared_ptr<const DdqnLayout> layout;  ///< the layout it was gathered on
+  State from;      ///< s_0
+  int action = 0;  ///< a_0, the node served (0-based)
+  float reward = 0.0f;    ///< (sum_{k<N} gamma^k r_k) / c(s_0)
+  float discount = 0.0f;  ///< gamma^N c(s_N) / c(s_0); 0 when s_N is terminal
+  State to;        ///< s_N
+};
+
+/// Deep Double Q-learning with replay, N-step returns and per-state value scaling.
+class DdqnLearner {
+ public:
+  /// A learner with networks initialised from `rng` (which it keeps: every draw of training comes from it).
+  DdqnLearner(const DdqnLearningSettings& settings, Rng& rng);
+
+  const DdqnLearningSettings& settings() const { return settings_; }  ///< as constructed, widths completed
+  nn::SetQNetwork<float>& online() { return online_; }                 ///< the network being learned
+  const nn::SetQNetwork<float>& online() const { return online_; }     ///< read-only
+  Rng& rng() { return rng_; }                                          ///< the learner's generator
+
+  /// The exploration rate at the current step.
+  double epsilon() const;
+  /// The learning rate at the current step.
+  double learning_rate() const;
+
+  /// A step taken in `layout`: from `from`, node `action` earned `revenue` and led to `to`. Stores the
+  /// N-step transitions it completes, and updates the network every train_every steps once enough are stored.
+  void observe(const std::shared_ptr<const DdqnLayout>& layout, const State& from, int action, double revenue,
+               const State& to);
+  /// The episode ended (its last step was observed): the pending steps become shorter transitions.
+  void end_episode();
+
+  long steps() const { return steps_; }      ///< environment steps observed
+  long updates() const { return updates_; }  ///< network updates made
+  std::size_t stored() const { return replay_.size(); }  ///< transitions in the replay memory
+  /// The replay memory, in storage order (a ring: once full, the oldest entries are overwritten).
+  const std::vector<DdqnReplayEntry>& replay() const { return replay_; }
+  /// Mean loss of the updates since the last call (NaN if none), and resets it.
+  double take_mean_loss();
+
+ private:
+  struct Pending {
+    State from;
+    int action;
+    double revenue;
+    double scale;  // c(from)
+  };
+  void store(const State& to, bool terminal_flush);
+  void update();
+
+  DdqnLearningSettings settings_;
+  Rng& rng_;
+  nn::SetQNetwork<float> online_;
+  nn::SetQNetwork<float> target_;
+  nn::Adam<float> adam_;
+  nn::WorkerPool pool_;
+  learn::DoubleQUpdate<float> update_;
+  learn::TransitionBatch<float> batch_;
+
+  std::shared_ptr<const DdqnLayout> layout_;  // of the pending steps
+  std::deque<Pending> pending_;               // the current episode's last steps, not yet N-step transitions
+  std::vector<DdqnReplayEntry> replay_;       // a ring of replay_capacity entries
+  std::size_t replay_next_ = 0;
+  long steps_ = 0;
+  long updates_ = 0;
+  double loss_sum_ = 0.0;
+  long loss_count_ = 0;
+  // Scratch of feature computation for a batch.
+  std::vector<int> nodes_;
+  std::vector<float> node_features_;
+  std::vector<float> state_features_;
+};
+
+}  // namespace uavsim

@@ -1,0 +1,269 @@
+// uavsim train: trains a ddqn model on generated layouts (policy/ddqn/trainer.hpp) and writes its file.
+//
+//   uavsim train --nodes=MIN-MAX [SCENARIO.ini] [--cells=auto|C] [--cell-size-m=M] [--placement=mixed|cells|uniform]
+//                [--priorities=LOW-HIGH] [--key=value ...] [--seed=S] [--time-limit-s=T] --model-out=FILE
+//                [--output=DIR] [--quiet]
+//
+// Every layout is drawn as `uavsim generate` draws one, over the base scenario (SCENARIO.ini, or the
+// embedded paper scenario 1) with its keys and the command line's (--revenue.w1=300, --uav.speed_mps=8,
+// the [ddqn] learning keys such as --ddqn.steps=50000): only the nodes change.
+
+#include <charconv>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "commands.hpp"
+#include "interrupt.hpp"
+#include "progress.hpp"
+#include "study/generator.hpp"
+#include "uavsim/common/errors.hpp"
+#include "uavsim/common/text.hpp"
+#include "uavsim/output/atomic_file.hpp"
+#include "uavsim/policy/ddqn/ddqn_policy.hpp"
+#include "uavsim/policy/ddqn/trainer.hpp"
+#include "uavsim/run/monitor_chain.hpp"
+#include "uavsim/scenario/scenario_reader.hpp"
+
+namespace uavsim {
+
+namespace po = boost::program_options;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: uavsim train --nodes=MIN-MAX [SCENARIO.ini] [--cells=auto|C] [--cell-size-m=M]\n"
+    "                    [--placement=mixed|cells|uniform] [--priorities=LOW-HIGH] [--key=value ...] [--seed=S]\n"
+    "                    [--time-limit-s=T] --model-out=FILE [--output=DIR] [--quiet]\n\n"
+    "Trains a ddqn (Deep Double Q-learning over a set Q-network) in the engine-free model on layouts drawn\n"
+    "afresh for each episode: MIN..MAX nodes (log-uniformly), on the cell centres or anywhere in a square field\n"
+    "of the paper's density (--cells=auto: ceil(sqrt(6 n)) cells of 50 m a side), priorities LOW..HIGH, the\n"
+    "UAV at (0, 0), every other setting from SCENARIO.ini (default: the paper's scenario 1) and the --key=value\n"
+    "scenario keys, the [ddqn] learning keys among them (uavsim --help lists them). Writes the model with the\n"
+    "lowest gap to ils on its validation layouts to FILE; with --output, also training.csv (the learning\n"
+    "curve), validation.csv, summary.json and checkpoints/{best,last}.json at each validation. The same\n"
+    "arguments and seed give the same model, unless --time-limit-s cuts training short.\n\n";
+
+po::options_description train_options() {
+  po::options_description o("Training options");
+  o.add_options()("nodes", po::value<std::string>(), "MIN-MAX or N: nodes of the layouts (required)")(
+      "cells", po::value<std::string>(), "auto or C: cells a side of the square grid [auto: ceil(sqrt(6 n))]")(
+      "cell-size-m", po::value<std::string>(), "M: cell side in metres [50]")(
+      "placement", po::value<std::string>(), "mixed, cells or uniform: where nodes go [mixed: half each]")(
+      "priorities", po::value<std::string>(), "LOW-HIGH or P: the priorities drawn [1-4]")(
+      "seed", po::value<std::string>(), "S: seed of the networks, layouts and exploration [1]")(
+      "time-limit-s", po::value<std::string>(), "T: stop training after T s of wall-clock time [none]")(
+      "model-out", po::value<std::string>(), "FILE: where to write the model (required)")(
+      "output", po::value<std::string>(), "DIR: the learning curve, validation, summary and checkpoints")(
+      "scenario", po::value<std::string>(), "the base scenario file (also the first positional argument)")(
+      "quiet", "no progress bar")("help", "this help");
+  return o;
+}
+
+template <class Number>
+Number number(const std::string& option, const std::string& text) {
+  Number value{};
+  auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size()) {
+    throw InputError("--" + option + "=" + text + ": not a number");
+  }
+  return value;
+}
+
+std::pair<int, int> range(const std::string& option, const std::string& text) {
+  const auto dash = text.find('-');
+  const int low = number<int>(option, text.substr(0, dash));
+  const int high = dash == std::string::npos ? low : number<int>(option, text.substr(dash + 1));
+  return {low, high};
+}
+
+/// The [ddqn] learning keys of `scenario` (their defaults filled in by the reader).
+DdqnLearningSettings learning_settings(const Scenario& scenario) {
+  const PolicyOptions& o = scenario.policy_options.at("ddqn");
+  DdqnLearningSettings s;
+  s.network.architecture = o.choice("architecture", {"pooled", "attention"}) == "pooled" ? nn::Architecture::pooled
+                                                                                        : nn::Architecture::attention;
+  s.network.encoder_width = static_cast<int>(o.integer("encoder_width", 1, 4096));
+  s.network.context_width = static_cast<int>(o.integer("context_width", 1, 4096));
+  s.network.scorer_width = static_cast<int>(o.integer("scorer_width", 1, 4096));
+  s.steps = o.integer("steps", 1, 1000000000);
+  s.batch = static_cast<int>(o.integer("batch", 1, 65536));
+  s.replay_capacity = static_cast<int>(o.integer("replay_capacity", 1, 100000000));
+  s.learning_starts = static_cast<int>(o.integer("learning_starts", 0, 100000000));
+  s.train_every = static_cast<int>(o.integer("train_every", 1, 1000000));
+  s.n_step = static_cast<int>(o.integer("n_step", 1, 1000));
+  s.learning_rate = o.real("learning_rate", 1e-9, 1.0);
+  s.final_learning_rate = o.real("final_learning_rate", 1e-9, 1.0);
+  s.epsilon_start = o.real("epsilon_start", 0.0, 1.0);
+  s.epsilon_end = o.real("epsilon_end", 0.0, 1.0);
+  s.epsilon_fraction = o.real("epsilon_fraction", 0.0, 1.0);
+  s.target_tau = o.real("target_tau", 0.0, 1.0);
+  s.target_period = static_cast<int>(o.integer("target_period", 1, 100000000));
+  s.huber_delta = o.real("huber_delta", 1e-9, 1e9);
+  s.max_gradient_norm = o.real("max_gradient_norm", 1e-9, 1e9);
+  s.threads = static_cast<int>(o.integer("threads", 1, 256));
+  s.gamma = scenario.training.learning.gamma;
+  if (s.replay_capacity < s.batch) {
+    throw SettingError("ddqn.replay_capacity", std::to_string(s.replay_capacity),
+                       "must hold at least a batch (ddqn.batch = " + std::to_string(s.batch) + ")");
+  }
+  return s;
+}
+
+std::string csv_number(double v) { return std::isnan(v) ? "nan" : shortest_text(v); }
+
+}  // namespace
+
+int train_command(const std::vector<std::string>& args) {
+  SettingSources sources;
+  try {
+    for (const std::string& a : args) {
+      if (a == "--help") {
+        std::cout << kUsage << train_options();
+        return 0;
+      }
+    }
+    po::positional_options_description positional;
+    positional.add("scenario", 1);
+    const SubcommandLine line = parse_subcommand_line(args, train_options(), positional);
+    const po::variables_map& vm = line.options;
+    if (!vm.count("nodes")) throw InputError("--nodes=MIN-MAX is required");
+    if (!vm.count("model-out")) throw InputError("--model-out=FILE is required");
+    const std::string model_out = vm["model-out"].as<std::string>();
+    if (model_out.empty()) throw InputError("--model-out needs a file name");
+    if (fs::is_directory(model_out)) throw InputError("--model-out=" + model_out + ": is a directory");
+    const fs::path model_dir = fs::path(model_out).has_parent_path() ? fs::path(model_out).parent_path() : fs::path(".");
+    check_output_dir(model_dir, "--model-out=" + model_out);
+    const std::string output = vm.count("output") ? vm["output"].as<std::string>() : std::string();
+    if (!output.empty()) check_output_dir(output, "--output=" + output);
+
+    // The base scenario, with the command line's scenario keys.
+    std::vector<std::string> overrides;
+    for (const std::string& arg : line.pass_through) overrides.push_back(arg.substr(2));
+    Scenario base;
+    if (vm.count("scenario")) {
+      const std::string path = vm["scenario"].as<std::string>();
+      std::ifstream file(path);
+      if (!file) throw InputError(path + ": cannot read scenario file");
+      base = read_scenario(file, path, overrides, &sources);
+    } else {
+      std::istringstream text(default_scenario_text());
+      base = read_scenario(text, "the embedded paper scenario 1", overrides, &sources);
+    }
+
+    DdqnTrainingPlan plan;
+    plan.learning = learning_settings(base);
+    std::tie(plan.min_nodes, plan.max_nodes) = range("nodes", vm["nodes"].as<std::string>());
+    if (plan.min_nodes < 2 || plan.max_nodes < plan.min_nodes) {
+      throw InputError("--nodes=" + vm["nodes"].as<std::string>() + ": must be MIN-MAX with 2 <= MIN <= MAX");
+    }
+    if (vm.count("seed")) plan.seed = number<std::uint64_t>("seed", vm["seed"].as<std::string>());
+    if (vm.count("time-limit-s")) {
+      plan.time_limit_s = number<double>("time-limit-s", vm["time-limit-s"].as<std::string>());
+      if (!(plan.time_limit_s > 0.0)) throw InputError("--time-limit-s=" + vm["time-limit-s"].as<std::string>() + ": must be > 0");
+    }
+    const PolicyOptions& ddqn = base.policy_options.at("ddqn");
+    plan.validate_every = ddqn.integer("validate_every", 1, 1000000000);
+    plan.validation_seeds = static_cast<int>(ddqn.integer("validation_seeds", 1, 100));
+    const std::string placement = vm.count("placement") ? vm["placement"].as<std::string>() : "mixed";
+    if (placement == "mixed") {
+      plan.placement = LayoutPlacement::mixed;
+    } else if (placement == "cells") {
+      plan.placement = LayoutPlacement::cells;
+    } else if (placement == "uniform") {
+      plan.placement = LayoutPlacement::uniform;
+    } else {
+      throw InputError("--placement=" + placement + ": must be mixed, cells or uniform");
+    }
+    GeneratorSpec spec;
+    const std::string cells = vm.count("cells") ? vm["cells"].as<std::string>() : "auto";
+    const int fixed_cells = cells == "auto" ? 0 : number<int>("cells", cells);
+    if (vm.count("cell-size-m")) spec.cell_size_m = number<double>("cell-size-m", vm["cell-size-m"].as<std::string>());
+    if (vm.count("priorities")) std::tie(spec.min_priority, spec.max_priority) = range("priorities", vm["priorities"].as<std::string>());
+    plan.layout = [base, spec, fixed_cells](int nodes, std::uint64_t seed, bool on_cells) {
+      GeneratorSpec s = spec;
+      s.nodes = nodes;
+      s.cells_x = s.cells_y = fixed_cells > 0 ? fixed_cells : cells_per_side_for(nodes);
+      s.placement = on_cells ? Placement::cells : Placement::uniform;
+      s.seed = seed;
+      Scenario scenario = base;
+      scenario.nodes = generate_nodes(s);
+      return problem_config(scenario);
+    };
+    // Every layout is checked once before training: the generator's and the decision problem's errors.
+    for (int n : {plan.min_nodes, plan.max_nodes}) {
+      const DecisionProblem check(plan.layout(n, 1, true));
+      (void)check;
+    }
+
+    DdqnTrainer trainer(plan);
+    MonitorChain monitors;
+    TrainingProgress progress(std::cerr, &ProgressBar::steady_seconds, "steps");
+    if (progress_wanted(vm.count("quiet") > 0)) monitors.add(progress);
+    InterruptMonitor interrupt;
+    monitors.add(interrupt);
+
+    std::string curve = "step,episodes,updates,epsilon,learning_rate,loss,mean_return,validation_gap,wall_s\n";
+    const fs::path dir(output);
+    if (!output.empty()) fs::create_directories(dir / "checkpoints");
+    const DdqnModel model = trainer.train(
+        &monitors,
+        [&](const DdqnTrainingRow& r) {
+          curve += std::to_string(r.step) + "," + std::to_string(r.episodes) + "," + std::to_string(r.updates) + "," +
+                   csv_number(r.epsilon) + "," + csv_number(r.learning_rate) + "," + csv_number(r.loss) + "," +
+                   csv_number(r.mean_return) + "," + csv_number(r.validation_gap) + "," + csv_number(r.wall_s) + "\n";
+          if (!output.empty()) write_file_atomically(dir / "training.csv", curve);
+        },
+        [&](const DdqnModel& best, const DdqnModel& last) {
+          if (output.empty()) return;
+          write_file_atomically(dir / "checkpoints" / "best.json", ddqn_model_text(best));
+          write_file_atomically(dir / "checkpoints" / "last.json", ddqn_model_text(last));
+        });
+    write_file_atomically(model_out, ddqn_model_text(model));
+
+    if (!output.empty()) {
+      const DdqnValidation& v = trainer.validation();
+      nn::SetQNetwork<float> network(model.network);
+      network.set_parameters(model.parameters);
+      std::string validation = "layout,nodes,reference_return,greedy_return,ddqn_return,greedy_gap,ddqn_gap\n";
+      for (std::size_t i = 0; i < v.layouts.size(); ++i) {
+        const DecisionProblem& problem = v.layouts[i]->problem;
+        Rng unused(0);
+        DdqnPolicy policy(problem, std::make_unique<nn::SetQNetwork<float>>(network), unused);
+        const double ddqn_return = greedy_episode_return(policy, problem, plan.learning.gamma);
+        const double reference = v.reference_return[i];
+        validation += std::to_string(i + 1) + "," + std::to_string(problem.node_count()) + "," + csv_number(reference) +
+                      "," + csv_number(v.greedy_return[i]) + "," + csv_number(ddqn_return) + "," +
+                      csv_number((reference - v.greedy_return[i]) / std::abs(reference)) + "," +
+                      csv_number((reference - ddqn_return) / std::abs(reference)) + "\n";
+      }
+      write_file_atomically(dir / "validation.csv", validation);
+      const nlohmann::json summary = {{"model", model_out},
+                                      {"parameters", model.parameters.size()},
+                                      {"interrupted", InterruptMonitor::exit_status() != 0},
+                                      {"stopped_early", trainer.stopped_early()},
+                                      {"settings", model.settings},
+                                      {"training", model.training}};
+      write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
+    }
+    std::cerr << "uavsim train: " << model_out << ": " << model.parameters.size() << " parameters, "
+              << model.training.at("steps_done") << " steps, validation gap to ils "
+              << format_text("%.2f%%", 100.0 * std::stod(model.training.at("validation_gap"))) << " (greedy "
+              << format_text("%.2f%%", 100.0 * trainer.validation().greedy_gap) << ")\n";
+    return InterruptMonitor::exit_status();
+  } catch (const SettingError& e) {
+    std::cerr << "uavsim train: " << sources.describe(e) << "\n";
+    return 2;
+  } catch (const InputError& e) {
+    std::cerr << "uavsim train: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "uavsim train: error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace uavsim

@@ -1,0 +1,138 @@
+#include "uavsim/policy/ddqn/learner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "uavsim/common/errors.hpp"
+
+namespace uavsim {
+
+namespace {
+
+DdqnLearningSettings completed(DdqnLearningSettings settings) {
+  settings.network.item_features = DdqnFeatures::kNodeFeatures;
+  settings.network.global_features = DdqnFeatures::kStateFeatures;
+  settings.network.validate();
+  return settings;
+}
+
+nn::AdamConfig adam_config(const DdqnLearningSettings& settings) {
+  nn::AdamConfig config;
+  config.learning_rate = settings.learning_rate;
+  return config;
+}
+
+learn::DoubleQConfig update_config(const DdqnLearningSettings& settings) {
+  learn::DoubleQConfig config;
+  config.huber_delta = settings.huber_delta;
+  config.max_gradient_norm = settings.max_gradient_norm;
+  return config;
+}
+
+}  // namespace
+
+DdqnLearner::DdqnLearner(const DdqnLearningSettings& settings, Rng& rng)
+    : settings_(completed(settings)), rng_(rng), online_(settings_.network, rng), target_(online_),
+      adam_(online_.parameter_count(), adam_config(settings_)), pool_(settings_.threads),
+      update_(update_config(settings_), pool_),
+      batch_(DdqnFeatures::kNodeFeatures, DdqnFeatures::kStateFeatures) {
+  if (settings_.batch < 1 || settings_.replay_capacity < settings_.batch || settings_.n_step < 1 ||
+      settings_.train_every < 1 || settings_.steps < 1) {
+    throw InputError("ddqn: batch, replay capacity (>= batch), n_step, train_every and steps must be >= 1");
+  }
+  replay_.reserve(static_cast<std::size_t>(std::min(settings_.replay_capacity, 1 << 20)));
+}
+
+double DdqnLearner::epsilon() const {
+  const double fall_steps = settings_.epsilon_fraction * static_cast<double>(settings_.steps);
+  if (fall_steps <= 0.0 || steps_ >= fall_steps) return settings_.epsilon_end;
+  return settings_.epsilon_start + (settings_.epsilon_end - settings_.epsilon_start) * (steps_ / fall_steps);
+}
+
+double DdqnLearner::learning_rate() const {
+  const double progress = std::min(1.0, static_cast<double>(steps_) / static_cast<double>(settings_.steps));
+  return settings_.learning_rate + (settings_.final_learning_rate - settings_.learning_rate) * progress;
+}
+
+void DdqnLearner::observe(const std::shared_ptr<const DdqnLayout>& layout, const State& from, int action,
+                          double revenue, const State& to) {
+  if (layout != layout_) {
+    pending_.clear();  // a new layout without end_episode(): the steps of the old one go unstored
+    layout_ = layout;
+  }
+  pending_.push_back(Pending{from, action, revenue, layout->features.reward_scale(from)});
+  ++steps_;
+  const bool terminal = DecisionProblem::is_terminal(to);
+  if (terminal) {
+    while (!pending_.empty()) store(to, true);
+  } else if (static_cast<int>(pending_.size()) == settings_.n_step) {
+    store(to, false);
+  }
+  if (static_cast<int>(replay_.size()) >= std::max(settings_.learning_starts, settings_.batch) &&
+      steps_ % settings_.train_every == 0) {
+    update();
+  }
+}
+
+void DdqnLearner::end_episode() {
+  pending_.clear();  // its last step was terminal (observe() flushed) or the episode was cut short
+}
+
+void DdqnLearner::store(const State& to, bool terminal_flush) {
+  // The oldest pending step's N-step transition: its return over the pending steps, bootstrapped at `to`.
+  const Pending& first = pending_.front();
+  double discounted = 0.0;
+  double discount = 1.0;
+  for (const Pending& p : pending_) {
+    discounted += discount * p.revenue;
+    discount *= settings_.gamma;
+  }
+  DdqnReplayEntry entry{layout_, first.from, first.action, static_cast<float>(discounted / first.scale),
+              terminal_flush ? 0.0f
+                             : static_cast<float>(discount * layout_->features.reward_scale(to) / first.scale),
+              to};
+  if (static_cast<int>(replay_.size()) < settings_.replay_capacity) {
+    replay_.push_back(std::move(entry));
+  } else {
+    replay_[replay_next_] = std::move(entry);
+    replay_next_ = (replay_next_ + 1) % replay_.size();
+  }
+  pending_.pop_front();
+}
+
+void DdqnLearner::update() {
+  batch_.clear();
+  const auto count = static_cast<std::uint32_t>(replay_.size());
+  for (int b = 0; b < settings_.batch; ++b) {
+    const DdqnReplayEntry& e = replay_[rng_.below(count)];
+    const DdqnFeatures& features = e.layout->features;
+    features.compute(e.from, nodes_, node_features_, state_features_);
+    const int action = static_cast<int>(std::lower_bound(nodes_.begin(), nodes_.end(), e.action) - nodes_.begin());
+    batch_.states.add_set(node_features_, state_features_);
+    features.compute(e.to, nodes_, node_features_, state_features_);
+    batch_.next_states.add_set(node_features_, state_features_);
+    batch_.actions.push_back(action);
+    batch_.rewards.push_back(e.reward);
+    batch_.discounts.push_back(e.discount);
+  }
+  adam_.set_learning_rate(learning_rate());
+  const learn::UpdateStats stats = update_.update(online_, target_, adam_, batch_);
+  ++updates_;
+  loss_sum_ += stats.loss;
+  ++loss_count_;
+  if (settings_.target_tau > 0.0) {
+    learn::DoubleQUpdate<float>::polyak_update(target_, online_, static_cast<float>(settings_.target_tau));
+  } else if (updates_ % settings_.target_period == 0) {
+    learn::DoubleQUpdate<float>::hard_update(target_, online_);
+  }
+}
+
+double DdqnLearner::take_mean_loss() {
+  const double mean = loss_count_ == 0 ? std::numeric_limits<double>::quiet_NaN() : loss_sum_ / loss_count_;
+  loss_sum_ = 0.0;
+  loss_count_ = 0;
+  return mean;
+}
+
+}  // namespace uavsim

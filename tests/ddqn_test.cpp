@@ -1,0 +1,263 @@
+// ddqn: its features by hand, its N-step transitions by hand, the model file, the settings check, and
+// training: deterministic for a seed, and better than the network it started from. Engine-free; the
+// trainings here run for seconds.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include "test_support.hpp"
+#include "uavsim/common/errors.hpp"
+#include "uavsim/policy/ddqn/ddqn_model.hpp"
+#include "uavsim/policy/ddqn/ddqn_policy.hpp"
+#include "uavsim/policy/ddqn/features.hpp"
+#include "uavsim/policy/ddqn/learner.hpp"
+#include "uavsim/policy/ddqn/trainer.hpp"
+#include "uavsim/policy/registry.hpp"
+
+using namespace uavsim;
+
+namespace {
+
+/// Three nodes: (30, 40) priority 3, (30, 0) priority 1, (0, 80) priority 4; the UAV at (0, 0).
+DecisionProblem::Config three_nodes() {
+  DecisionProblem::Config c;
+  c.nodes = {{{30.0, 40.0}, 3, {}}, {{30.0, 0.0}, 1, {}}, {{0.0, 80.0}, 4, {}}};
+  return c;
+}
+
+/// A layout generator for training: n nodes on the cells of a grid of the paper's density.
+DecisionProblem::Config grid(int nodes, std::uint64_t seed, bool) {
+  Rng rng(seed);
+  int cells = 1;
+  while (cells * cells < 6 * nodes) ++cells;
+  DecisionProblem::Config c = test::random_grid_problem(rng, nodes, cells);
+  c.uav_battery.capacity_j = 1e12;
+  return c;
+}
+
+DdqnTrainingPlan small_plan(long steps, std::uint64_t seed) {
+  DdqnTrainingPlan plan;
+  plan.learning.steps = steps;
+  plan.learning.learning_starts = 200;
+  plan.learning.replay_capacity = 5000;
+  plan.learning.batch = 16;
+  plan.learning.network.encoder_width = 16;
+  plan.learning.network.context_width = 16;
+  plan.learning.network.scorer_width = 16;
+  plan.learning.epsilon_fraction = 0.3;
+  plan.min_nodes = 5;
+  plan.max_nodes = 8;
+  plan.placement = LayoutPlacement::cells;
+  plan.layout = grid;
+  plan.validate_every = steps / 2;
+  plan.validation_seeds = 3;
+  plan.seed = seed;
+  return plan;
+}
+
+}  // namespace
+
+// The features of the initial state, worked out from the layout: the bounding box of the nodes and the
+// start is 30 x 80 m, so L = sqrt(2400 / 3) = 28.28 m and S = sqrt(2400) = 48.99 m.
+TEST(DdqnFeatures, ByHandOnThreeNodes) {
+  const DecisionProblem p(three_nodes());
+  const DdqnFeatures features(p);
+  const double L = std::sqrt(2400.0 / 3.0);
+  const double S = std::sqrt(2400.0);
+  EXPECT_DOUBLE_EQ(features.spacing_m(), L);
+  EXPECT_DOUBLE_EQ(features.side_m(), S);
+  std::vector<int> nodes;
+  std::vector<float> f;
+  std::vector<float> g;
+  const State s = p.initial_state();
+  const double scale = features.compute(s, nodes, f, g);
+  // c(s) = w2 P T + w3 P(V) T + 4 w1, P = 8, T = L / 5.
+  const double T = L / 5.0;
+  EXPECT_NEAR(scale, 7.5 * 8 * T + 0.1 * p.flight_power_w() * T + 4 * 30.0, 1e-6);
+  ASSERT_EQ(nodes, (std::vector<int>{0, 1, 2}));
+  ASSERT_EQ(f.size(), 3u * DdqnFeatures::kNodeFeatures);
+  const float* n1 = f.data();                                    // node-1 at (30, 40): 50 m away
+  const float* n2 = f.data() + DdqnFeatures::kNodeFeatures;      // node-2 at (30, 0): 30 m, the nearest
+  EXPECT_NEAR(n1[0], 50.0 / L, 1e-6);
+  EXPECT_NEAR(n1[1], 0.75, 1e-7);
+  // R of serving node-1 first: 30 * 3 - 7.5 * (1 + 4) * 10 s - 0.1 * P(V) * 10 s.
+  EXPECT_NEAR(n1[2], (90.0 - 375.0 - p.flight_power_w()) / scale, 1e-6);
+  EXPECT_NEAR(n1[4], 30.0 / S, 1e-6);
+  EXPECT_NEAR(n1[5], 40.0 / S, 1e-6);
+  EXPECT_NEAR(n1[7], 40.0 / L, 1e-6);  // its nearest neighbour, node-2, 40 m away
+  EXPECT_EQ(n1[10], 0.0f);
+  EXPECT_EQ(n2[10], 1.0f);
+  EXPECT_NEAR(n1[11], 50.0 / 30.0 - 1.0, 1e-6);
+  // Around node-2: node-1 (sp 3) 40 m and node-3 (sp 4) 85.44 m away.
+  EXPECT_NEAR(n2[9], (3 * std::exp(-40.0 / L) + 4 * std::exp(-std::hypot(30.0, 80.0) / L)) / 4.0, 1e-6);
+  // The state: 3 of 3 waiting, mean priority 8 / 3, centre of priority at (120 / 8, 440 / 8).
+  EXPECT_NEAR(g[0], 1.0, 1e-7);
+  EXPECT_NEAR(g[1], 8.0 / 12.0, 1e-7);
+  EXPECT_NEAR(g[3], std::hypot(120.0 / 8, 440.0 / 8) / S, 1e-6);
+  EXPECT_NEAR(g[5], 1.0 / 3.0, 1e-7);
+  // After node-2: two waiting.
+  features.compute(p.next_state(s, 1), nodes, f, g);
+  EXPECT_EQ(nodes, (std::vector<int>{0, 2}));
+  EXPECT_NEAR(f[0], 40.0 / L, 1e-6);
+}
+
+// N = 2: the transitions of a three-step episode, by hand from the revenues and c(s).
+TEST(DdqnLearner, StoresNStepTransitionsScaledByTheStatesRewardScale) {
+  auto layout = std::make_shared<const DdqnLayout>(three_nodes());
+  DdqnLearningSettings settings;
+  settings.n_step = 2;
+  settings.learning_starts = 1000;  // no update: only the memory is looked at
+  settings.network.encoder_width = settings.network.context_width = settings.network.scorer_width = 8;
+  Rng rng(1);
+  DdqnLearner learner(settings, rng);
+  const DecisionProblem& p = layout->problem;
+  const State s0 = p.initial_state();
+  const State s1 = p.next_state(s0, 1);
+  const State s2 = p.next_state(s1, 0);
+  const State s3 = p.next_state(s2, 2);
+  const double r0 = p.step(s0, 1).revenue, r1 = p.step(s1, 0).revenue, r2 = p.step(s2, 2).revenue;
+  learner.observe(layout, s0, 1, r0, s1);
+  EXPECT_EQ(learner.stored(), 0u);  // one step: not yet an N-step transition
+  learner.observe(layout, s1, 0, r1, s2);
+  learner.observe(layout, s2, 2, r2, s3);
+  learner.end_episode();
+  ASSERT_EQ(learner.stored(), 3u);
+  const auto& replay = learner.replay();
+  const double c0 = layout->features.reward_scale(s0);
+  const double c1 = layout->features.reward_scale(s1);
+  const double c2 = layout->features.reward_scale(s2);
+  EXPECT_EQ(replay[0].action, 1);
+  EXPECT_NEAR(replay[0].reward, (r0 + 0.95 * r1) / c0, 1e-6);
+  EXPECT_NEAR(replay[0].discount, 0.95 * 0.95 * c2 / c0, 1e-6);
+  EXPECT_EQ(replay[0].to.location, s2.location);
+  // The last two end at the terminal state: no bootstrap.
+  EXPECT_NEAR(replay[1].reward, (r1 + 0.95 * r2) / c1, 1e-5);
+  EXPECT_EQ(replay[1].discount, 0.0f);
+  EXPECT_NEAR(replay[2].reward, r2 / c2, 1e-6);
+  EXPECT_EQ(replay[2].discount, 0.0f);
+  EXPECT_TRUE(DecisionProblem::is_terminal(replay[2].to));
+}
+
+TEST(DdqnModel, FileRoundTripAndItsChecks) {
+  nn::SetQConfig config;
+  config.item_features = DdqnFeatures::kNodeFeatures;
+  config.global_features = DdqnFeatures::kStateFeatures;
+  config.encoder_width = config.context_width = config.scorer_width = 8;
+  Rng rng(3);
+  const nn::SetQNetwork<float> network(config, rng);
+  DdqnModel model;
+  model.network = config;
+  model.parameters.assign(network.parameters().begin(), network.parameters().end());
+  model.settings = ddqn_settings_of(DecisionProblem(three_nodes()), 0.95);
+  model.training = {{"nodes", "5-8"}};
+  const std::string text = ddqn_model_text(model);
+  const DdqnModel back = parse_ddqn_model(text, "m.json");
+  EXPECT_EQ(back.network, config);
+  EXPECT_EQ(back.parameters, model.parameters);  // float shortest text round-trips exactly
+  EXPECT_EQ(back.settings, model.settings);
+  EXPECT_EQ(back.settings.at("revenue.w2"), "7.5");
+  EXPECT_EQ(ddqn_model_text(back), text);
+
+  auto error = [](const std::string& t) {
+    try {
+      parse_ddqn_model(t, "m.json");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  auto replaced = [&](const std::string& from, const std::string& to) {  // the last occurrence of `from`
+    std::string t = text;
+    t.replace(t.rfind(from), from.size(), to);
+    return t;
+  };
+  EXPECT_EQ(error("{}").rfind("m.json: not a uavsim ddqn model file", 0), 0u);
+  EXPECT_NE(error(replaced("\"version\": 1", "\"version\": 9")).find("model file version 9"), std::string::npos);
+  EXPECT_NE(error(replaced("\"node\": 12", "\"node\": 11")).find("feature layout"), std::string::npos);
+  EXPECT_NE(error(replaced("\"parameters\": \"", "\"parameters\": \"1 ")).find("parameters; its network has"),
+            std::string::npos);
+  EXPECT_NE(error("not json").find("not a JSON file"), std::string::npos);
+
+  // A run's settings against the model's.
+  DecisionProblem::Config other = three_nodes();
+  other.weights.w1 = 300.0;
+  const auto mismatch = ddqn_settings_mismatch(model.settings, ddqn_settings_of(DecisionProblem(other), 0.9));
+  ASSERT_EQ(mismatch.size(), 2u);
+  EXPECT_EQ(mismatch[0], std::make_tuple(std::string("revenue.w1"), std::string("30"), std::string("300")));
+  EXPECT_EQ(mismatch[1], std::make_tuple(std::string("training.gamma"), std::string("0.95"), std::string("0.9")));
+}
+
+TEST(DdqnPolicy, RefusesAMismatchUnlessTransferredAndSaysSo) {
+  nn::SetQConfig config;
+  config.item_features = DdqnFeatures::kNodeFeatures;
+  config.global_features = DdqnFeatures::kStateFeatures;
+  config.encoder_width = config.context_width = config.scorer_width = 8;
+  Rng rng(3);
+  const nn::SetQNetwork<float> network(config, rng);
+  DdqnModel model;
+  model.network = config;
+  model.parameters.assign(network.parameters().begin(), network.parameters().end());
+  model.settings = ddqn_settings_of(DecisionProblem(three_nodes()), 0.95);
+  const std::string path = ::testing::TempDir() + "uavsim-ddqn-model.json";
+  {
+    std::ofstream out(path);
+    out << ddqn_model_text(model);
+  }
+  DecisionProblem::Config faster = three_nodes();
+  faster.speed_mps = 8.0;
+  const DecisionProblem p(faster);
+  LearningParams learning;
+  const PolicyInfo& info = PolicyRegistry::global().at("ddqn");
+  auto options = [&](const std::string& transfer) {
+    std::map<std::string, std::string> values;
+    for (const PolicyOption& o : info.options) values[o.key] = o.default_value;
+    values["model"] = path;
+    values["transfer"] = transfer;
+    return PolicyOptions("ddqn", values);
+  };
+  try {
+    info.make(PolicyContext{p, learning, options("false"), rng});
+    ADD_FAILURE() << "a model trained at 5 m/s served at 8 m/s";
+  } catch (const SettingError& e) {
+    EXPECT_EQ(e.key(), "ddqn.model");
+    EXPECT_NE(std::string(e.what()).find("trained with uav.speed_mps = 5, this run has 8"), std::string::npos) << e.what();
+  }
+  const auto policy = info.make(PolicyContext{p, learning, options("true"), rng});
+  const auto said = policy->info();
+  EXPECT_NE(std::find(said.begin(), said.end(), std::pair<std::string, std::string>{"transfer.uav.speed_mps", "5 -> 8"}),
+            said.end());
+  // It serves: a waiting node at every decision, every node once.
+  State s = p.initial_state();
+  policy->begin_episode({});
+  for (int k = 0; k < 3; ++k) {
+    const int node = policy->choose(s);
+    ASSERT_TRUE(DecisionProblem::is_waiting(s, node));
+    s = p.next_state(s, node);
+  }
+  EXPECT_TRUE(DecisionProblem::is_terminal(s));
+}
+
+// A few seconds of training on 5-8-node grids: the same seed gives the same model, bit for bit, and the
+// trained network decodes better tours on the validation layouts than the one it started from.
+TEST(DdqnTrainer, DeterministicAndLearns) {
+  DdqnTrainer trainer(small_plan(6000, 7));
+  Rng rng = Rng::for_stream(7, "ddqn-train");  // the trainer's own stream: its initial network
+  DdqnLearningSettings settings = small_plan(6000, 7).learning;
+  DdqnLearner untrained(settings, rng);
+  const double before = trainer.validation_gap(untrained.online());
+  const DdqnModel model = trainer.train(nullptr, {}, {});
+  nn::SetQNetwork<float> trained(model.network);
+  trained.set_parameters(model.parameters);
+  const double after = trainer.validation_gap(trained);
+  EXPECT_LT(after, before);
+  EXPECT_LT(after, 0.5 * before) << "before " << before << ", after " << after;
+  EXPECT_EQ(std::stod(model.training.at("validation_gap")), after);
+
+  DdqnTrainer again(small_plan(6000, 7));
+  EXPECT_EQ(ddqn_model_text(again.train(nullptr, {}, {})), ddqn_model_text(model));
+  DdqnTrainer other(small_plan(6000, 8));
+  EXPECT_NE(other.train(nullptr, {}, {}).parameters, model.parameters);
+}
