@@ -58,3 +58,8 @@ foreach(pc uavsim-model uavsim-io uavsim-sim uavsim-nn uavsim)
   configure_file(cmake/${pc}.pc.in ${CMAKE_CURRENT_BINARY_DIR}/pkgconfig/${pc}.pc @ONLY)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pkgconfig/${pc}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 endforeach()
+
+# The ddqn model shipped with uavsim ([ddqn] model = shipped), with its training curve.
+if(EXISTS ${PROJECT_SOURCE_DIR}/models/ddqn.json)
+  install(FILES ${PROJECT_SOURCE_DIR}/models/ddqn.json DESTINATION ${CMAKE_INSTALL_DATADIR}/uavsim/models)
+endif()

@@ -40,7 +40,7 @@ cmp -s "$work/source-headers" "$work/installed-headers" ||
 step "the installed command runs from the prefix alone"
 [[ $("$prefix/bin/uavsim" --version) == "uavsim $version" ]] || fail "installed uavsim --version: $("$prefix/bin/uavsim" --version 2>&1)"
 ldd "$prefix/bin/uavsim" | grep libuavsim_ > "$work/ldd"
-[[ $(wc -l < "$work/ldd") -eq 3 ]] || fail "installed uavsim does not load the three libraries: $(cat "$work/ldd")"
+[[ $(wc -l < "$work/ldd") -eq 4 ]] || fail "installed uavsim does not load the four libraries: $(cat "$work/ldd")"
 while read -r _ _ path _; do
   [[ $(realpath "$path") == "$(realpath "$prefix/$libdir")"/* ]] || fail "installed uavsim loads $path, outside the prefix"
 done < "$work/ldd"

@@ -26,7 +26,7 @@ enum class LayoutPlacement { cells, uniform, mixed };
 struct DdqnTrainingPlan {
   DdqnLearningSettings learning;  ///< the learner's hyper-parameters
   int min_nodes = 10;             ///< layouts of min_nodes .. max_nodes nodes, drawn log-uniformly
-  int max_nodes = 200;
+  int max_nodes = 200;            ///< the largest layouts
   LayoutPlacement placement = LayoutPlacement::mixed;  ///< mixed: cells or uniform, half and half
   /// The problem of a layout of `nodes` nodes drawn from `seed`, placed on cell centres (`on_cells`) or
   /// anywhere in the field: the generator's, with every other setting from the scenario.
