@@ -44,6 +44,8 @@ a, b = (json.load(open(p)) for p in sys.argv[1:3])
 for s in (a, b):
     for run in s["runs"]:
         run["training"].pop("wall_s")
+        run["evaluation"].pop("decisions_wall_s")
+        run["evaluation"].pop("first_decision_wall_s")
 assert a == b, "summaries differ beyond wall_s"
 assert a["scenario"] == "paper-scenario-2" and a["seed"] == 1
 assert [r["policy"] for r in a["runs"]] == ["greedy", "double-q", "optimal"]
@@ -106,7 +108,8 @@ if section determinism; then
 same_outputs() {  # DIR_A DIR_B
   local f
   for f in episodes.csv trajectory.csv; do cmp -s "$1/$f" "$2/$f" || return 1; done
-  cmp -s <(grep -v '"wall_s"' "$1/summary.json") <(grep -v '"wall_s"' "$2/summary.json")
+  cmp -s <(grep -Ev '"(wall_s|decisions_wall_s|first_decision_wall_s)"' "$1/summary.json") \
+    <(grep -Ev '"(wall_s|decisions_wall_s|first_decision_wall_s)"' "$2/summary.json")
 }
 configs=(
   "paper-scenario1.ini --policy=greedy,double-q,q-learning,random,optimal"

@@ -152,6 +152,8 @@ nlohmann::json node_end_json(const NodeReading& n) {
 
 nlohmann::json evaluation_json(const Scenario& scenario, const Evaluation& e) {
   const nlohmann::json failures = failures_json(e.legs);
+  double decisions_s = 0.0;
+  for (const LegRecord& leg : e.legs) decisions_s += leg.decision_wall_s;
   return {{"order", nodes_json(e.order)},
           {"served", static_cast<int>(e.order.size() - failures.size())},
           {"failures", failures},
@@ -161,7 +163,10 @@ nlohmann::json evaluation_json(const Scenario& scenario, const Evaluation& e) {
           {"distance_m", e.totals.distance_m},
           {"duration_s", e.totals.duration_s},
           {"service_delay_s", values_json(e.service_delay_s)},
-          {"mean_delay_s_by_priority", mean_delay_by_priority(e.service_delay_s, scenario_priorities(scenario))}};
+          {"mean_delay_s_by_priority", mean_delay_by_priority(e.service_delay_s, scenario_priorities(scenario))},
+          // Wall-clock time of the policy's decisions (its first one: a planner's plan), not reproducible.
+          {"decisions_wall_s", decisions_s},
+          {"first_decision_wall_s", e.legs.empty() ? 0.0 : e.legs.front().decision_wall_s}};
 }
 
 /// What --policy-in loaded: the file, its version, whether it was a transfer, and each setting that differs

@@ -1,5 +1,6 @@
 #include "uavsim/run/episode.hpp"
 
+#include <chrono>
 #include <string>
 #include <utility>
 
@@ -25,7 +26,11 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
   double discount = 1.0;
   policy.begin_episode(context);
   while (!DecisionProblem::is_terminal(state)) {
+    // Recorded episodes (evaluations, rounds) time each decision; training episodes are not slowed by it.
+    const auto choose_start = record_legs ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
     const int node = policy.choose(state);
+    const double decision_wall_s =
+        record_legs ? std::chrono::duration<double>(std::chrono::steady_clock::now() - choose_start).count() : 0.0;
     if (node < 0 || node >= n_ || !DecisionProblem::is_waiting(state, node)) {
       throw InputError("policy chose node " + std::to_string(node + 1) + ", which is not waiting to be served");
     }
@@ -67,6 +72,7 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
       leg.failure = visit.failure;
       leg.battery_swaps = visit.battery_swaps;
       leg.uploaded_bytes = visit.uploaded_bytes;
+      leg.decision_wall_s = decision_wall_s;
     }
     std::swap(state, next);
   }

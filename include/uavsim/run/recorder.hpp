@@ -32,6 +32,7 @@ struct LegRecord {
   ServiceFailure failure = ServiceFailure::none;  ///< none: served; else why the UAV gave up (a failed step)
   int battery_swaps = 0;        ///< 1: the UAV first flew home to swap its battery (counted in the leg)
   double uploaded_bytes = 0.0;  ///< data the node uploaded
+  double decision_wall_s = 0.0;  ///< wall-clock time the policy took to choose this node (not reproducible)
 };
 
 /// Totals of one episode.
