@@ -85,8 +85,8 @@ TEST(DdqnFeatures, ByHandOnThreeNodes) {
   EXPECT_NEAR(n1[1], 0.75, 1e-7);
   // R of serving node-1 first: 30 * 3 - 7.5 * (1 + 4) * 10 s - 0.1 * P(V) * 10 s.
   EXPECT_NEAR(n1[2], (90.0 - 375.0 - p.flight_power_w()) / scale, 1e-6);
-  EXPECT_NEAR(n1[4], 30.0 / S, 1e-6);
-  EXPECT_NEAR(n1[5], 40.0 / S, 1e-6);
+  EXPECT_NEAR(n1[4], 30.0 / 50.0, 1e-6);  // its direction from the UAV
+  EXPECT_NEAR(n1[5], 40.0 / 50.0, 1e-6);
   EXPECT_NEAR(n1[7], 40.0 / L, 1e-6);  // its nearest neighbour, node-2, 40 m away
   EXPECT_EQ(n1[10], 0.0f);
   EXPECT_EQ(n2[10], 1.0f);
@@ -96,7 +96,9 @@ TEST(DdqnFeatures, ByHandOnThreeNodes) {
   // The state: 3 of 3 waiting, mean priority 8 / 3, centre of priority at (120 / 8, 440 / 8).
   EXPECT_NEAR(g[0], 1.0, 1e-7);
   EXPECT_NEAR(g[1], 8.0 / 12.0, 1e-7);
+  EXPECT_NEAR(g[2], 3.0 / 60.0, 1e-7);  // K = 3 / (1 - 0.95) = 60
   EXPECT_NEAR(g[3], std::hypot(120.0 / 8, 440.0 / 8) / S, 1e-6);
+  EXPECT_NEAR(g[4], std::hypot(120.0 / 8, 440.0 / 8) / L / 60.0, 1e-6);
   EXPECT_NEAR(g[5], 1.0 / 3.0, 1e-7);
   // After node-2: two waiting.
   features.compute(p.next_state(s, 1), nodes, f, g);
@@ -139,6 +141,35 @@ TEST(DdqnLearner, StoresNStepTransitionsScaledByTheStatesRewardScale) {
   EXPECT_NEAR(replay[2].reward, r2 / c2, 1e-6);
   EXPECT_EQ(replay[2].discount, 0.0f);
   EXPECT_TRUE(DecisionProblem::is_terminal(replay[2].to));
+}
+
+// An episode cut short (max_episode_steps) with nodes still waiting: its last steps bootstrap on the last
+// state, as a time limit should, instead of ending there as a terminal state would.
+TEST(DdqnLearner, AnEpisodeCutShortBootstraps) {
+  auto layout = std::make_shared<const DdqnLayout>(three_nodes());
+  DdqnLearningSettings settings;
+  settings.n_step = 3;
+  settings.learning_starts = 1000;
+  settings.network.encoder_width = settings.network.context_width = settings.network.scorer_width = 8;
+  Rng rng(1);
+  DdqnLearner learner(settings, rng);
+  const DecisionProblem& p = layout->problem;
+  const State s0 = p.initial_state();
+  const State s1 = p.next_state(s0, 1);
+  const State s2 = p.next_state(s1, 0);
+  const double r0 = p.step(s0, 1).revenue, r1 = p.step(s1, 0).revenue;
+  learner.observe(layout, s0, 1, r0, s1);
+  learner.observe(layout, s1, 0, r1, s2);
+  learner.end_episode();  // node-3 still waits
+  ASSERT_EQ(learner.stored(), 2u);
+  const double c0 = layout->features.reward_scale(s0);
+  const double c1 = layout->features.reward_scale(s1);
+  const double c2 = layout->features.reward_scale(s2);
+  EXPECT_NEAR(learner.replay()[0].reward, (r0 + 0.95 * r1) / c0, 1e-6);
+  EXPECT_NEAR(learner.replay()[0].discount, 0.95 * 0.95 * c2 / c0, 1e-6);
+  EXPECT_NEAR(learner.replay()[1].reward, r1 / c1, 1e-6);
+  EXPECT_NEAR(learner.replay()[1].discount, 0.95 * c2 / c1, 1e-6);
+  EXPECT_EQ(learner.replay()[1].to.location, s2.location);
 }
 
 TEST(DdqnModel, FileRoundTripAndItsChecks) {
@@ -257,7 +288,7 @@ TEST(DdqnTrainer, DeterministicAndLearns) {
   EXPECT_EQ(std::stod(model.training.at("validation_gap")), after);
 
   DdqnTrainer again(small_plan(6000, 7));
-  EXPECT_EQ(ddqn_model_text(again.train(nullptr, {}, {})), ddqn_model_text(model));
+  EXPECT_TRUE(ddqn_model_text(again.train(nullptr, {}, {})) == ddqn_model_text(model)) << "the same seed, another model";
   DdqnTrainer other(small_plan(6000, 8));
   EXPECT_NE(other.train(nullptr, {}, {}).parameters, model.parameters);
 }

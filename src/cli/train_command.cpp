@@ -95,6 +95,7 @@ DdqnLearningSettings learning_settings(const Scenario& scenario) {
   s.learning_starts = static_cast<int>(o.integer("learning_starts", 0, 100000000));
   s.train_every = static_cast<int>(o.integer("train_every", 1, 1000000));
   s.n_step = static_cast<int>(o.integer("n_step", 1, 1000));
+  s.max_episode_steps = static_cast<int>(o.integer("max_episode_steps", 0, 100000000));
   s.learning_rate = o.real("learning_rate", 1e-9, 1.0);
   s.final_learning_rate = o.real("final_learning_rate", 1e-9, 1.0);
   s.epsilon_start = o.real("epsilon_start", 0.0, 1.0);
@@ -232,7 +233,7 @@ int train_command(const std::vector<std::string>& args) {
       for (std::size_t i = 0; i < v.layouts.size(); ++i) {
         const DecisionProblem& problem = v.layouts[i]->problem;
         Rng unused(0);
-        DdqnPolicy policy(problem, std::make_unique<nn::SetQNetwork<float>>(network), unused);
+        DdqnPolicy policy(problem, std::make_unique<nn::SetQNetwork<float>>(network), unused, plan.learning.gamma);
         const double ddqn_return = greedy_episode_return(policy, problem, plan.learning.gamma);
         const double reference = v.reference_return[i];
         validation += std::to_string(i + 1) + "," + std::to_string(problem.node_count()) + "," + csv_number(reference) +

@@ -11,8 +11,6 @@
 
 #include "uavsim/nn/optim.hpp"
 
-#include <Eigen/Core>
-
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -66,13 +64,23 @@ void Adam<Scalar>::step(std::span<Scalar> parameters, std::span<const Scalar> gr
   const auto root_correction = static_cast<Scalar>(1.0 / std::sqrt(1.0 - std::pow(config_.beta2, t)));
   const auto beta1 = static_cast<Scalar>(config_.beta1), beta2 = static_cast<Scalar>(config_.beta2);
   const auto eps = static_cast<Scalar>(config_.epsilon);
-  const auto n = static_cast<Eigen::Index>(m_.size());
-  using Array = Eigen::Array<Scalar, Eigen::Dynamic, 1>;
-  Eigen::Map<Array> theta(parameters.data(), n), m(m_.data(), n), v(v_.data(), n);
-  const Eigen::Map<const Array> grad(gradient.data(), n);
-  m = beta1 * m + (Scalar(1) - beta1) * grad;
-  v = beta2 * v + (Scalar(1) - beta2) * grad.square();
-  theta -= step_size * m / (v.sqrt() * root_correction + eps);
+  // A plain loop, not Eigen: Eigen splits a loop over a heap vector into scalar and SIMD parts by its
+  // address, and its SIMD part fuses multiply-adds that the scalar part rounds twice, so that the same
+  // numbers at another address (a second training in one process) would give other bits. Every operation
+  // here is correctly rounded element by element, whichever way the compiler vectorises it.
+  const Scalar one_minus_beta1 = Scalar(1) - beta1, one_minus_beta2 = Scalar(1) - beta2;
+  Scalar* theta = parameters.data();
+  Scalar* m = m_.data();
+  Scalar* v = v_.data();
+  const Scalar* grad = gradient.data();
+  for (std::size_t i = 0; i < m_.size(); ++i) {
+    const Scalar g = grad[i];
+    const Scalar mi = beta1 * m[i] + one_minus_beta1 * g;
+    const Scalar vi = beta2 * v[i] + one_minus_beta2 * (g * g);
+    m[i] = mi;
+    v[i] = vi;
+    theta[i] -= step_size * mi / (std::sqrt(vi) * root_correction + eps);
+  }
 }
 
 template <typename Scalar>

@@ -303,9 +303,10 @@ void SetQNetwork<Scalar>::blend_from(const SetQNetwork& other, Scalar tau) {
   if (!(tau >= Scalar(0) && tau <= Scalar(1))) {
     throw std::invalid_argument("set Q-network: Polyak tau = " + std::to_string(tau) + ", must be in [0, 1]");
   }
-  const auto n = static_cast<Eigen::Index>(parameters_.size());
-  Vec<Scalar> mine(parameters_.data(), n);
-  mine = tau * CVec<Scalar>(other.parameters_.data(), n) + (Scalar(1) - tau) * mine;
+  // A plain loop over the flat vector, not Eigen: the bits must not depend on where the heap put it (see
+  // Adam::step).
+  const Scalar keep = Scalar(1) - tau;
+  for (std::size_t i = 0; i < parameters_.size(); ++i) parameters_[i] = tau * other.parameters_[i] + keep * parameters_[i];
 }
 
 template <typename Scalar>

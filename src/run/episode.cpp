@@ -25,7 +25,8 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
   state = initial;  // the priority vectors keep their storage from the previous episode
   double discount = 1.0;
   policy.begin_episode(context);
-  while (!DecisionProblem::is_terminal(state)) {
+  while (!DecisionProblem::is_terminal(state) &&
+         (context.max_decisions <= 0 || out.totals.decisions < context.max_decisions)) {
     // Recorded episodes (evaluations, rounds) time each decision; training episodes are not slowed by it.
     const auto choose_start = record_legs ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
     const int node = policy.choose(state);

@@ -17,6 +17,7 @@ struct EpisodeContext {
   int episode = 0;        ///< 1-based training episode; 0 for the evaluation round
   double epsilon = 0.0;   ///< exploration rate for this episode, in [0, 1]
   bool learning = false;  ///< whether learn() follows each choose() in this episode
+  int max_decisions = 0;  ///< the episode ends after this many decisions even if nodes wait (0: it never is cut)
 };
 
 /// One step of experience: in `from`, serving node `action` earned `revenue` and led to `to`.

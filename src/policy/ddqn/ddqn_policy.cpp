@@ -13,8 +13,8 @@
 namespace uavsim {
 
 DdqnPolicy::DdqnPolicy(const DecisionProblem& problem, std::unique_ptr<nn::SetQNetwork<float>> network, Rng& rng,
-                       std::vector<std::pair<std::string, std::string>> info)
-    : own_features_(std::make_unique<DdqnFeatures>(problem)), own_network_(std::move(network)),
+                       double gamma, std::vector<std::pair<std::string, std::string>> info)
+    : own_features_(std::make_unique<DdqnFeatures>(problem, gamma)), own_network_(std::move(network)),
       network_(own_network_.get()), rng_(&rng), info_(std::move(info)) {
   features_ = own_features_.get();
   if (network_ == nullptr) throw InputError("ddqn: no network to serve");
@@ -98,7 +98,7 @@ std::unique_ptr<Policy> make_ddqn(const PolicyContext& c) {
   for (const auto& [key, saved, run] : mismatches) info.emplace_back("transfer." + key, saved + " -> " + run);
   auto network = std::make_unique<nn::SetQNetwork<float>>(model.network);
   network->set_parameters(model.parameters);
-  return std::make_unique<DdqnPolicy>(c.problem, std::move(network), c.rng, std::move(info));
+  return std::make_unique<DdqnPolicy>(c.problem, std::move(network), c.rng, c.learning.gamma, std::move(info));
 }
 
 /// [ddqn]'s keys: serving (model, transfer), then learning (read by uavsim train), their defaults from
@@ -123,6 +123,8 @@ std::vector<PolicyOption> ddqn_options() {
       {"learning_starts", integer(d.learning_starts), "uavsim train: transitions stored before the first update"},
       {"train_every", integer(d.train_every), "uavsim train: environment steps per update"},
       {"n_step", integer(d.n_step), "uavsim train: N of the N-step return"},
+      {"max_episode_steps", integer(d.max_episode_steps),
+       "uavsim train: training episodes end after this many steps, bootstrapping (0: when every node is served)"},
       {"learning_rate", shortest_text(d.learning_rate), "uavsim train: Adam's learning rate at the start"},
       {"final_learning_rate", shortest_text(d.final_learning_rate), "uavsim train: ... at the end (linear in between)"},
       {"epsilon_start", shortest_text(d.epsilon_start), "uavsim train: exploration at the start"},

@@ -6,7 +6,8 @@
 
 namespace uavsim {
 
-DdqnFeatures::DdqnFeatures(const DecisionProblem& problem) : problem_(problem) {
+DdqnFeatures::DdqnFeatures(const DecisionProblem& problem, double gamma)
+    : problem_(problem), horizon_(gamma < 1.0 ? 3.0 / (1.0 - gamma) : 1e9) {
   const int n = problem.node_count();
   // The bounding box of the nodes and the start; never thinner than a metre, so that a line of nodes
   // still has an area.
@@ -24,6 +25,8 @@ DdqnFeatures::DdqnFeatures(const DecisionProblem& problem) : problem_(problem) {
   neighbours_ = std::min(kNeighbours, n - 1);
   neighbour_.resize(static_cast<std::size_t>(n) * neighbours_);
   neighbour_m_.resize(neighbour_.size());
+  close_weight_.resize(neighbour_.size());
+  around_weight_.resize(neighbour_.size());
   std::vector<int> others;
   for (int i = 0; i < n; ++i) {
     others.resize(n);
@@ -37,7 +40,10 @@ DdqnFeatures::DdqnFeatures(const DecisionProblem& problem) : problem_(problem) {
     std::partial_sort(others.begin(), others.begin() + neighbours_, others.end(), closer);
     for (int k = 0; k < neighbours_; ++k) {
       neighbour_[static_cast<std::size_t>(i) * neighbours_ + k] = others[k];
-      neighbour_m_[static_cast<std::size_t>(i) * neighbours_ + k] = problem.distance_m(i + 1, others[k]);
+      const double d_m = problem.distance_m(i + 1, others[k]);
+      neighbour_m_[static_cast<std::size_t>(i) * neighbours_ + k] = d_m;
+      close_weight_[static_cast<std::size_t>(i) * neighbours_ + k] = std::exp(-2.0 * d_m / spacing_m_);
+      around_weight_[static_cast<std::size_t>(i) * neighbours_ + k] = std::exp(-d_m / spacing_m_);
     }
   }
 }
@@ -82,20 +88,20 @@ double DdqnFeatures::compute(const State& state, std::vector<int>& nodes, std::v
     double nearest_neighbour_m = 4.0 * spacing_m_;
     double close = 0.0;
     double around = 0.0;
+    const std::size_t row_k = static_cast<std::size_t>(i) * neighbours_;
     for (int k = 0; k < neighbours_; ++k) {
-      const int j = neighbour_[static_cast<std::size_t>(i) * neighbours_ + k];
+      const int j = neighbour_[row_k + k];
       if (!DecisionProblem::is_waiting(state, j)) continue;
-      const double d_ij = neighbour_m_[static_cast<std::size_t>(i) * neighbours_ + k];
-      nearest_neighbour_m = std::min(nearest_neighbour_m, d_ij);
-      close += state.priority[j] * std::exp(-2.0 * d_ij / spacing_m_);
-      around += state.priority[j] * std::exp(-d_ij / spacing_m_);
+      nearest_neighbour_m = std::min(nearest_neighbour_m, neighbour_m_[row_k + k]);
+      close += state.priority[j] * close_weight_[row_k + k];
+      around += state.priority[j] * around_weight_[row_k + k];
     }
     f[0] = static_cast<float>(d_m / spacing_m_);
     f[1] = static_cast<float>(state.priority[i] / 4.0);
     f[2] = static_cast<float>(step.revenue / scale);
     f[3] = static_cast<float>(step.leg.hover_s / time_scale_s_);
-    f[4] = static_cast<float>((at.x() - uav.x()) / side_m_);
-    f[5] = static_cast<float>((at.y() - uav.y()) / side_m_);
+    f[4] = static_cast<float>(d_m > 0.0 ? (at.x() - uav.x()) / d_m : 0.0);
+    f[5] = static_cast<float>(d_m > 0.0 ? (at.y() - uav.y()) / d_m : 0.0);
     f[6] = static_cast<float>(distance_m(at, centre) / side_m_);
     f[7] = static_cast<float>(nearest_neighbour_m / spacing_m_);
     f[8] = static_cast<float>(close / 4.0);
@@ -105,9 +111,9 @@ double DdqnFeatures::compute(const State& state, std::vector<int>& nodes, std::v
   }
   state_features[0] = static_cast<float>(static_cast<double>(waiting) / problem_.node_count());
   state_features[1] = static_cast<float>(state.priority_sum / (4.0 * waiting));
-  state_features[2] = static_cast<float>(std::log1p(waiting) / std::log(1001.0));
+  state_features[2] = static_cast<float>(std::min<double>(waiting, horizon_) / horizon_);
   state_features[3] = static_cast<float>(distance_m(uav, centre) / side_m_);
-  state_features[4] = static_cast<float>(1.0 / std::sqrt(waiting));
+  state_features[4] = static_cast<float>(std::min(distance_m(uav, centre) / spacing_m_, horizon_) / horizon_);
   state_features[5] = static_cast<float>(static_cast<double>(top_priority) / waiting);
   return scale;
 }

@@ -62,6 +62,7 @@ void DdqnLearner::observe(const std::shared_ptr<const DdqnLayout>& layout, const
     layout_ = layout;
   }
   pending_.push_back(Pending{from, action, revenue, layout->features.reward_scale(from)});
+  last_to_ = to;
   ++steps_;
   const bool terminal = DecisionProblem::is_terminal(to);
   if (terminal) {
@@ -76,7 +77,8 @@ void DdqnLearner::observe(const std::shared_ptr<const DdqnLayout>& layout, const
 }
 
 void DdqnLearner::end_episode() {
-  pending_.clear();  // its last step was terminal (observe() flushed) or the episode was cut short
+  // After a terminal step observe() has flushed everything; cut short, the last steps bootstrap.
+  while (!pending_.empty()) store(last_to_, false);
 }
 
 void DdqnLearner::store(const State& to, bool terminal_flush) {

@@ -65,7 +65,7 @@ DdqnTrainer::DdqnTrainer(DdqnTrainingPlan plan) : plan_(std::move(plan)) {
     for (bool on_cells : placements) {
       for (int s = 0; s < plan_.validation_seeds; ++s) {
         const std::uint64_t seed = 0x5eed0000ull + 1000ull * nodes + 10ull * s + (on_cells ? 0 : 5);
-        auto layout = std::make_shared<const DdqnLayout>(plan_.layout(nodes, seed, on_cells));
+        auto layout = std::make_shared<const DdqnLayout>(plan_.layout(nodes, seed, on_cells), plan_.learning.gamma);
         Rng rng(seed);
         IlsPolicy ils(layout->problem, gamma, reference_settings(), rng);
         GreedyPolicy greedy(layout->problem);
@@ -86,7 +86,7 @@ double DdqnTrainer::validation_gap(nn::SetQNetwork<float>& network) const {
   for (std::size_t i = 0; i < validation_.layouts.size(); ++i) {
     const DecisionProblem& problem = validation_.layouts[i]->problem;
     Rng unused(0);  // greedy decoding draws nothing
-    DdqnPolicy policy(problem, std::make_unique<nn::SetQNetwork<float>>(network), unused);
+    DdqnPolicy policy(problem, std::make_unique<nn::SetQNetwork<float>>(network), unused, plan_.learning.gamma);
     sum += gap(validation_.reference_return[i], greedy_episode_return(policy, problem, plan_.learning.gamma));
   }
   return sum / static_cast<double>(validation_.layouts.size());
@@ -108,6 +108,7 @@ DdqnModel DdqnTrainer::model_of(const nn::SetQNetwork<float>& network) const {
       {"batch", std::to_string(l.batch)},
       {"replay_capacity", std::to_string(l.replay_capacity)},
       {"n_step", std::to_string(l.n_step)},
+      {"max_episode_steps", std::to_string(l.max_episode_steps)},
       {"learning_rate", shortest_text(l.learning_rate) + " -> " + shortest_text(l.final_learning_rate)},
       {"epsilon", shortest_text(l.epsilon_start) + " -> " + shortest_text(l.epsilon_end) + " over " +
                       shortest_text(l.epsilon_fraction) + " of the steps"},
@@ -167,11 +168,13 @@ DdqnModel DdqnTrainer::train(TrainingMonitor* monitor, const std::function<void(
     const bool on_cells = plan_.placement == LayoutPlacement::cells ||
                           (plan_.placement == LayoutPlacement::mixed && layouts.coin());
     const std::uint64_t seed = (static_cast<std::uint64_t>(layouts.below(0xffffffffu)) << 32) | layouts.below(0xffffffffu);
-    auto layout = std::make_shared<const DdqnLayout>(plan_.layout(nodes, seed, on_cells));
+    auto layout = std::make_shared<const DdqnLayout>(plan_.layout(nodes, seed, on_cells), plan_.learning.gamma);
     DdqnPolicy policy(layout, learner);
     ModelWorld world(layout->problem);
     const EpisodeRunner runner(layout->problem, plan_.learning.gamma);
-    runner.run(policy, world, EpisodeContext{static_cast<int>(episodes + 1), learner.epsilon(), true}, false, result);
+    runner.run(policy, world,
+               EpisodeContext{static_cast<int>(episodes + 1), learner.epsilon(), true, plan_.learning.max_episode_steps},
+               false, result);
     ++episodes;
     return_sum += result.totals.discounted_return;
     ++return_count;

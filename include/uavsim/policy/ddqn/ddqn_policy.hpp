@@ -24,9 +24,9 @@ namespace uavsim {
 /// Deep Double Q-learning's policy on one layout; registered as "ddqn", options in [ddqn].
 class DdqnPolicy final : public Policy {
  public:
-  /// Serves `network` (owned) on `problem`; exploration draws come from `rng`, which must outlive it.
-  /// `info` is what info() reports (the model, any transfer of settings).
-  DdqnPolicy(const DecisionProblem& problem, std::unique_ptr<nn::SetQNetwork<float>> network, Rng& rng,
+  /// Serves `network` (owned) on `problem` under discount `gamma`; exploration draws come from `rng`,
+  /// which must outlive it. `info` is what info() reports (the model, any transfer of settings).
+  DdqnPolicy(const DecisionProblem& problem, std::unique_ptr<nn::SetQNetwork<float>> network, Rng& rng, double gamma,
              std::vector<std::pair<std::string, std::string>> info = {});
   /// Acts for `learner` on `layout` (kept alive by it), with the learner's online network, and hands it
   /// every step of the episodes in which it learns.

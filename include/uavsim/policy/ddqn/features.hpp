@@ -20,7 +20,7 @@
 //   1  sp_i / 4                             its priority
 //   2  R(s, i) / c(s)                       eq. 5 of the step to it, with its service time on arrival
 //   3  hover_i / T                          its service time on arrival
-//   4  (x_i - x_u) / S,  5  (y_i - y_u) / S where it is, from the UAV
+//   4  (x_i - x_u) / d(u, i),  5  (y_i - y_u) / d(u, i)   its direction from the UAV (0 at the UAV)
 //   6  d(i, g) / S                          from g, the priority-weighted centre of W
 //   7  min_{j in W, j != i} d(i, j) / L     its nearest waiting neighbour (among its k nearest; 4 if none)
 //   8  sum_{j in K_i cap W} sp_j exp(-d(i, j) / (L / 2)) / 4     the waiting priority close to it
@@ -28,8 +28,11 @@
 //  10  1 if i is the waiting node nearest the UAV (greedy's choice), else 0
 //  11  min(d(u, i) / d(u, nearest) - 1, 10)
 // State features:
-//   0  |W| / n,  1  P(s) / (4 |W|),  2  log(1 + |W|) / log(1001),  3  d(u, g) / S,  4  1 / sqrt(|W|),
+//   0  |W| / n,  1  P(s) / (4 |W|),  2  min(|W|, K) / K,  3  d(u, g) / S,  4  min(d(u, g) / L, K) / K,
 //   5  the waiting priority-4 nodes' share of |W|
+// with K = 3 / (1 - gamma) (60 at the paper's gamma): the steps that matter to a discounted return. Every
+// feature saturates or is a ratio, so that a state of a 1000-node layout looks like one of a 200-node
+// layout wherever the two differ beyond the discount's horizon.
 
 #include <cstdint>
 #include <vector>
@@ -46,10 +49,10 @@ class DdqnFeatures {
   static constexpr int kStateFeatures = 6;   ///< per state
   static constexpr int kNeighbours = 16;     ///< k nearest nodes kept per node
   /// The version of this feature layout: a model file records it, and loading refuses another.
-  static constexpr int kVersion = 1;
+  static constexpr int kVersion = 2;
 
-  /// The features of `problem`'s states (the problem must outlive this object).
-  explicit DdqnFeatures(const DecisionProblem& problem);
+  /// The features of `problem`'s states under discount `gamma` (the problem must outlive this object).
+  explicit DdqnFeatures(const DecisionProblem& problem, double gamma = 0.95);
 
   /// Writes state `state`'s features: `nodes` the waiting nodes in index order, `node_features` one row
   /// of kNodeFeatures floats per waiting node (row-major), `state_features` kStateFeatures floats, and
@@ -69,9 +72,12 @@ class DdqnFeatures {
   double spacing_m_;  // L
   double side_m_;     // S
   double time_scale_s_;  // T
+  double horizon_;       // K = 3 / (1 - gamma)
   int neighbours_;    // k: min(kNeighbours, n - 1)
   std::vector<int> neighbour_;         // n x k: node i's k nearest other nodes, nearest first
   std::vector<double> neighbour_m_;    // n x k: their distances
+  std::vector<double> close_weight_;   // n x k: exp(-d / (L / 2)), of the same neighbours
+  std::vector<double> around_weight_;  // n x k: exp(-d / L)
 };
 
 }  // namespace uavsim

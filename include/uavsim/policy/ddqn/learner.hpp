@@ -37,6 +37,7 @@ struct DdqnLearningSettings {
   int learning_starts = 2000;      ///< transitions stored before the first update
   int train_every = 1;             ///< environment steps per update
   int n_step = 3;                  ///< N of the N-step return
+  int max_episode_steps = 0;       ///< training episodes end after this many steps (0: when every node is served)
   double learning_rate = 1e-3;     ///< Adam's at the start
   double final_learning_rate = 1e-4;  ///< at the end: linear in between
   double epsilon_start = 1.0;      ///< exploration at the start
@@ -53,8 +54,9 @@ struct DdqnLearningSettings {
 /// One problem the learner gathers experience on: the decision problem and its features, kept alive by
 /// the replay entries that refer to it.
 struct DdqnLayout {
-  /// The layout of `config`.
-  explicit DdqnLayout(DecisionProblem::Config config) : problem(std::move(config)), features(problem) {}
+  /// The layout of `config`, its features for discount `gamma`.
+  explicit DdqnLayout(DecisionProblem::Config config, double gamma = 0.95)
+      : problem(std::move(config)), features(problem, gamma) {}
   DecisionProblem problem;  ///< the problem
   DdqnFeatures features;    ///< its features
 };
@@ -90,7 +92,9 @@ class DdqnLearner {
   /// N-step transitions it completes, and updates the network every train_every steps once enough are stored.
   void observe(const std::shared_ptr<const DdqnLayout>& layout, const State& from, int action, double revenue,
                const State& to);
-  /// The episode ended (its last step was observed): the pending steps become shorter transitions.
+  /// The episode ended (its last step was observed). If it was cut short with nodes still waiting, the
+  /// pending steps become shorter transitions that bootstrap on its last state (a time limit is not a
+  /// terminal state).
   void end_episode();
 
   long steps() const { return steps_; }      ///< environment steps observed
@@ -122,6 +126,7 @@ class DdqnLearner {
 
   std::shared_ptr<const DdqnLayout> layout_;  // of the pending steps
   std::deque<Pending> pending_;               // the current episode's last steps, not yet N-step transitions
+  State last_to_;                             // the state the last observed step led to
   std::vector<DdqnReplayEntry> replay_;       // a ring of replay_capacity entries
   std::size_t replay_next_ = 0;
   long steps_ = 0;

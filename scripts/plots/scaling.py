@@ -1,0 +1,266 @@
+#!/usr/bin/python3
+"""The measurements of docs/scaling.md from the runs that scripts/reproduce-scaling makes.
+
+    scaling.py data --work WORK --sizes 10,20,... --model models/ddqn.json --out docs/scaling
+        OUT/data/: runs.csv (every layout and policy: its discounted return, the reference's, the gap, the
+        decision times), summary.csv (per size, placement and policy: the mean gap with its Student-t 95%
+        confidence interval, the median times), rounds.csv (the rounds mode's totals), training.csv (the
+        shipped model's learning curve, copied from next to the model)
+    scaling.py figures --results docs/scaling
+        OUT/gap.png and .svg (gap against n), OUT/training.png and .svg (the model's learning curve)
+    scaling.py render --results docs/scaling --doc docs/scaling.md [--check]
+        the block of DOC between its scaling markers, from OUT/data/ alone
+
+The gap of a policy on a layout is (J_ref - J) / |J_ref|, J the discounted return of its evaluation in the
+simulation and J_ref the reference's: the exact optimum up to 20 nodes, ils with a long budget above (or
+the best of the policies run, should one beat it). Every number comes from uavsim's outputs.
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+import shutil
+import statistics
+import sys
+
+from scipy import stats
+
+import uavsim_results as ur
+
+BEGIN = "<!-- scaling:begin (scripts/reproduce-scaling writes this block from docs/scaling/data) -->"
+END = "<!-- scaling:end -->"
+
+POLICIES = ["greedy", "double-q", "ddqn", "ils", "optimal"]
+LABELS = {"greedy": "greedy", "double-q": "double-q (8000 episodes on the layout)", "ddqn": "ddqn (shipped model)",
+          "ils": "ils", "optimal": "optimal"}
+COLOURS = {"greedy": "0.5", "double-q": "#E69F00", "ddqn": "#D55E00", "ils": "#0072B2", "optimal": "#009E73"}
+
+
+def mean_ci(values):
+    """Mean and Student-t 95% half-width (NaN for one value)."""
+    n = len(values)
+    mean = statistics.fmean(values)
+    if n < 2:
+        return mean, math.nan
+    return mean, stats.t.ppf(0.975, n - 1) * statistics.stdev(values) / math.sqrt(n)
+
+
+def data(args):
+    out = os.path.join(args.out, "data")
+    os.makedirs(out, exist_ok=True)
+    rows = []
+    for n in [int(s) for s in args.sizes.split(",")]:
+        sweep = os.path.join(args.work, f"n{n}")
+        by_layout = {}
+        for r in ur.read_csv(os.path.join(sweep, "runs.csv")):
+            summary = ur.read_summary(os.path.join(sweep, r["run_dir"]))
+            evaluation = ur.policy_run(summary, r["policy"])["evaluation"]
+            name = "reference" if r["case"] == "reference" else r["policy"]
+            by_layout.setdefault(os.path.basename(r["scenario"])[:-4], {})[name] = (
+                float(r["discounted_return"]), evaluation["decisions_wall_s"], evaluation["first_decision_wall_s"],
+                len(evaluation["order"]))
+        for layout, runs in sorted(by_layout.items()):
+            _, placement, seed = layout.split("-")
+            exact = "optimal" in runs
+            reference = runs["optimal"][0] if exact else max(v[0] for v in runs.values())
+            for policy in POLICIES:
+                if policy not in runs:
+                    continue
+                value, decisions_s, first_s, steps = runs[policy]
+                rows.append([n, placement, int(seed), policy, value, reference, "optimal" if exact else "ils-long",
+                             (reference - value) / abs(reference), decisions_s / steps, first_s])
+    rows.sort(key=lambda r: (r[0], r[1], r[2], POLICIES.index(r[3])))
+    ur.write_csv(os.path.join(out, "runs.csv"),
+                 ["nodes", "placement", "seed", "policy", "discounted_return", "reference_return", "reference",
+                  "gap", "mean_decision_s", "first_decision_s"], rows)
+
+    summary = []
+    for n in sorted({r[0] for r in rows}):
+        for placement in ("all", "cells", "uniform"):
+            for policy in POLICIES:
+                chosen = [r for r in rows if r[0] == n and r[3] == policy and placement in ("all", r[1])]
+                if not chosen:
+                    continue
+                mean, half = mean_ci([r[7] for r in chosen])
+                summary.append([n, placement, policy, len(chosen), mean, half,
+                                statistics.median(r[8] for r in chosen), statistics.median(r[9] for r in chosen),
+                                chosen[0][6]])
+    ur.write_csv(os.path.join(out, "summary.csv"),
+                 ["nodes", "placement", "policy", "layouts", "mean_gap", "ci95_half_width", "median_decision_s",
+                  "median_first_decision_s", "reference"], summary)
+
+    rounds = []
+    sweep = os.path.join(args.work, "rounds")
+    for r in ur.read_csv(os.path.join(sweep, "runs.csv")):
+        run = ur.policy_run(ur.read_summary(os.path.join(sweep, r["run_dir"])), r["policy"])
+        t = run["mission_totals"]
+        rounds.append([r["policy"], len(run["rounds"]), t["revenue"], t["discounted_return_sum"] if "discounted_return_sum" in t
+                       else math.nan, t["energy_j"], t["served"], t["failures"], t["lost_bytes"], t["mean_age_of_information_s"],
+                       sum(x["decisions_wall_s"] for x in run["rounds"]) if run["rounds"] and "decisions_wall_s" in run["rounds"][0]
+                       else math.nan])
+    ur.write_csv(os.path.join(out, "rounds.csv"),
+                 ["policy", "rounds", "revenue", "discounted_return_sum", "energy_j", "served", "failures", "lost_bytes",
+                  "mean_age_of_information_s", "decisions_wall_s"], rounds)
+
+    curve = os.path.splitext(args.model)[0] + "-training.csv"
+    if os.path.exists(curve):
+        shutil.copyfile(curve, os.path.join(out, "training.csv"))
+    with open(args.model) as f:
+        model = json.load(f)
+    ur.write_csv(os.path.join(out, "model.csv"), ["key", "value"],
+                 sorted(list(model["training"].items()) + [("parameter_count", model["parameter_count"]),
+                                                          ("architecture", model["network"]["architecture"])]))
+
+
+def figures(args):
+    ur.use_style()
+    import matplotlib.pyplot as plt
+    out = args.results
+    summary = ur.read_csv(os.path.join(out, "data", "summary.csv"))
+    fig, ax = plt.subplots(figsize=(4.2, 2.8))
+    for policy in POLICIES:
+        points = [(int(r["nodes"]), 100 * float(r["mean_gap"]), 100 * float(r["ci95_half_width"])) for r in summary
+                  if r["policy"] == policy and r["placement"] == "all"]
+        if not points or policy == "optimal":
+            continue
+        xs, ys, es = zip(*points)
+        ax.errorbar(xs, ys, yerr=[0 if math.isnan(e) else e for e in es], marker="o", ms=3, lw=1, capsize=2,
+                    color=COLOURS[policy], label=LABELS[policy])
+    ax.set_xscale("log")
+    ax.set_xticks(sorted({int(r["nodes"]) for r in summary}))
+    ax.get_xaxis().set_major_formatter(plt.ScalarFormatter())
+    ax.set_xlabel("nodes")
+    ax.set_ylabel("gap to the reference (%)")
+    ax.legend(frameon=False)
+    ur.save_figure(fig, os.path.join(out, "gap"))
+
+    curve_path = os.path.join(out, "data", "training.csv")
+    if os.path.exists(curve_path):
+        curve = ur.read_csv(curve_path)
+        fig, ax = plt.subplots(figsize=(4.2, 2.4))
+        ax.plot([int(r["step"]) / 1000 for r in curve], [100 * float(r["validation_gap"]) for r in curve],
+                color=COLOURS["ddqn"], lw=1, marker="o", ms=2, label="ddqn, greedy decoding")
+        ax.set_xlabel("training steps (thousands)")
+        ax.set_ylabel("validation gap to ils (%)")
+        ax.legend(frameon=False)
+        ur.save_figure(fig, os.path.join(out, "training"))
+
+
+def percent(value, digits=2):
+    return "—" if math.isnan(value) else f"{100 * value:.{digits}f}%"
+
+
+def render(args):
+    out = args.results
+    summary = ur.read_csv(os.path.join(out, "data", "summary.csv"))
+    rows = ur.read_csv(os.path.join(out, "data", "runs.csv"))
+    model = {r["key"]: r["value"] for r in ur.read_csv(os.path.join(out, "data", "model.csv"))}
+    sizes = sorted({int(r["nodes"]) for r in summary})
+    per_size = {int(r["nodes"]): int(r["layouts"]) for r in summary if r["placement"] == "all"}
+
+    def stat(n, placement, policy):
+        for r in summary:
+            if int(r["nodes"]) == n and r["placement"] == placement and r["policy"] == policy:
+                return float(r["mean_gap"]), float(r["ci95_half_width"]), r
+        return None
+
+    lines = [BEGIN, ""]
+    lines.append(f"Held-out layouts: {', '.join(f'{per_size[n]} at n = {n}' for n in sizes)}, half on the cell centres "
+                 "and half anywhere in the field. The gap is to the exact optimum up to 20 nodes and to ils with a "
+                 "long budget (10 restarts of 50 iterations) above; mean and Student-t 95% confidence interval over "
+                 "the layouts.")
+    lines += ["", "| policy | " + " | ".join(f"n = {n}" for n in sizes) + " |", "|---|" + "---|" * len(sizes)]
+    for policy in POLICIES:
+        cells = []
+        for n in sizes:
+            s = stat(n, "all", policy)
+            cells.append("—" if s is None else (percent(s[0]) if math.isnan(s[1]) else f"{percent(s[0])} ± {percent(s[1])}"))
+        if any(c != "—" for c in cells):
+            lines.append(f"| {LABELS[policy]} | " + " | ".join(cells) + " |")
+    lines += ["", "By placement (mean gap):", "", "| policy | placement | " + " | ".join(f"n = {n}" for n in sizes) + " |",
+              "|---|---|" + "---|" * len(sizes)]
+    for policy in ("greedy", "ddqn", "ils"):
+        for placement in ("cells", "uniform"):
+            cells = [percent(stat(n, placement, policy)[0]) if stat(n, placement, policy) else "—" for n in sizes]
+            lines.append(f"| {policy} | {placement} | " + " | ".join(cells) + " |")
+
+    lines += ["", "Time per decision (median over the layouts, wall clock, this machine) and, for the planners, of "
+              "the first decision, which makes the plan:", "",
+              "| policy | " + " | ".join(f"n = {n}" for n in sizes) + " |", "|---|" + "---|" * len(sizes)]
+    for policy, column, what in (("greedy", "median_decision_s", "per decision"), ("ddqn", "median_decision_s", "per decision"),
+                                 ("ils", "median_first_decision_s", "per plan"), ("optimal", "median_first_decision_s", "per plan")):
+        cells = []
+        for n in sizes:
+            s = stat(n, "all", policy)
+            cells.append("—" if s is None else f"{1000 * float(s[2][column]):.3g} ms")
+        lines.append(f"| {policy}, {what} | " + " | ".join(cells) + " |")
+
+    # The floors of the issue, checked on these runs.
+    lines += ["", "Against the floors:", ""]
+    def verdict(ok):
+        return "**met**" if ok else "**not met**"
+    if stat(20, "all", "ils"):
+        g = stat(20, "all", "ils")[0]
+        lines.append(f"- ils, mean gap to the exact optimum at n = 20: {percent(g, 3)} (floor 0.2%): {verdict(g <= 0.002)}.")
+    if stat(100, "all", "ils"):
+        t = float(stat(100, "all", "ils")[2]["median_first_decision_s"])
+        worst = max(float(r["first_decision_s"]) for r in rows if int(r["nodes"]) == 100 and r["policy"] == "ils")
+        lines.append(f"- ils, a 100-node plan: median {t:.3g} s, slowest {worst:.3g} s (floor 1 s): {verdict(worst <= 1.0)}.")
+    if stat(20, "all", "ddqn"):
+        g = stat(20, "all", "ddqn")[0]
+        lines.append(f"- ddqn, mean gap to the exact optimum at n = 20: {percent(g)} (floor 2.5%): {verdict(g <= 0.025)}.")
+    for n in (50, 100):
+        if stat(n, "all", "ddqn") and stat(n, "all", "greedy"):
+            d, g = stat(n, "all", "ddqn")[0], stat(n, "all", "greedy")[0]
+            lines.append(f"- ddqn at n = {n}: mean gap {percent(d)} to the ils reference, greedy's {percent(g)} "
+                         f"(floor: at most half of greedy's, {percent(g / 2)}): {verdict(d <= g / 2)}.")
+    if stat(100, "all", "ddqn"):
+        t = float(stat(100, "all", "ddqn")[2]["median_decision_s"])
+        lines.append(f"- ddqn, a decision at n = 100: median {1000 * t:.3g} ms (floor 1 ms): {verdict(t <= 0.001)}.")
+
+    rounds = ur.read_csv(os.path.join(out, "data", "rounds.csv"))
+    if rounds:
+        lines += ["", f"The rounds mode on a 50-node field ({rounds[0]['rounds']} rounds; nodes drain, so each round has the "
+                  "priorities the nodes last reported): ddqn serves every round with the shipped model, no retraining; ils "
+                  "plans each round anew.", "",
+                  "| policy | total revenue | energy (kJ) | served | lost (kB) | mean AoI (s) |", "|---|---|---|---|---|---|"]
+        for r in rounds:
+            lines.append(f"| {r['policy']} | {float(r['revenue']):.1f} | {float(r['energy_j']) / 1000:.1f} | {r['served']} | "
+                         f"{float(r['lost_bytes']) / 1000:.1f} | {float(r['mean_age_of_information_s']):.1f} |")
+
+    lines += ["", f"The shipped model: {model.get('parameter_count')} parameters ({model.get('architecture')}), trained on "
+              f"{model.get('nodes')} nodes ({model.get('placement')} placement) for {model.get('steps_done')} steps "
+              f"({model.get('episodes')} episodes, {model.get('updates')} updates), seed {model.get('seed')}; its best "
+              f"validation gap to ils was {percent(float(model.get('validation_gap', 'nan')))} (greedy's "
+              f"{percent(float(model.get('validation_greedy_gap', 'nan')))}), at step {model.get('best_step')}.", "",
+              "![Gap against the number of nodes](scaling/gap.png)", "",
+              "![The shipped model's learning curve](scaling/training.png)", "", END]
+    block = "\n".join(lines) + "\n"
+    text = ur.replace_block(args.doc, BEGIN, END, block)
+    failures = ur.write_or_check(args.doc, text, args.check)
+    if failures:
+        raise SystemExit("out of date (run scripts/reproduce-scaling): " + ", ".join(failures))
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", required=True)
+    d = sub.add_parser("data")
+    d.add_argument("--work", required=True)
+    d.add_argument("--sizes", required=True)
+    d.add_argument("--model", required=True)
+    d.add_argument("--out", required=True)
+    f = sub.add_parser("figures")
+    f.add_argument("--results", required=True)
+    r = sub.add_parser("render")
+    r.add_argument("--results", required=True)
+    r.add_argument("--doc", required=True)
+    r.add_argument("--check", action="store_true")
+    args = parser.parse_args()
+    {"data": data, "figures": figures, "render": render}[args.command](args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,37 @@
+#!/usr/bin/python3
+"""The learning curve of a ddqn training (the training.csv that uavsim train writes): the validation gap to
+ils under greedy decoding, and the mean Huber loss, against the training steps.
+
+    training_curve.py --curve training.csv --out BASE      writes BASE.png and BASE.svg
+"""
+
+import argparse
+import math
+import sys
+
+import uavsim_results as ur
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--curve", required=True)
+    parser.add_argument("--out", required=True)
+    args = parser.parse_args()
+    ur.use_style()
+    import matplotlib.pyplot as plt
+    rows = ur.read_csv(args.curve)
+    steps = [int(r["step"]) / 1000 for r in rows]
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(4.2, 3.6), sharex=True)
+    top.plot(steps, [100 * float(r["validation_gap"]) for r in rows], color="#D55E00", marker="o", ms=2, lw=1)
+    top.set_ylabel("validation gap\nto ils (%)")
+    losses = [(s, float(r["loss"])) for s, r in zip(steps, rows) if not math.isnan(float(r["loss"]))]
+    if losses:
+        bottom.plot(*zip(*losses), color="0.3", lw=1)
+    bottom.set_yscale("log")
+    bottom.set_ylabel("Huber loss")
+    bottom.set_xlabel("training steps (thousands)")
+    ur.save_figure(fig, args.out)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
