@@ -12,6 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(UAVSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(UAVSIM_BUILD_BENCHMARKS "Build the benchmarks in bench/ (run by scripts/bench, not by ctest)" ON)
+option(UAVSIM_BUILD_PYTHON "Build the Python module (python/: pybind11-dev, python3-dev)" ON)
 option(UAVSIM_WERROR "Treat warnings as errors" OFF)
 # Sanitizers for every target, for example -DUAVSIM_SANITIZE=address,undefined (scripts/check-sanitizers).
 # An AddressSanitizer build runs SimGrid's actors on threads (src/sim/simulation.cpp says why).
@@ -127,6 +128,11 @@ target_link_libraries(uavsim PRIVATE uavsim_cli uavsim_sim uavsim_io uavsim_warn
 # Installation (headers, libraries, the command, the CMake package, pkg-config files) and the API reference.
 include(cmake/install.cmake)
 include(cmake/docs.cmake)
+
+# The Python module (python/): BUILD/python/uavsim, installed into PREFIX/lib/python3/dist-packages/uavsim.
+if(UAVSIM_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(UAVSIM_BUILD_TESTS)
   enable_testing()

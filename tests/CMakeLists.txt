@@ -85,3 +85,12 @@ gtest_discover_tests(dynamics_sim_tests DISCOVERY_TIMEOUT 30)
 add_executable(plan_tests plan_test.cpp)
 target_link_libraries(plan_tests PRIVATE uavsim_model GTest::gtest_main uavsim_warnings)
 gtest_discover_tests(plan_tests DISCOVERY_TIMEOUT 30)
+
+# The Python module (python/) through pytest: run() against the command's own outputs, Env and VectorEnv
+# against greedy's tour worked out independently, Python policies in the simulation, and the examples of
+# examples/python/ reduced (tests/python).
+if(UAVSIM_BUILD_PYTHON)
+  add_test(NAME python COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python PROPERTIES TIMEOUT 300 ENVIRONMENT
+    "UAVSIM_PYTHON_DIR=${PROJECT_BINARY_DIR}/python;UAVSIM_BINARY=$<TARGET_FILE:uavsim>;UAVSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()

@@ -36,13 +36,12 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
       throw InputError("policy chose node " + std::to_string(node + 1) + ", which is not waiting to be served");
     }
     const double depart_s = record_legs ? world.now_s() - start_s : 0.0;
-    const Visit visit = world.visit(state, node);
+    const StepResult step = take_step(problem_, world, state, node, next);
+    const Visit& visit = step.visit;
     const double elapsed_s = visit.elapsed_s();
-    const bool served = visit.failure == ServiceFailure::none;
-    const double revenue =
-        problem_.revenue(state, node, elapsed_s, visit.energy_j, served ? ServiceEnd::served : ServiceEnd::failed);
-    problem_.next_state(state, node, elapsed_s, next);
-    const Transition transition{state, node, revenue, next, served ? ServiceEnd::served : ServiceEnd::failed};
+    const bool served = step.end == ServiceEnd::served;
+    const double revenue = step.revenue;
+    const Transition transition{state, node, revenue, next, step.end};
     policy.observe(transition);
     if (context.learning) policy.learn(transition);
 

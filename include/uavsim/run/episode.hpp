@@ -14,6 +14,28 @@ namespace uavsim {
 
 class ModelWorld;
 
+/// What one step of an episode did: the world's visit and the revenue computed from what it measured.
+struct StepResult {
+  Visit visit;           ///< flight, hover, energy and whether the node was served, as the world measured them
+  double revenue = 0.0;  ///< R of the step (eq. 5), from the measured time and energy
+  ServiceEnd end = ServiceEnd::served;  ///< served, or failed (the upload failed or timed out)
+};
+
+/// One step of an episode, as the episode loop takes it: `world` carries out the visit from `state` to
+/// `node` (which must be waiting), the revenue is eq. 5 over what the world measured (served priority 0 for
+/// a failed visit), and the state after it is written into `next` (its storage reused). The one step of
+/// every loop and of the Python module's environments (python/), so that none computes a step of its own.
+template <class AnyWorld>
+inline StepResult take_step(const DecisionProblem& problem, AnyWorld& world, const State& state, int node, State& next) {
+  StepResult step;
+  step.visit = world.visit(state, node);
+  const double elapsed_s = step.visit.elapsed_s();
+  step.end = step.visit.failure == ServiceFailure::none ? ServiceEnd::served : ServiceEnd::failed;
+  step.revenue = problem.revenue(state, node, elapsed_s, step.visit.energy_j, step.end);
+  problem.next_state(state, node, elapsed_s, next);
+  return step;
+}
+
 /// What one episode produced. Reused from episode to episode, so its vectors stop allocating.
 struct EpisodeResult {
   EpisodeTotals totals;  ///< revenue, return, energy, distance, duration

@@ -1,0 +1,32 @@
+# The Python module: BUILD/python/uavsim/ is an importable package (the extension module _uavsim and the
+# pure-Python files), and `cmake --install` puts it into PREFIX/${UAVSIM_PYTHON_INSTALL_DIR}/uavsim. Debian's
+# Python and pybind11 (pybind11-dev, python3-dev; numpy at run time: python3-numpy).
+
+# Debian's interpreter, whose packages (numpy, pytest, torch) the module and its tests use, before any other
+# python3 on PATH (a pyenv shim, a virtualenv): -DPython_EXECUTABLE=... chooses another.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.10 REQUIRED CONFIG)
+
+set(UAVSIM_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/uavsim)
+# No LTO and no stripping (NO_EXTRAS): the build stays incremental and the module debuggable.
+pybind11_add_module(uavsim_python MODULE NO_EXTRAS bindings.cpp)
+target_link_libraries(uavsim_python PRIVATE uavsim_sim uavsim_io uavsim_warnings)
+set_target_properties(uavsim_python PROPERTIES OUTPUT_NAME _uavsim LIBRARY_OUTPUT_DIRECTORY ${UAVSIM_PYTHON_PACKAGE_DIR}
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+
+set(UAVSIM_PYTHON_SOURCES uavsim/__init__.py uavsim/_env.py uavsim/_policies.py uavsim/_process.py)
+foreach(file ${UAVSIM_PYTHON_SOURCES})
+  configure_file(${file} ${PROJECT_BINARY_DIR}/python/${file} COPYONLY)
+endforeach()
+
+# Debian's layout (python3 finds PREFIX/lib/python3/dist-packages for /usr and /usr/local); the extension
+# finds uavsim's libraries from there, wherever the prefix is moved.
+set(UAVSIM_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING "Where the uavsim package installs, under the prefix")
+file(RELATIVE_PATH UAVSIM_PYTHON_TO_LIB /${UAVSIM_PYTHON_INSTALL_DIR}/uavsim /${CMAKE_INSTALL_LIBDIR})
+set_target_properties(uavsim_python PROPERTIES INSTALL_RPATH "$ORIGIN/${UAVSIM_PYTHON_TO_LIB}")
+install(TARGETS uavsim_python LIBRARY DESTINATION ${UAVSIM_PYTHON_INSTALL_DIR}/uavsim)
+install(FILES ${UAVSIM_PYTHON_SOURCES} DESTINATION ${UAVSIM_PYTHON_INSTALL_DIR}/uavsim)

@@ -1,0 +1,616 @@
+// uavsim._uavsim: the library's face in Python (pybind11), and nothing more. Every step, revenue,
+// observation's number and output is the library's: the scenario from the command line's parser, the
+// decision problem's states and legs, the episode loop's own step (take_step), the Simulation and the
+// output writers of the uavsim command. The package around it (python/uavsim/__init__.py) adds the
+// Gymnasium-facing wrappers and runs every SimGrid simulation in a child process of its own (SimGrid
+// allows one engine per process).
+//
+// Threads and the GIL: a simulation's policies run inside SimGrid's actors, on contexts that SimGrid switches
+// on the calling thread (raw contexts; threads in sanitizer builds). run_simulation releases the GIL while the
+// engine runs, and every call into a Python policy takes it back for the call alone: with thread contexts
+// the actor is another OS thread, which could never take a GIL its caller kept. A Python exception is
+// caught in the UAV's actor as an error_already_set (Uav keeps it and check_finished rethrows it once the
+// engine has returned), and pybind11 restores it, traceback and all, as the Python exception it was.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "uavsim/common/errors.hpp"
+#include "uavsim/model/decision_problem.hpp"
+#include "uavsim/output/outputs.hpp"
+#include "uavsim/persistence/policy_file.hpp"
+#include "uavsim/policy/plugin.hpp"
+#include "uavsim/policy/registry.hpp"
+#include "uavsim/run/episode.hpp"
+#include "uavsim/run/model_world.hpp"
+#include "uavsim/scenario/scenario_reader.hpp"
+#include "uavsim/sim/simulation.hpp"
+#include "uavsim/version.hpp"
+
+namespace py = pybind11;
+
+namespace uavsim::python {
+
+namespace {
+
+/// The scenario of a command line, as the uavsim command reads it; a SettingError raised later (a policy's
+/// option, checked when the policy is built) is reported with where the setting came from, as the command does.
+Invocation read_invocation(const std::vector<std::string>& args) { return parse_command_line(args); }
+
+// ---- observations ------------------------------------------------------------------------------------
+
+/// What the environments show of a state: per node (x_m, y_m, priority, waiting), the UAV's (x_m, y_m),
+/// and the mask of the nodes that may be chosen. Positions come from the problem; the rest from the state.
+class Observer {
+ public:
+  explicit Observer(const DecisionProblem& problem) : problem_(problem), n_(problem.node_count()) {
+    nodes_key_ = py::str("nodes");
+    uav_key_ = py::str("uav");
+    mask_key_ = py::str("action_mask");
+    time_key_ = py::str("time_s");
+    served_key_ = py::str("served");
+  }
+  int node_count() const { return n_; }
+
+  /// Writes the node rows (n_rows >= n: padding rows are zero), the UAV's position and the mask.
+  void write(const State& state, double* nodes, double* uav, bool* mask, int n_rows) const {
+    for (int i = 0; i < n_; ++i) {
+      const Position& p = problem_.node(i).position_m;
+      const int sp = state.priority[i];
+      nodes[4 * i] = p.x();
+      nodes[4 * i + 1] = p.y();
+      nodes[4 * i + 2] = sp;
+      nodes[4 * i + 3] = sp != 0 ? 1.0 : 0.0;
+      mask[i] = sp != 0;
+    }
+    for (int i = n_; i < n_rows; ++i) {
+      for (int k = 0; k < 4; ++k) nodes[4 * i + k] = 0.0;
+      mask[i] = false;
+    }
+    const Position& u = problem_.position_of(state.location);
+    uav[0] = u.x();
+    uav[1] = u.y();
+  }
+
+  /// The observation dictionary and the info dictionary (action_mask, time_s) of `state`.
+  std::pair<py::dict, py::dict> observe(const State& state) const {
+    py::array_t<double> nodes({n_, 4});
+    py::array_t<double> uav(2);
+    py::array_t<bool> mask(n_);
+    write(state, nodes.mutable_data(), uav.mutable_data(), mask.mutable_data(), n_);
+    py::dict obs;
+    obs[nodes_key_] = std::move(nodes);
+    obs[uav_key_] = std::move(uav);
+    py::dict info;
+    info[mask_key_] = std::move(mask);
+    info[time_key_] = state.time_s;
+    return {std::move(obs), std::move(info)};
+  }
+
+  const py::str& served_key() const { return served_key_; }
+
+ private:
+  const DecisionProblem& problem_;
+  int n_;
+  py::str nodes_key_, uav_key_, mask_key_, time_key_, served_key_;
+};
+
+// ---- the model environment ---------------------------------------------------------------------------
+
+/// One layout stepped in the engine-free ModelWorld: every step is the episode loop's own (take_step).
+class ModelCore {
+ public:
+  explicit ModelCore(const std::vector<std::string>& args) {
+    Invocation invocation = read_invocation(args);
+    scenario_ = std::move(invocation.scenario);
+    if (!scenario_.platform_file.empty()) {
+      // A platform's routes give the simulation its service times; without SimGrid there are none to read.
+      throw InputError("platform = '" + scenario_.platform_file +
+                       "': the model engine takes service times from [radio] and reads no SimGrid platform "
+                       "(engine='simulation' does)");
+    }
+    problem_ = std::make_unique<DecisionProblem>(problem_config(scenario_));
+    world_ = std::make_unique<ModelWorld>(*problem_, &scenario_.faults);
+    initial_ = problem_->initial_state();
+    state_ = initial_;
+    done_ = true;
+  }
+  ModelCore(const ModelCore&) = delete;
+  ModelCore& operator=(const ModelCore&) = delete;
+
+  void reset() {
+    world_->reset();
+    state_ = initial_;  // keeps the priority vector's storage
+    done_ = DecisionProblem::is_terminal(state_);
+  }
+
+  /// The step to `node`; throws InputError if it is not waiting or the episode is over.
+  const StepResult& step(long node) {
+    if (done_) throw InputError("the episode is over: call reset() before step()");
+    if (node < 0 || node >= problem_->node_count() || !DecisionProblem::is_waiting(state_, static_cast<int>(node))) {
+      throw InputError("action " + std::to_string(node) + " is not a waiting node (nodes are 0-based; info['action_mask'] marks the waiting ones)");
+    }
+    last_ = take_step(*problem_, *world_, state_, static_cast<int>(node), next_);
+    std::swap(state_, next_);
+    done_ = DecisionProblem::is_terminal(state_);
+    return last_;
+  }
+
+  const State& state() const { return state_; }
+  bool done() const { return done_; }
+  const DecisionProblem& problem() const { return *problem_; }
+  const Scenario& scenario() const { return scenario_; }
+
+ private:
+  Scenario scenario_;  // the world refers to its fault plan
+  std::unique_ptr<DecisionProblem> problem_;
+  std::unique_ptr<ModelWorld> world_;
+  State initial_, state_, next_;
+  StepResult last_;
+  bool done_ = true;
+};
+
+/// The native half of uavsim.Env(engine="model").
+class ModelEnv {
+ public:
+  explicit ModelEnv(const std::vector<std::string>& args) : core_(args), observer_(core_.problem()) {}
+
+  py::tuple reset() {
+    core_.reset();
+    auto [obs, info] = observer_.observe(core_.state());
+    return py::make_tuple(std::move(obs), std::move(info));
+  }
+
+  py::tuple step(long action) {
+    const StepResult& step = core_.step(action);
+    auto [obs, info] = observer_.observe(core_.state());
+    info[observer_.served_key()] = step.end == ServiceEnd::served;
+    return py::make_tuple(std::move(obs), step.revenue, core_.done(), false, std::move(info));
+  }
+
+  const ModelCore& core() const { return core_; }
+
+ private:
+  ModelCore core_;
+  Observer observer_;
+};
+
+/// The native half of uavsim.VectorEnv(engine="model"): several layouts, stepped in one call, each reset
+/// in the same call as its episode ends (its row then shows its next episode's first observation).
+class VectorModelEnv {
+ public:
+  explicit VectorModelEnv(const std::vector<std::vector<std::string>>& args_per_env) {
+    if (args_per_env.empty()) throw InputError("VectorEnv needs at least one scenario");
+    for (const auto& args : args_per_env) {
+      cores_.push_back(std::make_unique<ModelCore>(args));
+      observers_.push_back(std::make_unique<Observer>(cores_.back()->problem()));
+      rows_ = std::max(rows_, cores_.back()->problem().node_count());
+    }
+  }
+
+  int size() const { return static_cast<int>(cores_.size()); }
+  int rows() const { return rows_; }
+  const ModelCore& core(int i) const { return *cores_.at(i); }
+
+  py::tuple reset() {
+    for (auto& core : cores_) core->reset();
+    Batch b = batch();
+    for (int e = 0; e < size(); ++e) write(b, e);
+    return py::make_tuple(b.obs(), b.info());
+  }
+
+  py::tuple step(const py::array_t<long, py::array::c_style | py::array::forcecast>& actions) {
+    if (actions.ndim() != 1 || actions.shape(0) != size()) {
+      throw InputError("step(): " + std::to_string(size()) + " actions expected, one per environment");
+    }
+    Batch b = batch();
+    py::array_t<double> rewards(size());
+    py::array_t<bool> terminated(size());
+    py::array_t<bool> truncated(size());
+    py::array_t<bool> served(size());
+    const long* a = actions.data();
+    for (int e = 0; e < size(); ++e) {
+      ModelCore& core = *cores_[e];
+      if (core.done()) core.reset();
+      try {
+        const StepResult& step = core.step(a[e]);
+        rewards.mutable_data()[e] = step.revenue;
+        served.mutable_data()[e] = step.end == ServiceEnd::served;
+      } catch (const InputError& error) {
+        throw InputError("environment " + std::to_string(e) + ": " + error.what());
+      }
+      terminated.mutable_data()[e] = core.done();
+      truncated.mutable_data()[e] = false;
+      if (core.done()) core.reset();  // same-step autoreset: the row shows the next episode's start
+      write(b, e);
+    }
+    py::dict info = b.info();
+    info["served"] = std::move(served);
+    return py::make_tuple(b.obs(), std::move(rewards), std::move(terminated), std::move(truncated), std::move(info));
+  }
+
+ private:
+  struct Batch {
+    py::array_t<double> nodes, uav, time;
+    py::array_t<bool> mask;
+    py::dict obs() const {
+      py::dict d;
+      d["nodes"] = nodes;
+      d["uav"] = uav;
+      return d;
+    }
+    py::dict info() const {
+      py::dict d;
+      d["action_mask"] = mask;
+      d["time_s"] = time;
+      return d;
+    }
+  };
+  Batch batch() const {
+    return {py::array_t<double>({size(), rows_, 4}), py::array_t<double>({size(), 2}), py::array_t<double>(size()),
+            py::array_t<bool>({size(), rows_})};
+  }
+  void write(Batch& b, int e) const {
+    observers_[e]->write(cores_[e]->state(), b.nodes.mutable_data() + static_cast<std::ptrdiff_t>(e) * rows_ * 4,
+                         b.uav.mutable_data() + 2 * e, b.mask.mutable_data() + static_cast<std::ptrdiff_t>(e) * rows_,
+                         rows_);
+    b.time.mutable_data()[e] = cores_[e]->state().time_s;
+  }
+
+  std::vector<std::unique_ptr<ModelCore>> cores_;
+  std::vector<std::unique_ptr<Observer>> observers_;
+  int rows_ = 0;
+};
+
+// ---- Python policies in the simulation -----------------------------------------------------------------
+
+/// One step as a Python policy's learn() and observe() see it: copies of the states, which the policy may keep.
+struct PyTransition {
+  State state;       ///< before the step
+  int action = 0;    ///< the node served (0-based)
+  double revenue = 0.0;  ///< R of the step, eq. 5, from what the world measured
+  State next_state;  ///< after it
+  bool served = true;  ///< false: the node's upload failed or timed out
+};
+
+/// What a Python policy's factory is given: the problem, the learning parameters, its own options and its
+/// generator (seeded from the scenario's seed and the policy's name, as every policy's is).
+struct PyPolicyContext {
+  std::string name;
+  const DecisionProblem* problem = nullptr;
+  double alpha = 0.0;
+  double gamma = 0.0;
+  py::dict options;
+  Rng* rng = nullptr;
+};
+
+/// A Policy whose hooks are a Python object's methods (choose is required; learns, begin_episode, learn,
+/// observe, end_episode and info are optional). Each call takes the GIL for itself.
+class PythonPolicy final : public Policy {
+ public:
+  PythonPolicy(py::object object, std::string name) : object_(std::move(object)), name_(std::move(name)) {
+    if (!py::hasattr(object_, "choose")) {
+      throw InputError("policy '" + name_ + "': its object has no choose(state) method");
+    }
+    choose_ = object_.attr("choose");
+    learns_ = py::hasattr(object_, "learns") && py::bool_(object_.attr("learns"));
+    begin_ = hook("begin_episode");
+    learn_ = hook("learn");
+    observe_ = hook("observe");
+    end_ = hook("end_episode");
+    info_ = hook("info");
+  }
+  ~PythonPolicy() override {
+    py::gil_scoped_acquire gil;  // the references go with the GIL held, wherever the policy is destroyed
+    choose_ = begin_ = learn_ = observe_ = end_ = info_ = py::object();
+    object_ = py::object();
+  }
+
+  bool learns() const override { return learns_; }
+
+  void begin_episode(const EpisodeContext& context) override {
+    if (!begin_) return;
+    py::gil_scoped_acquire gil;
+    begin_(context);
+  }
+
+  int choose(const State& state) override {
+    py::gil_scoped_acquire gil;
+    const py::object node = choose_(state);  // the state is copied: the loop reuses its storage
+    if (PyIndex_Check(node.ptr()) == 0) {
+      throw py::type_error("policy '" + name_ + "': choose() returned " +
+                           std::string(py::str(py::type::handle_of(node).attr("__name__"))) +
+                           ", not a node index (an int, 0-based)");
+    }
+    return py::cast<int>(py::reinterpret_steal<py::object>(PyNumber_Index(node.ptr())));
+  }
+
+  void learn(const Transition& t) override { call(learn_, t); }
+  void observe(const Transition& t) override { call(observe_, t); }
+
+  void end_episode() override {
+    if (!end_) return;
+    py::gil_scoped_acquire gil;
+    end_();
+  }
+
+  std::vector<std::pair<std::string, std::string>> info() const override {
+    if (!info_) return {};
+    py::gil_scoped_acquire gil;
+    std::vector<std::pair<std::string, std::string>> out;
+    const py::object said = info_();
+    if (said.is_none()) return out;
+    for (const auto& [key, value] : py::cast<py::dict>(said)) {
+      out.emplace_back(py::str(key), py::str(value));
+    }
+    return out;
+  }
+
+ private:
+  py::object hook(const char* name) const {
+    return py::hasattr(object_, name) ? py::object(object_.attr(name)) : py::object();
+  }
+  void call(const py::object& hook, const Transition& t) {
+    if (!hook) return;
+    py::gil_scoped_acquire gil;
+    hook(PyTransition{t.from, t.action, t.revenue, t.to, t.end == ServiceEnd::served});
+  }
+
+  py::object object_;
+  std::string name_;
+  py::object choose_, begin_, learn_, observe_, end_, info_;
+  bool learns_ = false;
+};
+
+/// Registers the Python policies of one run in the global registry, so that the scenario's `policy` key,
+/// their options' keys and the Simulation see them as any policy. Meant for the child process that runs one
+/// simulation (uavsim.run, Env(engine="simulation")): the registry, like the SimGrid engine, is the process's.
+void register_python_policies(const py::list& policies) {
+  for (const py::handle item : policies) {
+    const auto spec = py::cast<py::tuple>(item);
+    auto name = py::cast<std::string>(spec[0]);
+    auto summary = py::cast<std::string>(spec[1]);
+    std::vector<PolicyOption> options;
+    for (const py::handle o : py::cast<py::list>(spec[2])) {
+      const auto option = py::cast<py::tuple>(o);
+      options.push_back({py::cast<std::string>(option[0]), py::cast<std::string>(option[1]),
+                         py::cast<std::string>(option[2])});
+    }
+    // Shared, so that copies of the factory (the registry moves it) never touch the reference count.
+    auto factory = std::make_shared<py::object>(spec[3]);
+    std::vector<std::string> keys;
+    for (const PolicyOption& o : options) keys.push_back(o.key);
+    PolicyRegistry::global().add(
+        {name, summary, options, [name, keys, factory](const PolicyContext& c) -> std::unique_ptr<Policy> {
+           py::gil_scoped_acquire gil;
+           PyPolicyContext context{name, &c.problem, c.learning.alpha, c.learning.gamma, py::dict(), &c.rng};
+           for (const std::string& key : keys) context.options[py::str(key)] = c.options.text(key);
+           return std::make_unique<PythonPolicy>((*factory)(context), name);
+         }});
+  }
+}
+
+/// The uavsim command's run, in this process: the command line `args`, read as the command reads it, the
+/// Simulation, --policy-in and --policy-out, the outputs (--output) or nothing; returns summary.json's text
+/// and the comparison table the command prints without --output. One per process (SimGrid's engine).
+py::dict run_simulation(const std::vector<std::string>& args, const py::list& policies) {
+  register_python_policies(policies);
+  Invocation invocation = read_invocation(args);
+  try {
+    const RunOptions& options = invocation.options;
+    if (options.help || options.version || options.list_policies) {
+      throw InputError("run(): --help, --version and --policy=help are the command's, not a run's");
+    }
+    Simulation simulation(invocation.scenario, options.simgrid_args);
+    std::optional<PolicyLoad> policy_in;
+    if (!options.policy_in.empty()) {
+      policy_in = load_policies(options.policy_in, invocation.scenario, simulation.policy_runs(),
+                                options.policy_in_transfer ? PolicyLoadCheck::transfer : PolicyLoadCheck::strict);
+    }
+    const Recorder* recorder = nullptr;
+    {
+      py::gil_scoped_release release;  // Python policies take it back for each call
+      recorder = &simulation.run();
+    }
+    py::dict result;
+    result["summary"] = summary_json(invocation.scenario, *recorder, policy_in ? &*policy_in : nullptr);
+    result["table"] = comparison_table(invocation.scenario, *recorder);
+    if (!options.output_dir.empty()) {
+      write_outputs(options.output_dir, invocation.scenario, *recorder, policy_in ? &*policy_in : nullptr);
+    }
+    if (!options.policy_out.empty()) save_policies(options.policy_out, invocation.scenario, simulation.policy_runs());
+    return result;
+  } catch (const SettingError& e) {
+    throw InputError(invocation.sources.describe(e));
+  }
+}
+
+/// For scripts/bench --python: the cheapest call a bound method can be, to measure Env.step against.
+struct Bare {
+  long noop(long x) const { return x; }
+};
+
+}  // namespace
+
+}  // namespace uavsim::python
+
+PYBIND11_MODULE(_uavsim, m) {
+  using namespace uavsim;
+  using namespace uavsim::python;
+  m.doc() = "uavsim's library in Python: scenarios, the decision problem, the model world and the simulation";
+  m.attr("__version__") = kVersion;
+
+  // Bad input is the command line's one-line message, as a ValueError.
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+
+  py::class_<State>(m, "State", "A state of the decision problem (a copy: it never changes under you).")
+      .def_readonly("location", &State::location, "0: the UAV's start; i + 1: over node i")
+      .def_readonly("waiting_count", &State::waiting_count, "nodes still waiting")
+      .def_readonly("priority_sum", &State::priority_sum, "sum of the waiting nodes' priorities")
+      .def_readonly("time_s", &State::time_s, "since the start of the episode")
+      .def_property_readonly(
+          "priority",
+          [](const State& s) { return py::array_t<std::uint8_t>(static_cast<py::ssize_t>(s.priority.size()), s.priority.data()); },
+          "per node: its priority 1..4 while it waits, 0 once served (a numpy copy)")
+      .def(
+          "waiting",
+          [](const State& s) {
+            std::vector<int> nodes;
+            for_each_waiting(s, [&](int node) { nodes.push_back(node); });
+            return nodes;
+          },
+          "the waiting nodes, 0-based, lowest first")
+      .def("is_waiting", [](const State& s, int node) { return node >= 0 && node < static_cast<int>(s.priority.size()) && s.priority[node] != 0; })
+      .def_property_readonly("terminal", [](const State& s) { return DecisionProblem::is_terminal(s); }, "no node waits")
+      .def("__repr__", [](const State& s) {
+        std::string p;
+        for (const auto v : s.priority) {
+          if (!p.empty()) p += ' ';
+          p += std::to_string(v);
+        }
+        return "State(location=" + std::to_string(s.location) + ", priority=[" + p + "], time_s=" + std::to_string(s.time_s) + ")";
+      });
+
+  py::class_<Leg>(m, "Leg", "One leg: the flight to a node and the hover over it.")
+      .def_readonly("distance_m", &Leg::distance_m)
+      .def_readonly("flight_s", &Leg::flight_s)
+      .def_readonly("hover_s", &Leg::hover_s)
+      .def_readonly("energy_j", &Leg::energy_j)
+      .def_property_readonly("duration_s", &Leg::duration_s);
+
+  py::class_<StepOutcome>(m, "StepOutcome", "The model's prediction of one step: its leg and its revenue (eq. 5).")
+      .def_readonly("leg", &StepOutcome::leg)
+      .def_readonly("revenue", &StepOutcome::revenue);
+
+  py::class_<DecisionProblem>(m, "DecisionProblem", "The decision problem of a scenario (include/uavsim/model/decision_problem.hpp).")
+      .def_property_readonly("node_count", &DecisionProblem::node_count)
+      .def("position_of", [](const DecisionProblem& p, int location) {
+        if (location < 0 || location > p.node_count()) throw py::index_error("location out of range");
+        const Position& pos = p.position_of(location);
+        return py::make_tuple(pos.x(), pos.y());
+      }, "where location `location` is (0: the start, i + 1: node i), (x_m, y_m)")
+      .def("node_priority", [](const DecisionProblem& p, int node) {
+        if (node < 0 || node >= p.node_count()) throw py::index_error("node out of range");
+        return p.node(node).priority;
+      }, "node `node`'s priority at the start")
+      .def("distance_m", [](const DecisionProblem& p, int from_location, int node) {
+        if (from_location < 0 || from_location > p.node_count() || node < 0 || node >= p.node_count()) {
+          throw py::index_error("location or node out of range");
+        }
+        return p.distance_m(from_location, node);
+      }, "the distance from location `from_location` (0: start, i + 1: node i) to node `node`")
+      .def("initial_state", py::overload_cast<>(&DecisionProblem::initial_state, py::const_))
+      .def("step", [](const DecisionProblem& p, const State& s, int node) {
+        if (node < 0 || node >= p.node_count() || !DecisionProblem::is_waiting(s, node)) throw py::value_error("node is not waiting");
+        return p.step(s, node);
+      }, "the model's step to waiting node `node`: its leg and its revenue")
+      .def("next_state", [](const DecisionProblem& p, const State& s, int node) {
+        if (node < 0 || node >= p.node_count() || !DecisionProblem::is_waiting(s, node)) throw py::value_error("node is not waiting");
+        return p.next_state(s, node);
+      }, "the state after the model's step to `node`")
+      .def("revenue", [](const DecisionProblem& p, const State& s, int node, double elapsed_s, double energy_j, bool served) {
+        if (node < 0 || node >= p.node_count()) throw py::index_error("node out of range");
+        return p.revenue(s, node, elapsed_s, energy_j, served ? ServiceEnd::served : ServiceEnd::failed);
+      }, py::arg("state"), py::arg("node"), py::arg("elapsed_s"), py::arg("energy_j"), py::arg("served") = true,
+         "eq. 5 for the step to `node` from `state` over `elapsed_s` and `energy_j`")
+      .def_property_readonly("weights", [](const DecisionProblem& p) {
+        py::dict w;
+        w["w1"] = p.weights().w1;
+        w["w2"] = p.weights().w2;
+        w["w3"] = p.weights().w3;
+        return w;
+      })
+      .def_property_readonly("speed_mps", &DecisionProblem::speed_mps)
+      .def_property_readonly("flight_power_w", &DecisionProblem::flight_power_w)
+      .def_property_readonly("hover_power_w", &DecisionProblem::hover_power_w);
+
+  py::class_<EpisodeContext>(m, "EpisodeContext", "What a policy is told at the start of an episode.")
+      .def_readonly("episode", &EpisodeContext::episode, "1-based training episode; 0 for the evaluation round")
+      .def_readonly("epsilon", &EpisodeContext::epsilon, "the schedule's exploration rate")
+      .def_readonly("learning", &EpisodeContext::learning, "whether learn() follows each step")
+      .def_readonly("max_decisions", &EpisodeContext::max_decisions);
+
+  py::class_<PyTransition>(m, "Transition", "One step as learn() and observe() see it.")
+      .def_readonly("state", &PyTransition::state)
+      .def_readonly("action", &PyTransition::action)
+      .def_readonly("revenue", &PyTransition::revenue)
+      .def_readonly("next_state", &PyTransition::next_state)
+      .def_readonly("served", &PyTransition::served);
+
+  py::class_<Rng>(m, "Rng", "The policy's own generator (std::mt19937_64, seeded from the scenario's seed and the policy's name).")
+      .def("uniform01", &Rng::uniform01, "uniform in [0, 1)")
+      .def("below", [](Rng& r, std::uint32_t n) {
+        if (n == 0) throw py::value_error("below(n) needs n >= 1");
+        return r.below(n);
+      }, "uniform integer in [0, n)")
+      .def("coin", &Rng::coin);
+
+  py::class_<PyPolicyContext>(m, "PolicyContext", "What a Python policy's factory is given.")
+      .def_readonly("name", &PyPolicyContext::name)
+      .def_property_readonly("problem", [](const PyPolicyContext& c) { return c.problem; }, py::return_value_policy::reference)
+      .def_readonly("alpha", &PyPolicyContext::alpha)
+      .def_readonly("gamma", &PyPolicyContext::gamma)
+      .def_readonly("options", &PyPolicyContext::options)
+      .def_property_readonly("rng", [](const PyPolicyContext& c) { return c.rng; }, py::return_value_policy::reference);
+
+  py::class_<ModelEnv>(m, "ModelEnv", "uavsim.Env's native half, engine='model'.")
+      .def(py::init<const std::vector<std::string>&>())
+      .def("reset", &ModelEnv::reset)
+      .def("step", &ModelEnv::step)
+      .def_property_readonly("problem", [](const ModelEnv& e) { return &e.core().problem(); }, py::return_value_policy::reference_internal)
+      .def_property_readonly("state", [](const ModelEnv& e) { return e.core().state(); })
+      .def_property_readonly("name", [](const ModelEnv& e) { return e.core().scenario().name; })
+      .def_property_readonly("gamma", [](const ModelEnv& e) { return e.core().scenario().training.learning.gamma; });
+
+  py::class_<VectorModelEnv>(m, "VectorModelEnv", "uavsim.VectorEnv's native half, engine='model'.")
+      .def(py::init<const std::vector<std::vector<std::string>>&>())
+      .def("reset", &VectorModelEnv::reset)
+      .def("step", &VectorModelEnv::step)
+      .def_property_readonly("size", &VectorModelEnv::size)
+      .def_property_readonly("rows", &VectorModelEnv::rows)
+      .def("problem", [](const VectorModelEnv& e, int i) { return &e.core(i).problem(); }, py::return_value_policy::reference_internal)
+      .def("state", [](const VectorModelEnv& e, int i) { return e.core(i).state(); });
+
+  m.def("observe", [](const DecisionProblem& problem, const State& state) {
+    auto [obs, info] = Observer(problem).observe(state);
+    return py::make_tuple(std::move(obs), std::move(info));
+  }, "the environments' observation and info (action_mask, time_s) of `state`");
+  m.def("run_simulation", &run_simulation, py::arg("args"), py::arg("policies"),
+        "the uavsim command's run of command line `args` with Python policies [(name, summary, options, factory)], in "
+        "this process: once per process (uavsim.run calls it in a child)");
+  m.def("policy_names", [] {
+    std::vector<std::string> names;
+    for (const PolicyInfo* info : PolicyRegistry::global().all()) names.push_back(info->name);
+    return names;
+  }, "the registered policies' names, sorted");
+  m.def("read_scenario", [](const std::vector<std::string>& args) {
+    const Invocation invocation = read_invocation(args);
+    py::dict out;
+    out["name"] = invocation.scenario.name;
+    out["policies"] = invocation.scenario.policies;
+    out["seed"] = invocation.scenario.seed;
+    out["nodes"] = invocation.scenario.nodes.size();
+    return out;
+  }, "checks command line `args` as the command does; a few of the scenario's fields");
+  m.def("load_plugin", [](const std::string& path) { load_policy_plugin(path); },
+        "loads a policy plugin into the global registry, as --plugin does");
+  // A scenario file's `plugin = PATH.so` lines load, as in the uavsim command.
+  set_scenario_plugin_loader([](const std::string& path) { load_policy_plugin(path); });
+  m.def("default_scenario_text", [] { return std::string(default_scenario_text()); });
+
+  py::class_<Bare>(m, "_Bare").def(py::init<>()).def("noop", &Bare::noop);
+}
