@@ -464,8 +464,8 @@ PYBIND11_MODULE(_uavsim, m) {
       .def_readonly("time_s", &State::time_s, "since the start of the episode")
       .def_property_readonly(
           "priority",
-          [](const State& s) { return py::array_t<std::uint8_t>(static_cast<py::ssize_t>(s.priority.size()), s.priority.data()); },
-          "per node: its priority 1..4 while it waits, 0 once served (a numpy copy)")
+          [](const State& s) { return std::vector<int>(s.priority.begin(), s.priority.end()); },
+          "per node: its priority 1..4 while it waits, 0 once served (a list of int: no uint8 arithmetic)")
       .def(
           "waiting",
           [](const State& s) {

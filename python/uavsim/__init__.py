@@ -34,7 +34,7 @@ from ._uavsim import (DecisionProblem, EpisodeContext, Leg, PolicyContext, Rng, 
 from ._env import Env, VectorEnv
 from ._policies import Policy, policy_specs
 
-__all__ = ["run", "Env", "VectorEnv", "Policy", "policies", "read_scenario", "State", "DecisionProblem",
+__all__ = ["run", "Env", "VectorEnv", "Policy", "policies", "read_scenario", "observe", "command_line", "State", "DecisionProblem",
            "Transition", "EpisodeContext", "PolicyContext", "Rng", "Leg", "StepOutcome", "RemoteTraceback",
            "RunResult", "__version__"]
 
@@ -65,6 +65,12 @@ def _text(value):
     if isinstance(value, float):
         return repr(value)  # the shortest text that reads back as the same double
     return str(value)
+
+
+def observe(problem, state):
+    """The environments' (obs, info) of STATE of PROBLEM: what a policy trained on Env sees, for a State
+    (info: action_mask, time_s)."""
+    return _uavsim.observe(problem, state)
 
 
 def read_scenario(scenario=None, overrides=None):
