@@ -45,6 +45,33 @@ while read -r _ _ path _; do
   [[ $(realpath "$path") == "$(realpath "$prefix/$libdir")"/* ]] || fail "installed uavsim loads $path, outside the prefix"
 done < "$work/ldd"
 
+step "the Python package imports from the prefix"
+# Debian's layout: PREFIX/lib/python3/dist-packages/uavsim, the extension finding uavsim's libraries in the prefix.
+pydir=$prefix/lib/python3/dist-packages
+if [[ -d $build/python/uavsim ]]; then
+  extension=$(ls "$pydir"/uavsim/_uavsim*.so 2>/dev/null | head -1)
+  [[ -e $pydir/uavsim/__init__.py && -n $extension ]] || fail "the prefix lacks lib/python3/dist-packages/uavsim"
+  if [[ -n $extension ]]; then
+    ldd "$extension" | grep libuavsim_ > "$work/ldd-python"
+    while read -r _ _ path _; do
+      [[ $(realpath "$path") == "$(realpath "$prefix/$libdir")"/* ]] || fail "the Python module loads $path, outside the prefix"
+    done < "$work/ldd-python"
+  fi
+  # Greedy's tour stepped in the model environment, and greedy run in the simulation by uavsim.run(): both
+  # from the installed package alone (not the build tree's), both the command's -11432.2 on scenario 1.
+  python_out=$(cd "$work" && PYTHONPATH=$pydir /usr/bin/python3 -c '
+import sys, uavsim
+assert uavsim.__file__.startswith(sys.argv[1]), uavsim.__file__
+env = uavsim.Env()
+env.reset()
+total = sum(env.step(node)[1] for node in [4, 2, 1, 0, 3, 5])
+run = uavsim.run(None, {"training.episodes": 0}, policies={"greedy": None})["runs"][0]["evaluation"]
+revenue = run["revenue"]
+print(uavsim.__version__, f"{total:.1f}", f"{revenue:.1f}", " ".join(map(str, run["order"])))
+' "$pydir" 2>&1) || fail "importing uavsim from the prefix: $python_out"
+  [[ $python_out == "$version -11432.2 -11432.2 5 3 2 1 4 6" ]] || fail "the installed Python package printed '$python_out'"
+fi
+
 step "the model needs no SimGrid"
 # (outputs captured before grep -q: a pipe closed early fails the writer with SIGPIPE under pipefail)
 dynamic=$(readelf -d "$prefix/$libdir/libuavsim_model.so") || fail "readelf libuavsim_model.so"
