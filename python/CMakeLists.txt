@@ -23,8 +23,9 @@ foreach(file ${UAVSIM_PYTHON_SOURCES})
   configure_file(${file} ${PROJECT_BINARY_DIR}/python/${file} COPYONLY)
 endforeach()
 
-# Debian's layout (python3 finds PREFIX/lib/python3/dist-packages for /usr and /usr/local); the extension
-# finds uavsim's libraries from there, wherever the prefix is moved.
+# Debian's layout (Debian's python3 searches /usr/lib/python3/dist-packages; for another prefix, PYTHONPATH, or
+# lib/python3.11/dist-packages for /usr/local); the extension finds uavsim's libraries from there, wherever the
+# prefix is moved.
 set(UAVSIM_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING "Where the uavsim package installs, under the prefix")
 file(RELATIVE_PATH UAVSIM_PYTHON_TO_LIB /${UAVSIM_PYTHON_INSTALL_DIR}/uavsim /${CMAKE_INSTALL_LIBDIR})
 set_target_properties(uavsim_python PROPERTIES INSTALL_RPATH "$ORIGIN/${UAVSIM_PYTHON_TO_LIB}")
