@@ -5,7 +5,8 @@
 # Debian's interpreter, whose packages (numpy, pytest, torch) the module and its tests use, before any other
 # python3 on PATH (a pyenv shim, a virtualenv): -DPython_EXECUTABLE=... chooses another.
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
-  set(Python_EXECUTABLE /usr/bin/python3)
+  # In the cache, so that tests/ (a sibling directory) runs pytest with the same interpreter.
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter of the module and its tests")
 endif()
 find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 set(PYBIND11_FINDPYTHON ON)
