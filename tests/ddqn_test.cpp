@@ -15,7 +15,10 @@
 #include "uavsim/policy/ddqn/features.hpp"
 #include "uavsim/policy/ddqn/learner.hpp"
 #include "uavsim/policy/ddqn/trainer.hpp"
+#include "uavsim/policy/optimal.hpp"
 #include "uavsim/policy/registry.hpp"
+#include "uavsim/run/episode.hpp"
+#include "uavsim/run/model_world.hpp"
 
 using namespace uavsim;
 
@@ -273,6 +276,40 @@ TEST(DdqnPolicy, RefusesAMismatchUnlessTransferredAndSaysSo) {
 
 // A few seconds of training on 5-8-node grids: the same seed gives the same model, bit for bit, and the
 // trained network decodes better tours on the validation layouts than the one it started from.
+// A demonstration episode stores ils's tour in the replay as the learner's own steps: on 7-node layouts
+// (where ils finds the optimum) the stored one-step rewards, unscaled and discounted, add up to the
+// optimum's value worked out by the dynamic programme, and the stored steps follow one another.
+TEST(DdqnTrainer, ADemonstrationStoresTheTourOfIls) {
+  Rng layouts(5);
+  for (int i = 0; i < 4; ++i) {
+    auto layout = std::make_shared<const DdqnLayout>(test::random_grid_problem(layouts, 7, 7));
+    DdqnLearningSettings settings;
+    settings.n_step = 1;
+    settings.learning_starts = 1000;  // no update: only the memory is looked at
+    settings.network.encoder_width = settings.network.context_width = settings.network.scorer_width = 8;
+    Rng rng(i);
+    DdqnLearner learner(settings, rng);
+    DdqnDemonstrationPolicy demonstration(layout, learner, 0.95);
+    ModelWorld world(layout->problem);
+    EpisodeResult result;
+    EpisodeRunner(layout->problem, 0.95).run(demonstration, world, EpisodeContext{1, 1.0, true}, false, result);
+    const auto& replay = learner.replay();
+    ASSERT_EQ(replay.size(), 7u);
+    double discounted = 0.0, discount = 1.0;
+    for (std::size_t t = 0; t < replay.size(); ++t) {
+      discounted += discount * replay[t].reward * layout->features.reward_scale(replay[t].from);
+      discount *= 0.95;
+      if (t + 1 < replay.size()) {
+        EXPECT_EQ(replay[t].to.location, replay[t + 1].from.location);
+      }
+    }
+    OptimalPolicy optimal(layout->problem, 0.95);
+    const double optimum = optimal.value(layout->problem.initial_state());
+    EXPECT_NEAR(discounted, optimum, 1e-5 * std::abs(optimum)) << "layout " << i;
+    EXPECT_TRUE(DecisionProblem::is_terminal(replay.back().to));
+  }
+}
+
 TEST(DdqnTrainer, DeterministicAndLearns) {
   DdqnTrainer trainer(small_plan(6000, 7));
   Rng rng = Rng::for_stream(7, "ddqn-train");  // the trainer's own stream: its initial network

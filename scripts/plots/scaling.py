@@ -52,15 +52,18 @@ def data(args):
     os.makedirs(out, exist_ok=True)
     rows = []
     for n in [int(s) for s in args.sizes.split(",")]:
-        sweep = os.path.join(args.work, f"n{n}")
         by_layout = {}
-        for r in ur.read_csv(os.path.join(sweep, "runs.csv")):
-            summary = ur.read_summary(os.path.join(sweep, r["run_dir"]))
-            evaluation = ur.policy_run(summary, r["policy"])["evaluation"]
-            name = "reference" if r["case"] == "reference" else r["policy"]
-            by_layout.setdefault(os.path.basename(r["scenario"])[:-4], {})[name] = (
-                float(r["discounted_return"]), evaluation["decisions_wall_s"], evaluation["first_decision_wall_s"],
-                len(evaluation["order"]))
+        for sweep_name, reference_sweep in ((f"n{n}", False), (f"n{n}-reference", True)):
+            sweep = os.path.join(args.work, sweep_name)
+            if not os.path.exists(os.path.join(sweep, "runs.csv")):
+                continue
+            for r in ur.read_csv(os.path.join(sweep, "runs.csv")):
+                summary = ur.read_summary(os.path.join(sweep, r["run_dir"]))
+                evaluation = ur.policy_run(summary, r["policy"])["evaluation"]
+                name = "reference" if reference_sweep else r["policy"]
+                by_layout.setdefault(os.path.basename(r["scenario"])[:-4], {})[name] = (
+                    float(r["discounted_return"]), evaluation["decisions_wall_s"], evaluation["first_decision_wall_s"],
+                    len(evaluation["order"]))
         for layout, runs in sorted(by_layout.items()):
             _, placement, seed = layout.split("-")
             exact = "optimal" in runs

@@ -125,6 +125,8 @@ std::vector<PolicyOption> ddqn_options() {
       {"n_step", integer(d.n_step), "uavsim train: N of the N-step return"},
       {"max_episode_steps", integer(d.max_episode_steps),
        "uavsim train: training episodes end after this many steps, bootstrapping (0: when every node is served)"},
+      {"demonstrations", shortest_text(d.demonstrations),
+       "uavsim train: fraction of the training episodes played by ils, stored in the replay as demonstrations"},
       {"learning_rate", shortest_text(d.learning_rate), "uavsim train: Adam's learning rate at the start"},
       {"final_learning_rate", shortest_text(d.final_learning_rate), "uavsim train: ... at the end (linear in between)"},
       {"epsilon_start", shortest_text(d.epsilon_start), "uavsim train: exploration at the start"},

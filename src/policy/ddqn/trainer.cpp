@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "uavsim/common/errors.hpp"
 #include "uavsim/common/text.hpp"
@@ -33,6 +34,7 @@ int log_uniform_nodes(Rng& rng, int min_nodes, int max_nodes) {
 
 double gap(double reference, double achieved) { return (reference - achieved) / std::abs(reference); }
 
+
 }  // namespace
 
 double greedy_episode_return(Policy& policy, const DecisionProblem& problem, double gamma) {
@@ -42,6 +44,12 @@ double greedy_episode_return(Policy& policy, const DecisionProblem& problem, dou
   runner.run(policy, world, EpisodeContext{0, 0.0, false}, false, result);
   return result.totals.discounted_return;
 }
+
+DdqnDemonstrationPolicy::DdqnDemonstrationPolicy(std::shared_ptr<const DdqnLayout> layout, DdqnLearner& learner,
+                                                 double gamma)
+    : layout_(std::move(layout)), learner_(learner), ils_(layout_->problem, gamma, reference_settings(), learner.rng()) {}
+
+void DdqnDemonstrationPolicy::learn(const Transition& t) { learner_.observe(layout_, t.from, t.action, t.revenue, t.to); }
 
 DdqnTrainer::DdqnTrainer(DdqnTrainingPlan plan) : plan_(std::move(plan)) {
   if (plan_.min_nodes < 1 || plan_.max_nodes < plan_.min_nodes) {
@@ -109,6 +117,7 @@ DdqnModel DdqnTrainer::model_of(const nn::SetQNetwork<float>& network) const {
       {"replay_capacity", std::to_string(l.replay_capacity)},
       {"n_step", std::to_string(l.n_step)},
       {"max_episode_steps", std::to_string(l.max_episode_steps)},
+      {"demonstrations", shortest_text(l.demonstrations)},
       {"learning_rate", shortest_text(l.learning_rate) + " -> " + shortest_text(l.final_learning_rate)},
       {"epsilon", shortest_text(l.epsilon_start) + " -> " + shortest_text(l.epsilon_end) + " over " +
                       shortest_text(l.epsilon_fraction) + " of the steps"},
@@ -124,6 +133,7 @@ DdqnModel DdqnTrainer::train(TrainingMonitor* monitor, const std::function<void(
   const auto elapsed_s = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   Rng rng = Rng::for_stream(plan_.seed, "ddqn-train");
   Rng layouts = Rng::for_stream(plan_.seed, "ddqn-layouts");
+  Rng demonstrations = Rng::for_stream(plan_.seed, "ddqn-demonstrations");
   DdqnLearner learner(plan_.learning, rng);
   const long total = plan_.learning.steps;
 
@@ -169,15 +179,21 @@ DdqnModel DdqnTrainer::train(TrainingMonitor* monitor, const std::function<void(
                           (plan_.placement == LayoutPlacement::mixed && layouts.coin());
     const std::uint64_t seed = (static_cast<std::uint64_t>(layouts.below(0xffffffffu)) << 32) | layouts.below(0xffffffffu);
     auto layout = std::make_shared<const DdqnLayout>(plan_.layout(nodes, seed, on_cells), plan_.learning.gamma);
-    DdqnPolicy policy(layout, learner);
+    DdqnPolicy network_policy(layout, learner);
+    const bool demonstration = plan_.learning.demonstrations > 0.0 && demonstrations.uniform01() < plan_.learning.demonstrations;
+    std::optional<DdqnDemonstrationPolicy> demonstration_policy;
+    if (demonstration) demonstration_policy.emplace(layout, learner, plan_.learning.gamma);
+    Policy& policy = demonstration ? static_cast<Policy&>(*demonstration_policy) : network_policy;
     ModelWorld world(layout->problem);
     const EpisodeRunner runner(layout->problem, plan_.learning.gamma);
     runner.run(policy, world,
                EpisodeContext{static_cast<int>(episodes + 1), learner.epsilon(), true, plan_.learning.max_episode_steps},
                false, result);
     ++episodes;
-    return_sum += result.totals.discounted_return;
-    ++return_count;
+    if (!demonstration) {  // the learning curve's return is the network's own
+      return_sum += result.totals.discounted_return;
+      ++return_count;
+    }
     if (learner.steps() >= next_validation || learner.steps() >= total) {
       validate();
       next_validation += plan_.validate_every;

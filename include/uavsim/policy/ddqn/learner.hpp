@@ -38,6 +38,11 @@ struct DdqnLearningSettings {
   int train_every = 1;             ///< environment steps per update
   int n_step = 3;                  ///< N of the N-step return
   int max_episode_steps = 0;       ///< training episodes end after this many steps (0: when every node is served)
+  /// Fraction of the training episodes played by ils (a short plan, the validation's budget) instead of the
+  /// epsilon-greedy network, their transitions stored in the replay like any other: demonstrations, as in
+  /// Deep Q-learning from Demonstrations (Hester et al. 2018) without its supervised margin loss. Off-policy
+  /// targets make them valid transitions; they show the learner tours exploration alone rarely finds.
+  double demonstrations = 0.0;
   double learning_rate = 1e-3;     ///< Adam's at the start
   double final_learning_rate = 1e-4;  ///< at the end: linear in between
   double epsilon_start = 1.0;      ///< exploration at the start

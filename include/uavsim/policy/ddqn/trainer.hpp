@@ -15,6 +15,7 @@
 #include "uavsim/plan/ils.hpp"
 #include "uavsim/policy/ddqn/ddqn_model.hpp"
 #include "uavsim/policy/ddqn/learner.hpp"
+#include "uavsim/policy/ils_policy.hpp"
 #include "uavsim/run/training.hpp"
 
 namespace uavsim {
@@ -35,6 +36,23 @@ struct DdqnTrainingPlan {
   int validation_seeds = 2;       ///< validation layouts per size and placement
   double time_limit_s = 0.0;      ///< wall-clock cap (0: none); cutting training short breaks determinism
   std::uint64_t seed = 1;         ///< of the networks, the layouts and the exploration
+};
+
+/// A demonstration episode of training (DdqnLearningSettings::demonstrations): ils plans the tour (2 restarts
+/// of 10 iterations, the validation's budget) and acts, and the learner stores every step as its own.
+class DdqnDemonstrationPolicy final : public Policy {
+ public:
+  DdqnDemonstrationPolicy(std::shared_ptr<const DdqnLayout> layout, DdqnLearner& learner, double gamma);
+  bool learns() const override { return true; }
+  void begin_episode(const EpisodeContext& context) override { ils_.begin_episode(context); }
+  int choose(const State& state) override { return ils_.choose(state); }
+  void learn(const Transition& t) override;
+  void end_episode() override { learner_.end_episode(); }
+
+ private:
+  std::shared_ptr<const DdqnLayout> layout_;
+  DdqnLearner& learner_;
+  IlsPolicy ils_;
 };
 
 /// One row of the learning curve (training.csv).
