@@ -57,6 +57,12 @@ add_test(NAME reproduce_paper COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce
 add_test(NAME reproduce_dynamics COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_dynamics_test.sh $<TARGET_FILE:uavsim>
          ${PROJECT_SOURCE_DIR})
 
+# scripts/reproduce-scaling, reduced, with the shipped model: its layouts and runs compared with
+# docs/scaling/data; docs/scaling.md in sync with its data.
+add_test(NAME reproduce_scaling COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_scaling_test.sh $<TARGET_FILE:uavsim>
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(reproduce_scaling PROPERTIES TIMEOUT 600)
+
 # Every sample output in README.md, docs/ and the examples' READMEs is what its command prints now
 # (scripts/render-samples --check; docs/samples.md). The examples' samples need the examples built against
 # an installed uavsim: the install test (tests/module) checks those.

@@ -385,6 +385,19 @@ check_bad "not a uavsim ddqn model file" --policy=ddqn --ddqn.model="$work/not-a
 "$uavsim" --policy=ddqn --ddqn.model="$work/m-a.json" --revenue.w1=300 --ddqn.transfer=true --output="$work/moved" ||
   fail "a transferred model exited $?"
 grep -q '"transfer.revenue.w1": "30 -> 300"' "$work/moved/summary.json" || fail "the transfer is not in summary.json"
+
+# The shipped model, the default of ddqn.model: it serves a 60-node layout it never saw (every node once),
+# and refuses other weights in one line.
+"$uavsim" generate --nodes=60 --cells=auto --placement=uniform --seed=4242 --uav.battery_j=1e12 --output="$work/n60.ini"
+"$uavsim" "$work/n60.ini" --policy=ddqn --output="$work/shipped" --quiet >/dev/null || fail "--policy=ddqn (shipped) exited $?"
+/usr/bin/python3 - "$work/shipped/summary.json" "$source_dir/models/ddqn.json" <<'EOF2' || fail "the shipped model's run"
+import json, os, sys
+run = json.load(open(sys.argv[1]))["runs"][0]
+assert sorted(run["evaluation"]["order"]) == list(range(1, 61)), run["evaluation"]["order"]
+assert os.path.samefile(run["policy_info"]["model"], sys.argv[2]), run["policy_info"]["model"]
+assert run["policy_info"]["trained.nodes"] == "10-200", run["policy_info"]
+EOF2
+check_bad "the model was trained with uav.speed_mps = 5, this run has 12" --policy=ddqn --uav.speed_mps=12
 fi
 
 finish "CLI"

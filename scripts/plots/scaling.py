@@ -95,17 +95,18 @@ def data(args):
                   "median_first_decision_s", "reference"], summary)
 
     rounds = []
-    sweep = os.path.join(args.work, "rounds")
-    for r in ur.read_csv(os.path.join(sweep, "runs.csv")):
-        run = ur.policy_run(ur.read_summary(os.path.join(sweep, r["run_dir"])), r["policy"])
-        t = run["mission_totals"]
-        rounds.append([r["policy"], len(run["rounds"]), t["revenue"], t["discounted_return_sum"] if "discounted_return_sum" in t
-                       else math.nan, t["energy_j"], t["served"], t["failures"], t["lost_bytes"], t["mean_age_of_information_s"],
-                       sum(x["decisions_wall_s"] for x in run["rounds"]) if run["rounds"] and "decisions_wall_s" in run["rounds"][0]
-                       else math.nan])
+    for n in (50, 20):
+        sweep = os.path.join(args.work, f"rounds-{n}")
+        if not os.path.exists(os.path.join(sweep, "runs.csv")):
+            continue
+        for r in ur.read_csv(os.path.join(sweep, "runs.csv")):
+            run = ur.policy_run(ur.read_summary(os.path.join(sweep, r["run_dir"])), r["policy"])
+            t = run["mission_totals"]
+            rounds.append([n, r["policy"], len(run["rounds"]), t["revenue"], t["energy_j"], t["served"], t["failures"],
+                           t["lost_bytes"], t["mean_age_of_information_s"]])
     ur.write_csv(os.path.join(out, "rounds.csv"),
-                 ["policy", "rounds", "revenue", "discounted_return_sum", "energy_j", "served", "failures", "lost_bytes",
-                  "mean_age_of_information_s", "decisions_wall_s"], rounds)
+                 ["nodes", "policy", "rounds", "revenue", "energy_j", "served", "failures", "lost_bytes",
+                  "mean_age_of_information_s"], rounds)
 
     curve = os.path.splitext(args.model)[0] + "-training.csv"
     if os.path.exists(curve):
@@ -123,20 +124,37 @@ def figures(args):
     out = args.results
     summary = ur.read_csv(os.path.join(out, "data", "summary.csv"))
     fig, ax = plt.subplots(figsize=(4.2, 2.8))
+    def points_of(policy):
+        return [(int(r["nodes"]), 100 * float(r["mean_gap"]), 100 * float(r["ci95_half_width"])) for r in summary
+                if r["policy"] == policy and r["placement"] == "all"]
+    # The axis fits greedy, ddqn and ils; double-q's gaps, an order of magnitude larger, are written at the
+    # top edge where they leave it, so that the others stay readable.
+    top = 1.3 * max(y + (0 if math.isnan(e) else e) for p in ("greedy", "ddqn", "ils") for _, y, e in points_of(p))
     for policy in POLICIES:
-        points = [(int(r["nodes"]), 100 * float(r["mean_gap"]), 100 * float(r["ci95_half_width"])) for r in summary
-                  if r["policy"] == policy and r["placement"] == "all"]
+        points = points_of(policy)
         if not points or policy == "optimal":
             continue
         xs, ys, es = zip(*points)
+        if policy == "double-q":
+            inside = [(x, y, e) for x, y, e in points if y <= top]
+            for x, y, _ in points:
+                if y > top:
+                    ax.annotate(f"{y:.0f}%", (x, top), xytext=(9, -3), textcoords="offset points", ha="center",
+                                fontsize=7, color=COLOURS[policy])
+                    ax.plot([x], [top], marker="^", ms=4, color=COLOURS[policy], clip_on=False)
+            if not inside:
+                ax.plot([], [], marker="^", ms=4, lw=0, color=COLOURS[policy], label=LABELS[policy] + ", off the axis")
+                continue
+            xs, ys, es = zip(*inside)
         ax.errorbar(xs, ys, yerr=[0 if math.isnan(e) else e for e in es], marker="o", ms=3, lw=1, capsize=2,
                     color=COLOURS[policy], label=LABELS[policy])
+    ax.set_ylim(-0.5, top)
     ax.set_xscale("log")
     ax.set_xticks(sorted({int(r["nodes"]) for r in summary}))
     ax.get_xaxis().set_major_formatter(plt.ScalarFormatter())
     ax.set_xlabel("nodes")
     ax.set_ylabel("gap to the reference (%)")
-    ax.legend(frameon=False)
+    ax.legend(frameon=False, fontsize=7, ncol=2, loc="upper center", bbox_to_anchor=(0.5, -0.22))
     ur.save_figure(fig, os.path.join(out, "gap"))
 
     curve_path = os.path.join(out, "data", "training.csv")
@@ -152,7 +170,16 @@ def figures(args):
 
 
 def percent(value, digits=2):
-    return "—" if math.isnan(value) else f"{100 * value:.{digits}f}%"
+    if math.isnan(value):
+        return "—"
+    text = f"{100 * value:.{digits}f}%"
+    return text[1:] if text.startswith("-") and float(text[:-1]) == 0 else text  # no "-0.00%"
+
+
+def duration(seconds):
+    if seconds >= 1.0:
+        return f"{seconds:.3g} s"
+    return f"{1000 * seconds:.3g} ms" if seconds >= 1e-3 else f"{1e6 * seconds:.3g} µs"
 
 
 def render(args):
@@ -197,7 +224,7 @@ def render(args):
         cells = []
         for n in sizes:
             s = stat(n, "all", policy)
-            cells.append("—" if s is None else f"{1000 * float(s[2][column]):.3g} ms")
+            cells.append("—" if s is None else duration(float(s[2][column])))
         lines.append(f"| {policy}, {what} | " + " | ".join(cells) + " |")
 
     # The floors of the issue, checked on these runs.
@@ -225,12 +252,15 @@ def render(args):
 
     rounds = ur.read_csv(os.path.join(out, "data", "rounds.csv"))
     if rounds:
-        lines += ["", f"The rounds mode on a 50-node field ({rounds[0]['rounds']} rounds; nodes drain, so each round has the "
-                  "priorities the nodes last reported): ddqn serves every round with the shipped model, no retraining; ils "
-                  "plans each round anew.", "",
-                  "| policy | total revenue | energy (kJ) | served | lost (kB) | mean AoI (s) |", "|---|---|---|---|---|---|"]
+        lines += ["", "The rounds mode (nodes drain, so each round has the priorities the nodes last reported; 20 kB to "
+                  "upload a visit, sensing at 200 bit/s): ddqn serves every round with the shipped model, no retraining; "
+                  "ils plans each round anew; double-q, where its table fits (20 nodes), is trained on the layout and "
+                  "retrained for 2000 episodes from each round's state.", "",
+                  "| nodes | policy | rounds | total revenue | energy (kJ) | served | failed visits | lost (kB) | mean AoI (s) |",
+                  "|---|---|---|---|---|---|---|---|---|"]
         for r in rounds:
-            lines.append(f"| {r['policy']} | {float(r['revenue']):.1f} | {float(r['energy_j']) / 1000:.1f} | {r['served']} | "
+            lines.append(f"| {r['nodes']} | {r['policy']} | {r['rounds']} | {float(r['revenue']):.1f} | "
+                         f"{float(r['energy_j']) / 1000:.1f} | {r['served']} | {r['failures']} | "
                          f"{float(r['lost_bytes']) / 1000:.1f} | {float(r['mean_age_of_information_s']):.1f} |")
 
     lines += ["", f"The shipped model: {model.get('parameter_count')} parameters ({model.get('architecture')}), trained on "
@@ -240,7 +270,7 @@ def render(args):
               f"{percent(float(model.get('validation_greedy_gap', 'nan')))}), at step {model.get('best_step')}.", "",
               "![Gap against the number of nodes](scaling/gap.png)", "",
               "![The shipped model's learning curve](scaling/training.png)", "", END]
-    block = "\n".join(lines) + "\n"
+    block = "\n".join(lines)  # the newline after END is the document's
     text = ur.replace_block(args.doc, BEGIN, END, block)
     failures = ur.write_or_check(args.doc, text, args.check)
     if failures:
