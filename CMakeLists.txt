@@ -67,13 +67,14 @@ set_target_properties(uavsim_nn PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILI
 # data. No SimGrid, no Boost (Abseil's flat_hash_map indexes hashed Q-tables, privately; nlohmann-json reads
 # ddqn's model files, privately).
 add_library(uavsim_model SHARED
-  src/model/propulsion.cpp src/model/decision_problem.cpp src/model/faults.cpp
+  src/model/propulsion.cpp src/model/decision_problem.cpp src/model/faults.cpp src/model/shared_medium.cpp
+  src/model/partition.cpp
   src/policy/registry.cpp src/policy/q_table.cpp src/policy/greedy.cpp src/policy/random_policy.cpp
   src/policy/q_learning.cpp src/policy/double_q.cpp src/policy/optimal.cpp src/policy/plugin.cpp
   src/policy/ddqn/features.cpp src/policy/ddqn/ddqn_model.cpp src/policy/ddqn/learner.cpp
   src/policy/ddqn/ddqn_policy.cpp src/policy/ddqn/trainer.cpp
   src/plan/tour_problem.cpp src/plan/neighbourhoods.cpp src/plan/ils.cpp src/policy/ils_policy.cpp
-  src/run/episode.cpp src/run/training.cpp src/run/mission.cpp src/run/rounds.cpp
+  src/run/episode.cpp src/run/training.cpp src/run/mission.cpp src/run/rounds.cpp src/run/fleet_episode.cpp
   src/scenario/scenario.cpp)
 target_include_directories(uavsim_model PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${UAVSIM_GENERATED}>)
@@ -102,7 +103,7 @@ endif()
 
 # The SimGrid layer: platform, sensor-node actors, the UAV's simulated world.
 add_library(uavsim_sim SHARED src/sim/platform.cpp src/sim/sensor_node.cpp src/sim/fault_injector.cpp
-  src/sim/simulated_world.cpp src/sim/uav.cpp src/sim/simulation.cpp)
+  src/sim/simulated_world.cpp src/sim/uav.cpp src/sim/fleet.cpp src/sim/simulation.cpp)
 target_link_libraries(uavsim_sim PUBLIC uavsim_model PkgConfig::SimGrid PRIVATE uavsim_warnings)
 target_precompile_headers(uavsim_sim PRIVATE <simgrid/s4u.hpp>)
 

@@ -16,6 +16,13 @@ target_compile_definitions(bench_simulation PRIVATE UAVSIM_SOURCE_DIR="${PROJECT
 add_executable(bench_simgrid_floor baselines/simgrid_floor.cpp)
 target_link_libraries(bench_simgrid_floor PRIVATE PkgConfig::SimGrid benchmark::benchmark uavsim_warnings)
 
+# A fleet training in the simulation, K = 1..4 UAVs, and its floor: a bare SimGrid program doing the same
+# activities with K actors (run by hand: bench_fleet --uavs=K and bench_fleet_floor --uavs=K, one process per K).
+add_executable(bench_fleet fleet_bench.cpp)
+target_link_libraries(bench_fleet PRIVATE uavsim_sim uavsim_io benchmark::benchmark uavsim_warnings)
+add_executable(bench_fleet_floor baselines/fleet_floor.cpp)
+target_link_libraries(bench_fleet_floor PRIVATE PkgConfig::SimGrid benchmark::benchmark uavsim_warnings)
+
 # Time and memory against the number of nodes, one process per point (scripts/bench --scaling).
 add_executable(bench_scaling scaling.cpp)
 target_link_libraries(bench_scaling PRIVATE uavsim_model uavsim_warnings)

@@ -3,7 +3,7 @@ include(GoogleTest)
 
 # Unit tests of the model and the policies: no SimGrid engine.
 add_executable(model_tests model_test.cpp policy_test.cpp fault_test.cpp dynamics_model_test.cpp ils_policy_test.cpp
-  ddqn_test.cpp)
+  ddqn_test.cpp fleet_model_test.cpp)
 target_link_libraries(model_tests PRIVATE uavsim_model GTest::gtest_main uavsim_warnings)
 gtest_discover_tests(model_tests DISCOVERY_TIMEOUT 30)
 
@@ -80,6 +80,17 @@ target_compile_definitions(dynamics_sim_tests PRIVATE UAVSIM_SOURCE_DIR="${PROJE
                                                       UAVSIM_BINARY="$<TARGET_FILE:uavsim>")
 add_dependencies(dynamics_sim_tests uavsim)
 gtest_discover_tests(dynamics_sim_tests DISCOVERY_TIMEOUT 30)
+
+# The fleet, the a2g channel and the shared medium in the simulation: claims, partitions, rates, served
+# sets and data against hand computations, the fleet's loop at K = 1 against the single UAV's.
+add_executable(fleet_sim_tests fleet_sim_test.cpp)
+target_link_libraries(fleet_sim_tests PRIVATE uavsim_sim uavsim_io GTest::gtest_main uavsim_warnings)
+target_compile_definitions(fleet_sim_tests PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(fleet_sim_tests DISCOVERY_TIMEOUT 30)
+
+# The fleet, the a2g channel and the shared medium through the command: one UAV byte-identical to before,
+# the issue's command lines, bad values refused.
+add_test(NAME fleet COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fleet_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})
 
 # The tour planner (uavsim_model) alone: its evaluator, its neighbourhoods and ils against exact optima.
 add_executable(plan_tests plan_test.cpp)

@@ -47,6 +47,11 @@ int main(int argc, char** argv) {
       uavsim::check_output_dir(parent.empty() ? "." : parent, "--policy-out=" + options.policy_out);
     }
 
+    if (invocation.scenario.fleet.uavs > 1 && (!options.policy_in.empty() || !options.policy_out.empty())) {
+      throw uavsim::InputError("command line: " + std::string(options.policy_in.empty() ? "--policy-out" : "--policy-in") +
+                               " holds one UAV's tables, and fleet.uavs = " + std::to_string(invocation.scenario.fleet.uavs) +
+                               " gives every UAV its own");
+    }
     uavsim::Simulation simulation(invocation.scenario, options.simgrid_args);
     std::optional<uavsim::PolicyLoad> policy_in;
     if (!options.policy_in.empty()) {

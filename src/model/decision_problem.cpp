@@ -1,10 +1,12 @@
 #include "uavsim/model/decision_problem.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "uavsim/common/text.hpp"
 #include "uavsim/common/errors.hpp"
+#include "uavsim/model/shared_medium.hpp"
 
 namespace uavsim {
 
@@ -94,6 +96,30 @@ DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
     }
   }
 
+  // The shared medium: every node's neighbours within range, nearest first, at the channel's rate from above it.
+  if (!(config_.range_m >= 0.0) || !std::isfinite(config_.range_m)) {
+    throw SettingError("radio.range_m", shortest_text(config_.range_m), "must be finite and >= 0");
+  }
+  if (shares_medium()) {
+    const double receiver_bps = receiver_rate_bps();
+    if (!(receiver_bps > 0.0) || !std::isfinite(receiver_bps)) {
+      throw SettingError("radio.range_m", shortest_text(config_.range_m),
+                         "the receiver's rate (the channel's right below the UAV) is " + shortest_text(receiver_bps) +
+                             " bit/s: it must be finite and > 0");
+    }
+    in_range_.resize(n);
+    for (int a = 0; a < n; ++a) {
+      for (int j = 0; j < n; ++j) {
+        const double d_m = ::uavsim::distance_m(config_.nodes[a].position_m, config_.nodes[j].position_m);
+        if (j == a || d_m > config_.range_m) continue;
+        in_range_[a].push_back({j, d_m, config_.channel.rate_bps(d_m)});
+      }
+      std::sort(in_range_[a].begin(), in_range_[a].end(), [](const RangeNeighbour& x, const RangeNeighbour& y) {
+        return x.distance_m < y.distance_m || (x.distance_m == y.distance_m && x.node < y.node);
+      });
+    }
+  }
+
   keyed_ = n <= kMaxKeyedNodes;
   if (keyed_) {
     power_of_5_.resize(n);
@@ -104,6 +130,77 @@ DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
     }
     location_stride_ = power;
   }
+}
+
+void DecisionProblem::assign_state(std::span<const std::uint8_t> priorities, int location, double time_s,
+                                   State& out) const {
+  out.location = location;
+  out.priority.assign(priorities.begin(), priorities.end());
+  out.priority_sum = 0;
+  out.waiting_count = 0;
+  out.time_s = time_s;
+  out.key = 0;
+  out.start_bytes.reset();
+  for (int i = 0; i < node_count(); ++i) {
+    const int sp = out.priority[i];
+    out.priority_sum += sp;
+    if (sp > 0) ++out.waiting_count;
+    if (keyed_) out.key += sp * power_of_5_[i];
+  }
+  if (keyed_) out.key += static_cast<std::uint64_t>(location) * location_stride_;
+}
+
+DecisionProblem::SharedHover DecisionProblem::shared_hover(const State& state, int node, double arrive_s,
+                                                           std::span<const int> candidates,
+                                                           std::vector<RangeCollection>& collected) const {
+  // Flow 0 is the node below; then the candidates taken so far. Scratch kept from call to call.
+  thread_local std::vector<double> bytes, rates_bps, ends_s;
+  thread_local std::vector<int> taken;
+  const NodeService& below = config_.nodes[node].service;
+  bytes.assign(1, upload_bytes_at(state, node, arrive_s));
+  rates_bps.assign(1, below.rate_bps);
+  taken.clear();
+  const double receiver_bps = receiver_rate_bps();
+  const std::span<const RangeNeighbour> around = in_range(node);
+  for (int candidate : candidates) {
+    double rate_bps = 0.0;
+    for (const RangeNeighbour& n : around) {
+      if (n.node == candidate) rate_bps = n.rate_bps;
+    }
+    if (!(rate_bps > 0.0)) continue;  // not in range of this node
+    bytes.push_back(upload_bytes_at(state, candidate, arrive_s));
+    rates_bps.push_back(rate_bps);
+    ends_s.resize(bytes.size());
+    shared_upload_ends(bytes, rates_bps, receiver_bps, below.latency_s, ends_s);
+    if (*std::max_element(ends_s.begin(), ends_s.end()) < config_.hover_timeout_s) {
+      taken.push_back(candidate);
+    } else {
+      bytes.pop_back();
+      rates_bps.pop_back();
+    }
+  }
+  ends_s.resize(bytes.size());
+  shared_upload_ends(bytes, rates_bps, receiver_bps, below.latency_s, ends_s);
+  SharedHover hover;
+  hover.target_s = ends_s[0];
+  hover.hover_s = *std::max_element(ends_s.begin(), ends_s.end());
+  collected.clear();
+  for (std::size_t k = 0; k < taken.size(); ++k) {
+    RangeCollection& c = collected.emplace_back();
+    c.node = taken[k];
+    c.uploaded_bytes = bytes[k + 1];
+    c.end_s = ends_s[k + 1];
+    hover.collected_priority += state.priority[taken[k]];
+  }
+  return hover;
+}
+
+DecisionProblem::SharedHover DecisionProblem::predicted_shared_hover(const State& state, int node, double flight_s,
+                                                                     std::vector<RangeCollection>* collected) const {
+  thread_local std::vector<int> candidates;
+  thread_local std::vector<RangeCollection> scratch;
+  range_candidates(state, node, candidates);
+  return shared_hover(state, node, state.time_s + flight_s, candidates, collected != nullptr ? *collected : scratch);
 }
 
 State DecisionProblem::initial_state() const {

@@ -150,12 +150,53 @@ nlohmann::json node_end_json(const NodeReading& n) {
           {"buffered_bytes", n.buffered_bytes}};
 }
 
-nlohmann::json evaluation_json(const Scenario& scenario, const Evaluation& e) {
+bool is_fleet(const Scenario& scenario) { return scenario.fleet.uavs > 1; }
+bool shares_medium(const Scenario& scenario) { return scenario.radio.range_m > 0.0; }
+
+nlohmann::json position_json(const Position& p) { return nlohmann::json::array({p.x(), p.y()}); }
+
+/// The nodes collected over the shared medium in `legs`, 1-based, in the order of the legs.
+std::vector<int> collected_in_range(const std::vector<LegRecord>& legs) {
+  std::vector<int> nodes;
+  for (const LegRecord& leg : legs) {
+    for (const RangeCollection& c : leg.range) {
+      if (c.collected) nodes.push_back(c.node);
+    }
+  }
+  return nodes;
+}
+
+/// A fleet's UAVs in the evaluation: each one's base, order and totals.
+nlohmann::json uavs_json(const PolicyRecord& record) {
+  nlohmann::json uavs = nlohmann::json::array();
+  for (std::size_t k = 0; k < record.uavs.size(); ++k) {
+    const UavRecord& u = record.uavs[k];
+    nlohmann::json uav = {{"uav", k + 1},
+                          {"base_m", position_json(u.base_m)},
+                          {"order", nodes_json(u.order)},
+                          {"served", u.totals.decisions - u.totals.failures + u.collected_in_range},
+                          {"collected_in_range", u.collected_in_range},
+                          {"revenue", u.totals.revenue},
+                          {"discounted_return", u.totals.discounted_return},
+                          {"energy_j", u.totals.energy_j},
+                          {"distance_m", u.totals.distance_m},
+                          {"duration_s", u.totals.duration_s},
+                          {"battery_swaps", u.totals.battery_swaps}};
+    if (!u.part.empty()) uav["part"] = nodes_json(u.part);
+    uavs.push_back(uav);
+  }
+  return uavs;
+}
+
+nlohmann::json evaluation_json(const Scenario& scenario, const PolicyRecord& record) {
+  const Evaluation& e = record.evaluation;
   const nlohmann::json failures = failures_json(e.legs);
   double decisions_s = 0.0;
   for (const LegRecord& leg : e.legs) decisions_s += leg.decision_wall_s;
-  return {{"order", nodes_json(e.order)},
-          {"served", static_cast<int>(e.order.size() - failures.size())},
+  int served = 0;
+  for (double d : e.service_delay_s) served += std::isnan(d) ? 0 : 1;
+  nlohmann::json out = {{"order", nodes_json(e.order)},
+          {"served", served},
           {"failures", failures},
           {"revenue", e.totals.revenue},
           {"discounted_return", e.totals.discounted_return},
@@ -167,6 +208,46 @@ nlohmann::json evaluation_json(const Scenario& scenario, const Evaluation& e) {
           // Wall-clock time of the policy's decisions (its first one: a planner's plan), not reproducible.
           {"decisions_wall_s", decisions_s},
           {"first_decision_wall_s", e.legs.empty() ? 0.0 : e.legs.front().decision_wall_s}};
+  // What only a fleet or the shared medium has (one UAV's outputs stay as they were, byte for byte).
+  if (shares_medium(scenario)) out["collected_in_range"] = nodes_json(collected_in_range(e.legs));
+  if (is_fleet(scenario)) {
+    out["makespan_s"] = record.makespan_s;
+    out["uavs"] = uavs_json(record);
+  }
+  return out;
+}
+
+/// The radio when it is not the paper's (fixed rates, no shared medium): the model, its parameters, the
+/// rate right below the UAV.
+nlohmann::json radio_json(const Scenario& scenario) {
+  const Channel channel = scenario_channel(scenario);
+  nlohmann::json radio = {{"model", scenario.radio.model == RadioModel::a2g ? "a2g" : "fixed"},
+                          {"altitude_m", channel.altitude_m},
+                          {"rate_below_bps", channel.rate_below_bps()},
+                          {"latency_s", scenario.radio.latency_s},
+                          {"range_m", scenario.radio.range_m}};
+  if (scenario.radio.model == RadioModel::a2g) {
+    const A2gParams& a = scenario.radio.a2g;
+    radio["environment"] = a2g_environment_name(a.environment);
+    radio["frequency_hz"] = a.frequency_hz;
+    radio["bandwidth_hz"] = a.bandwidth_hz;
+    radio["tx_power_dbm"] = a.tx_power_dbm;
+    radio["noise_dbm_per_hz"] = a.noise_dbm_per_hz;
+  }
+  return radio;
+}
+
+nlohmann::json fleet_json(const Scenario& scenario) {
+  const Scenario::Fleet& fleet = scenario.fleet;
+  nlohmann::json bases = nlohmann::json::array();
+  for (int k = 0; k < fleet.uavs; ++k) bases.push_back(position_json(scenario.base_of(k)));
+  nlohmann::json out = {{"uavs", fleet.uavs},
+                        {"mode", fleet.mode == Scenario::Fleet::Mode::shared ? "shared" : "partition"},
+                        {"bases_m", bases}};
+  if (fleet.mode == Scenario::Fleet::Mode::partition) {
+    out["partition"] = fleet.partition == Scenario::Fleet::Partition::kmeans ? "kmeans" : "sectors";
+  }
+  return out;
 }
 
 /// What --policy-in loaded: the file, its version, whether it was a transfer, and each setting that differs
@@ -211,7 +292,12 @@ std::string summary_json(const Scenario& scenario, const Recorder& recorder, con
                       {"wall_s", record.training_wall_s},
                       {"decisions", record.training_decisions}}},
                     {"evaluation", record.interrupted || rounds_mode(scenario) ? nlohmann::json()
-                                                                                 : evaluation_json(scenario, record.evaluation)}};
+                                                                                 : evaluation_json(scenario, record)}};
+    if (!rounds_mode(scenario) && (is_fleet(scenario) || shares_medium(scenario)) && !record.interrupted) {
+      nlohmann::json nodes_end = nlohmann::json::array();
+      for (const NodeReading& n : record.nodes_at_end) nodes_end.push_back(node_end_json(n));
+      run["nodes_at_end"] = nodes_end;
+    }
     if (rounds_mode(scenario)) {
       nlohmann::json rounds = nlohmann::json::array();
       for (const RoundRecord& r : record.rounds) rounds.push_back(round_json(r));
@@ -240,14 +326,21 @@ std::string summary_json(const Scenario& scenario, const Recorder& recorder, con
                             {"faults", faults},
                             {"runs", runs}};
   if (policy_in != nullptr) summary["policy_in"] = policy_in_json(*policy_in);
+  if (is_fleet(scenario)) summary["fleet"] = fleet_json(scenario);
+  if (scenario.radio.model != RadioModel::fixed || shares_medium(scenario)) summary["radio"] = radio_json(scenario);
   return summary.dump(2) + "\n";
 }
 
-std::string episodes_csv(const Recorder& recorder) {
-  std::string out = "policy,episode,epsilon,revenue,energy_j,distance_m,duration_s,order,failures\n";
+std::string episodes_csv(const Recorder& recorder) { return episodes_csv(Scenario{}, recorder); }
+
+std::string episodes_csv(const Scenario& scenario, const Recorder& recorder) {
+  const bool fleet = is_fleet(scenario);
+  std::string out = std::string("policy,") + (fleet ? "uav," : "") +
+                    "episode,epsilon,revenue,energy_j,distance_m,duration_s,order,failures\n";
   for (const PolicyRecord& record : recorder.policies()) {
     for (const EpisodeRow& row : record.episodes) {
-      out += record.policy + "," + std::to_string(row.episode) + "," + shortest_text(row.epsilon) + "," +
+      out += record.policy + "," + (fleet ? std::to_string(row.uav + 1) + "," : "") + std::to_string(row.episode) + "," +
+             shortest_text(row.epsilon) + "," +
              shortest_text(row.totals.revenue) + "," + shortest_text(row.totals.energy_j) + "," + shortest_text(row.totals.distance_m) + "," +
              shortest_text(row.totals.duration_s) + "," + order_text(record.order_of(row)) + "," +
              std::to_string(row.totals.failures) + "\n";
@@ -256,17 +349,31 @@ std::string episodes_csv(const Recorder& recorder) {
   return out;
 }
 
-std::string trajectory_csv(const Scenario&, const Recorder& recorder) {
-  std::string out =
-      "policy,leg,from,to,x,y,depart_s,arrive_s,energy_j,service_end_s,distance_m,revenue,failure,round,battery_swap,"
-      "uploaded_bytes\n";
-  auto write = [&out](const std::string& policy, int round, const LegRecord& leg) {
-    out += policy + "," + std::to_string(leg.leg) + "," + std::to_string(leg.from_location) + "," +
+std::string trajectory_csv(const Scenario& scenario, const Recorder& recorder) {
+  // A fleet's legs say which UAV flew them; with the shared medium, which nodes the hover also collected.
+  const bool fleet = is_fleet(scenario);
+  const bool in_range = shares_medium(scenario);
+  std::string out = std::string("policy,") + (fleet ? "uav," : "") +
+                    "leg,from,to,x,y,depart_s,arrive_s,energy_j,service_end_s,distance_m,revenue,failure,round,"
+                    "battery_swap,uploaded_bytes" + (in_range ? ",in_range" : "") + "\n";
+  auto write = [&out, fleet, in_range](const std::string& policy, int round, const LegRecord& leg) {
+    out += policy + ",";
+    if (fleet) out += std::to_string(leg.uav + 1) + ",";
+    out += std::to_string(leg.leg) + "," + std::to_string(leg.from_location) + "," +
            std::to_string(leg.node + 1) + "," + shortest_text(leg.to_m.x()) + "," + shortest_text(leg.to_m.y()) + "," +
            shortest_text(leg.depart_s) + "," + shortest_text(leg.arrive_s) + "," + shortest_text(leg.energy_j) + "," +
            shortest_text(leg.service_end_s) + "," + shortest_text(leg.distance_m) + "," + shortest_text(leg.revenue) + "," +
            failure_name(leg.failure) + "," + std::to_string(round) + "," + std::to_string(leg.battery_swaps) + "," +
-           shortest_text(leg.uploaded_bytes) + "\n";
+           shortest_text(leg.uploaded_bytes);
+    if (in_range) {
+      std::vector<int> nodes;
+      for (const RangeCollection& c : leg.range) {
+        if (c.collected) nodes.push_back(c.node);
+      }
+      out += ',';
+      out += order_text(nodes);
+    }
+    out += "\n";
   };
   for (const PolicyRecord& record : recorder.policies()) {
     for (const LegRecord& leg : record.evaluation.legs) write(record.policy, 0, leg);  // round 0: the evaluation
@@ -328,10 +435,61 @@ std::string rounds_table(const Scenario& scenario, const Recorder& recorder) {
   return out.str();
 }
 
+/// The stdout table of a fleet: the fleet's totals and makespan, and each UAV's order.
+std::string fleet_table(const Scenario& scenario, const Recorder& recorder) {
+  std::ostringstream out;
+  const Scenario::Fleet& fleet = scenario.fleet;
+  out << scenario.name << ": " << scenario.nodes.size() << " nodes, seed " << scenario.seed << ", " << fleet.uavs
+      << " UAVs, "
+      << (fleet.mode == Scenario::Fleet::Mode::shared
+              ? std::string("shared pool")
+              : std::string("partition by ") + (fleet.partition == Scenario::Fleet::Partition::kmeans ? "kmeans" : "sectors"))
+      << "\n";
+  const int name_width = policy_column_width(recorder);
+  out << format_text("%-*s %8s %12s %12s %10s %10s %10s  %s\n", name_width, "policy", "episodes", "revenue",
+      "disc_return", "energy_kJ", "distance_m", "makespan_s", "order by UAV");
+  std::string notes;
+  for (const PolicyRecord& record : recorder.policies()) {
+    if (record.interrupted) {
+      out << format_text("%-*s %8zu  interrupted: no evaluation\n", name_width, record.policy.c_str(),
+          record.episodes.size() / static_cast<std::size_t>(fleet.uavs));
+      continue;
+    }
+    std::string orders;
+    for (std::size_t k = 0; k < record.uavs.size(); ++k) {
+      orders += (k == 0 ? "" : " | ") + std::to_string(k + 1) + ": " + table_order_text(record.uavs[k].order);
+    }
+    for (const LegRecord& leg : record.evaluation.legs) {
+      if (leg.failure == ServiceFailure::none) continue;
+      notes += format_text("%s: uav %d: node %d failed (%s), gave up at %.3f s\n", record.policy.c_str(), leg.uav + 1,
+          leg.node + 1, failure_name(leg.failure), leg.service_end_s);
+    }
+    const EpisodeTotals& t = record.evaluation.totals;
+    out << format_text("%-*s %8zu %12.1f %12.1f %10.3f %10.1f %10.1f  %s\n", name_width, record.policy.c_str(),
+        record.episodes.size() / static_cast<std::size_t>(fleet.uavs), t.revenue, t.discounted_return,
+        t.energy_j / 1000.0, t.distance_m, record.makespan_s, orders.c_str());
+  }
+  out << notes;
+  return out.str();
+}
+
+/// With the shared medium: how many nodes each policy's evaluation collected in range.
+std::string range_notes(const Scenario& scenario, const Recorder& recorder) {
+  if (!shares_medium(scenario) || rounds_mode(scenario)) return {};
+  std::string notes;
+  for (const PolicyRecord& record : recorder.policies()) {
+    if (record.interrupted) continue;
+    notes += format_text("%s: %zu nodes collected in range (radio.range_m = %s)\n", record.policy.c_str(),
+        collected_in_range(record.evaluation.legs).size(), shortest_text(scenario.radio.range_m).c_str());
+  }
+  return notes;
+}
+
 }  // namespace
 
 std::string comparison_table(const Scenario& scenario, const Recorder& recorder) {
   if (rounds_mode(scenario)) return rounds_table(scenario, recorder);
+  if (is_fleet(scenario)) return fleet_table(scenario, recorder) + range_notes(scenario, recorder);
   std::ostringstream out;
   out << scenario.name << ": " << scenario.nodes.size() << " nodes, seed " << scenario.seed
       << (scenario.training.engine == TrainingEngine::model ? ", learners trained in the model (no SimGrid)" : "") << "\n";
@@ -355,7 +513,7 @@ std::string comparison_table(const Scenario& scenario, const Recorder& recorder)
         record.episodes.size(), t.revenue, t.discounted_return, t.energy_j / 1000.0, t.distance_m,
         t.duration_s, table_order_text(record.evaluation.order).c_str());
   }
-  out << notes;
+  out << notes << range_notes(scenario, recorder);
   return out.str();
 }
 
@@ -363,7 +521,7 @@ void write_outputs(const std::filesystem::path& dir, const Scenario& scenario, c
                    const PolicyLoad* policy_in) {
   // Everything is formatted before the first file is written, so a failure leaves nothing behind.
   const std::string summary = summary_json(scenario, recorder, policy_in);
-  const std::string episodes = episodes_csv(recorder);
+  const std::string episodes = episodes_csv(scenario, recorder);
   const std::string trajectory = trajectory_csv(scenario, recorder);
   const std::string rounds = rounds_mode(scenario) ? rounds_csv(recorder) : std::string();
   std::filesystem::create_directories(dir);

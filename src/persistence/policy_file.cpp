@@ -144,6 +144,19 @@ std::map<std::string, std::string> policy_file_settings(const Scenario& scenario
   if (scenario.platform_file.empty()) {
     put("radio.rate_bps", scenario.radio.rate_bps);
     put("radio.latency_s", scenario.radio.latency_s);
+    // The a2g channel and the shared medium fix the rates too; recorded only when in use, so that files
+    // saved under the paper's fixed links read as they always did.
+    if (scenario.radio.model == RadioModel::a2g || scenario.radio.range_m > 0.0) {
+      const A2gParams& a = scenario.radio.a2g;
+      out["radio.model"] = scenario.radio.model == RadioModel::a2g ? "a2g" : "fixed";
+      out["radio.environment"] = a2g_environment_name(a.environment);
+      put("radio.frequency_hz", a.frequency_hz);
+      put("radio.bandwidth_hz", a.bandwidth_hz);
+      put("radio.tx_power_dbm", a.tx_power_dbm);
+      put("radio.noise_dbm_per_hz", a.noise_dbm_per_hz);
+      put("radio.range_m", scenario.radio.range_m);
+      put("uav.altitude_m", scenario.altitude_m());
+    }
   } else {
     // The file's name, not its path (a policy trained on one machine is deployed on another), and its
     // content, which is what gives the routes their rates.

@@ -1,6 +1,7 @@
 #include "uavsim/policy/optimal.hpp"
 
 #include "uavsim/common/errors.hpp"
+#include "uavsim/common/text.hpp"
 #include "uavsim/policy/registry.hpp"
 
 namespace uavsim {
@@ -84,7 +85,14 @@ std::vector<std::pair<std::string, std::string>> OptimalPolicy::info() const {
 namespace {
 const PolicyRegistrar kOptimal{
     {"optimal", "exact optimum of the discounted return by dynamic programming (up to 22 nodes)", {},
-     [](const PolicyContext& c) { return std::make_unique<OptimalPolicy>(c.problem, c.learning.gamma); }}};
+     [](const PolicyContext& c) {
+       if (c.problem.shares_medium()) {
+         throw SettingError("radio.range_m", shortest_text(c.problem.range_m()),
+                            "optimal's dynamic programme does not model the shared medium (uploads in range); set it "
+                            "to 0 or use another policy");
+       }
+       return std::make_unique<OptimalPolicy>(c.problem, c.learning.gamma);
+     }}};
 }  // namespace
 
 }  // namespace uavsim

@@ -39,9 +39,19 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
     const Visit visit = world.visit(state, node);
     const double elapsed_s = visit.elapsed_s();
     const bool served = visit.failure == ServiceFailure::none;
+    // The shared medium's uploads in range are served in the same step (decision_problem.hpp).
+    int range_priority = 0;
+    for (const RangeCollection& c : visit.range) range_priority += c.collected ? state.priority[c.node] : 0;
+    const int sp = state.priority[node];
     const double revenue =
-        problem_.revenue(state, node, elapsed_s, visit.energy_j, served ? ServiceEnd::served : ServiceEnd::failed);
+        visit.range.empty()
+            ? problem_.revenue(state, node, elapsed_s, visit.energy_j, served ? ServiceEnd::served : ServiceEnd::failed)
+            : problem_.revenue_of((served ? sp : 0) + range_priority, state.priority_sum - sp - range_priority, elapsed_s,
+                                  visit.energy_j);
     problem_.next_state(state, node, elapsed_s, next);
+    for (const RangeCollection& c : visit.range) {
+      if (c.collected) problem_.remove_waiting(next, c.node);
+    }
     const Transition transition{state, node, revenue, next, served ? ServiceEnd::served : ServiceEnd::failed};
     policy.observe(transition);
     if (context.learning) policy.learn(transition);
@@ -74,6 +84,8 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
       leg.battery_swaps = visit.battery_swaps;
       leg.uploaded_bytes = visit.uploaded_bytes;
       leg.decision_wall_s = decision_wall_s;
+      leg.target_end_s = leg.arrive_s + visit.target_end_s();
+      leg.range = visit.range;
     }
     std::swap(state, next);
   }

@@ -22,6 +22,22 @@ std::vector<PolicyRun> make_policy_runs(const Scenario& scenario, const Decision
   return runs;
 }
 
+std::vector<PolicyRun> make_fleet_policy_runs(const Scenario& scenario, const DecisionProblem& problem, int uav) {
+  std::vector<PolicyRun> runs;
+  for (const std::string& name : scenario.policies) {
+    const PolicyInfo& info = PolicyRegistry::global().at(name);
+    const std::string section = PolicyRegistry::section_of(name);
+    auto options = scenario.policy_options.find(section);
+    const PolicyOptions empty(section, {});
+    PolicyRun run;
+    run.rng = std::make_unique<Rng>(Rng::for_stream(scenario.seed, uav == 0 ? name : name + "@uav-" + std::to_string(uav + 1)));
+    run.policy = info.make(PolicyContext{problem, scenario.training.learning,
+                                         options == scenario.policy_options.end() ? empty : options->second, *run.rng});
+    runs.push_back(std::move(run));
+  }
+  return runs;
+}
+
 void run_policies(const Scenario& scenario, const DecisionProblem& problem, std::vector<PolicyRun>& runs,
                   World& training_world, World& evaluation_world, TrainingMonitor* monitor) {
   bool stopped = false;
@@ -40,6 +56,12 @@ void run_policies(const Scenario& scenario, const DecisionProblem& problem, std:
     } else {
       train_and_evaluate(problem, scenario.training.learning.gamma, scenario.training.schedule, *run.policy,
                          training_world, evaluation_world, *run.record, monitor);
+      // With the shared medium, summary.json shows every node at the end of the evaluation (the data
+      // collected in range is accounted there); one UAV's outputs without it stay as they were.
+      if (problem.shares_medium() && !run.record->interrupted) {
+        run.record->nodes_at_end.clear();
+        for (int i = 0; i < problem.node_count(); ++i) run.record->nodes_at_end.push_back(evaluation_world.read_node(i));
+      }
     }
     run.record->info = run.policy->info();
     stopped = run.record->interrupted;

@@ -70,8 +70,15 @@ void train_and_evaluate(const DecisionProblem& problem, double gamma, const Trai
   evaluation.order = result.order;
   evaluation.legs = result.legs;
   evaluation.service_delay_s.assign(problem.node_count(), std::numeric_limits<double>::quiet_NaN());
-  for (const LegRecord& leg : result.legs) {
-    if (leg.failure == ServiceFailure::none) evaluation.service_delay_s[leg.node] = leg.service_end_s;
+  record_service_delays(result.legs, evaluation.service_delay_s);
+}
+
+void record_service_delays(const std::vector<LegRecord>& legs, std::vector<double>& delay_s) {
+  for (const LegRecord& leg : legs) {
+    if (leg.failure == ServiceFailure::none) delay_s[leg.node] = leg.target_end_s;
+    for (const RangeCollection& c : leg.range) {
+      if (c.collected) delay_s[c.node] = leg.arrive_s + c.end_s;
+    }
   }
 }
 

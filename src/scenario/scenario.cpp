@@ -12,6 +12,8 @@ DecisionProblem::Config problem_config(const Scenario& scenario, std::span<const
   config.weights = scenario.revenue;
   config.uav_battery = scenario.uav.battery;
   config.hover_timeout_s = scenario.uav.hover_timeout_s;
+  config.channel = scenario_channel(scenario);
+  config.range_m = scenario.radio.range_m;
   config.nodes.reserve(scenario.nodes.size());
   for (std::size_t i = 0; i < scenario.nodes.size(); ++i) {
     const NodeParams params = node_params(scenario, static_cast<int>(i));
@@ -30,8 +32,18 @@ DecisionProblem::Config problem_config(const Scenario& scenario, std::span<const
 
 DecisionProblem::Config problem_config(const Scenario& scenario) { return problem_config(scenario, radio_uplinks(scenario)); }
 
+Channel scenario_channel(const Scenario& scenario) {
+  Channel channel;
+  channel.model = scenario.radio.model;
+  channel.fixed_rate_bps = scenario.radio.rate_bps;
+  channel.a2g = scenario.radio.a2g;
+  channel.altitude_m = scenario.altitude_m();
+  return channel;
+}
+
 std::vector<Uplink> radio_uplinks(const Scenario& scenario) {
-  return std::vector<Uplink>(scenario.nodes.size(), Uplink{scenario.radio.latency_s, scenario.radio.rate_bps});
+  return std::vector<Uplink>(scenario.nodes.size(),
+                             Uplink{scenario.radio.latency_s, scenario_channel(scenario).rate_below_bps()});
 }
 
 namespace {

@@ -32,6 +32,64 @@ std::string relative_to(const std::string& base_dir, const std::string& path) {
   return (std::filesystem::path(base_dir) / path).string();
 }
 
+/// The settings of [fleet], [radio] and [uav] altitude_m that are fine alone but not together: each refusal
+/// names the key to change.
+void check_fleet_and_radio(const Scenario& s) {
+  const Scenario::Fleet& fleet = s.fleet;
+  const std::string uavs = std::to_string(fleet.uavs);
+  if (!fleet.bases.empty() && static_cast<int>(fleet.bases.size()) != fleet.uavs) {
+    throw SettingError("fleet.base", shortest_text(fleet.bases.front().x()) + " " + shortest_text(fleet.bases.front().y()),
+                       "given " + std::to_string(fleet.bases.size()) + " times for fleet.uavs = " + uavs +
+                           ": one per UAV, or none (every UAV at uav.start_m)");
+  }
+  if (fleet.uavs > 1) {
+    if (!s.platform_file.empty()) {
+      throw SettingError("fleet.uavs", uavs, "a fleet flies on the platform built in code (platform names a file with one UAV host)");
+    }
+    if (s.mission.mode == Scenario::Mission::Mode::rounds) {
+      throw SettingError("fleet.uavs", uavs, "the rounds mode (mission.mode = rounds) flies one UAV");
+    }
+    if (s.training.engine == TrainingEngine::model) {
+      throw SettingError("fleet.uavs", uavs,
+                         "a fleet trains in the simulation, where its UAVs fly at the same time (training.engine = "
+                         "model flies one UAV)");
+    }
+    if (fleet.mode == Scenario::Fleet::Mode::partition && fleet.uavs > static_cast<int>(s.nodes.size())) {
+      throw SettingError("fleet.uavs", uavs,
+                         "the partition mode gives every UAV at least one node, and the scenario has " +
+                             std::to_string(s.nodes.size()));
+    }
+  }
+  if (s.radio.model == RadioModel::a2g) {
+    if (!(s.altitude_m() > 0.0)) {
+      throw SettingError("uav.altitude_m", shortest_text(s.altitude_m()),
+                         "must be > 0 with radio.model = a2g (the channel's distance to the node below would be 0)");
+    }
+    if (!s.platform_file.empty()) {
+      throw SettingError("radio.model", "a2g", "the a2g channel sets the links of the platform built in code: drop platform");
+    }
+    const double rate_bps = scenario_channel(s).rate_below_bps();
+    if (!(rate_bps > 0.0) || !std::isfinite(rate_bps)) {
+      throw SettingError("radio.model", "a2g",
+                         "the channel gives the node below a rate of " + shortest_text(rate_bps) +
+                             " bit/s: it must be finite and > 0 (check radio.bandwidth_hz and radio.tx_power_dbm)");
+    }
+  }
+  if (s.radio.range_m > 0.0) {
+    const std::string range = shortest_text(s.radio.range_m);
+    if (!s.platform_file.empty()) {
+      throw SettingError("radio.range_m", range, "the shared medium needs the platform built in code: drop platform");
+    }
+    if (!s.faults.empty()) {
+      throw SettingError("radio.range_m", range,
+                         "the shared medium does not combine with [faults] (their model predicts one upload at a time)");
+    }
+    if (s.mission.mode == Scenario::Mission::Mode::rounds) {
+      throw SettingError("radio.range_m", range, "the rounds mode (mission.mode = rounds) flies without the shared medium");
+    }
+  }
+}
+
 }  // namespace
 
 // ---- the line index -----------------------------------------------------------------------------------
@@ -161,6 +219,7 @@ Scenario read(const std::string& text, const std::string& source, const std::str
                                shortest_text(energy.capacity_j) + " J)");
       }
     }
+    check_fleet_and_radio(scenario);
     const EpsilonSchedule& epsilon = scenario.training.schedule.epsilon;
     if (epsilon.hold_episodes > epsilon.zero_episode) {
       throw SettingError("training.epsilon_hold", std::to_string(epsilon.hold_episodes),

@@ -233,6 +233,15 @@ const std::vector<Setting>& settings() {
 
     t.push_back(real("uav.hover_timeout_s", "longest hover over a node for its upload before giving up, s",
                      [](auto& s) -> auto& { return s.uav.hover_timeout_s; }, kPositive));
+    t.push_back({"uav.altitude_m",
+                 "altitude of level flight, m (default: 0 with radio.model = fixed, " +
+                     shortest_text(Scenario::kA2gDefaultAltitudeM) + " with a2g)",
+                 [](const Scenario& s) { return std::isnan(s.uav.altitude_m) ? std::string() : shortest_text(s.uav.altitude_m); },
+                 [](Scenario& s, const std::vector<std::string>& v) {
+                   const double m = parse_real("uav.altitude_m", v.back());
+                   if (!(m >= 0.0)) throw SettingError("uav.altitude_m", v.back(), "must be >= 0");
+                   s.uav.altitude_m = m;
+                 }});
 
     Setting node{"nodes.node",
                  "a node: 'x_m y_m priority [key=value ...]' (priority 1..4; keys: any of [nodes] data_bytes, "
@@ -282,10 +291,34 @@ const std::vector<Setting>& settings() {
                    s.node_settings.priority_thresholds = p;
                  }});
 
-    t.push_back(real("radio.rate_bps", "rate of each node's radio link, bit/s",
+    t.push_back(choice("radio.model",
+                       "fixed: every uplink at rate_bps; a2g: the air-to-ground channel (Al-Hourani et al. 2014) at "
+                       "the UAV's altitude",
+                       [](auto& s) -> auto& { return s.radio.model; },
+                       std::vector<std::pair<std::string, RadioModel>>{{"fixed", RadioModel::fixed}, {"a2g", RadioModel::a2g}}));
+    t.push_back(real("radio.rate_bps", "rate of each node's radio link, bit/s (radio.model = fixed)",
                      [](auto& s) -> auto& { return s.radio.rate_bps; }, kPositive));
     t.push_back(real("radio.latency_s", "latency of each node's radio link, s",
                      [](auto& s) -> auto& { return s.radio.latency_s; }, kNonNegative));
+    std::vector<std::pair<std::string, A2gEnvironment>> environments;
+    for (A2gEnvironment e : {A2gEnvironment::suburban, A2gEnvironment::urban, A2gEnvironment::dense_urban,
+                             A2gEnvironment::high_rise}) {
+      environments.emplace_back(a2g_environment_name(e), e);
+    }
+    t.push_back(choice("radio.environment", "a2g: the environment, which sets the line-of-sight sigmoid and excess losses",
+                       [](auto& s) -> auto& { return s.radio.a2g.environment; }, environments));
+    t.push_back(real("radio.frequency_hz", "a2g: carrier frequency, Hz", [](auto& s) -> auto& { return s.radio.a2g.frequency_hz; },
+                     kPositive));
+    t.push_back(real("radio.bandwidth_hz", "a2g: bandwidth of the uplink, Hz",
+                     [](auto& s) -> auto& { return s.radio.a2g.bandwidth_hz; }, kPositive));
+    t.push_back(real("radio.tx_power_dbm", "a2g: the nodes' transmit power, dBm",
+                     [](auto& s) -> auto& { return s.radio.a2g.tx_power_dbm; }, kAny));
+    t.push_back(real("radio.noise_dbm_per_hz", "a2g: noise power spectral density, dBm/Hz",
+                     [](auto& s) -> auto& { return s.radio.a2g.noise_dbm_per_hz; }, kAny));
+    t.push_back(real("radio.range_m",
+                     "the shared medium: hovering over a node, also collect from the waiting nodes within this many "
+                     "metres (horizontal); 0: only the node below",
+                     [](auto& s) -> auto& { return s.radio.range_m; }, kNonNegative));
 
     t.push_back(real("revenue.w1", "w1, reward per priority level served", [](auto& s) -> auto& { return s.revenue.w1; }, kAny));
     t.push_back(real("revenue.w2", "w2, delay penalty per waiting priority level and second, 1/s",
@@ -339,6 +372,29 @@ const std::vector<Setting>& settings() {
                    }
                    throw SettingError("training.engine", v.back(), "must be simulation or model");
                  }});
+
+    using Fleet = Scenario::Fleet;
+    t.push_back(integer("fleet.uavs", "UAVs of the fleet, each its own actor with its own battery and policy",
+                        [](auto& s) -> auto& { return s.fleet.uavs; }, 1, kMaxFleetUavs));
+    t.push_back({"fleet.base", "a UAV's base, 'x y' in metres: one line per UAV, or none (every UAV at uav.start_m)",
+                 [](const Scenario&) { return std::string(); },
+                 [](Scenario& s, const std::vector<std::string>& values) {
+                   s.fleet.bases.clear();
+                   for (const std::string& text : values) s.fleet.bases.push_back(parse_position("fleet.base", text));
+                 },
+                 true});
+    t.push_back(choice("fleet.mode",
+                       "shared: one pool, each free UAV claims its next node with its policy; partition: the nodes "
+                       "split before the mission, each UAV serving its part",
+                       [](auto& s) -> auto& { return s.fleet.mode; },
+                       std::vector<std::pair<std::string, Fleet::Mode>>{{"shared", Fleet::Mode::shared},
+                                                                        {"partition", Fleet::Mode::partition}}));
+    t.push_back(choice("fleet.partition",
+                       "the partition mode's split: kmeans (balanced k-means) or sectors (equal counts by angle around "
+                       "the bases)",
+                       [](auto& s) -> auto& { return s.fleet.partition; },
+                       std::vector<std::pair<std::string, Fleet::Partition>>{{"kmeans", Fleet::Partition::kmeans},
+                                                                             {"sectors", Fleet::Partition::sectors}}));
 
     t.push_back(fault_setting(FaultKind::node_off, "node's host turned off over [FROM_S, UNTIL_S) of each episode"));
     t.push_back(fault_setting(FaultKind::link_down, "node's radio link down over [FROM_S, UNTIL_S) of each episode"));

@@ -14,16 +14,33 @@ namespace uavsim {
 FieldHosts build_field_platform(const Scenario& scenario) {
   auto* zone = sg4::create_star_zone("field");
   FieldHosts hosts;
+  const double rate_below_bps = scenario_channel(scenario).rate_below_bps();
   // Host speed is irrelevant (nothing computes), but SimGrid needs one.
-  hosts.uav = zone->create_host("uav", 1e9);
+  const int uavs = scenario.fleet.uavs;
+  for (int k = 0; k < uavs; ++k) {
+    std::string uav_name = "uav", rx_name = "rx";
+    if (uavs > 1) {
+      const std::string suffix = std::to_string(k + 1);
+      uav_name.append("-").append(suffix);
+      rx_name.append("-").append(suffix);
+    }
+    sg4::Host* uav = zone->create_host(uav_name, 1e9);
+    if (scenario.radio.range_m > 0.0) {
+      sg4::Link* receiver = zone->create_link(rx_name, rate_below_bps / 8.0)->seal();
+      zone->add_route(uav->get_netpoint(), nullptr, nullptr, nullptr, {sg4::LinkInRoute(receiver)}, true);
+    }
+    hosts.uavs.push_back(uav);
+  }
+  hosts.uav = hosts.uavs.front();
   for (std::size_t i = 0; i < scenario.nodes.size(); ++i) {
     const std::string id = std::to_string(i + 1);
     sg4::Host* host = zone->create_host("node-" + id, 1e9);
-    sg4::Link* radio = zone->create_link("radio-" + id, scenario.radio.rate_bps / 8.0)  // SimGrid: bytes/s
+    sg4::Link* radio = zone->create_link("radio-" + id, rate_below_bps / 8.0)  // SimGrid: bytes/s
                            ->set_latency(scenario.radio.latency_s)
                            ->seal();
     zone->add_route(host->get_netpoint(), nullptr, nullptr, nullptr, {sg4::LinkInRoute(radio)}, true);
     hosts.nodes.push_back(host);
+    hosts.radios.push_back(radio);
   }
   zone->seal();
   return hosts;
@@ -45,6 +62,7 @@ FieldHosts load_field_platform(sg4::Engine& engine, const std::string& file, int
     return host;
   };
   hosts.uav = find("uav");
+  hosts.uavs = {hosts.uav};
   for (int i = 1; i <= node_count; ++i) hosts.nodes.push_back(find("node-" + std::to_string(i)));
   return hosts;
 }

@@ -4,6 +4,7 @@
 #include <simgrid/s4u.hpp>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -60,8 +61,33 @@ Visit SimulatedWorld::visit(const State& state, int node) {
   const double arrive_s = sg4::Engine::get_clock();
   const double leg_flight_s = arrive_s - leg_depart_s;
 
+  if (problem_.shares_medium()) {
+    // The uploads in range: the decision problem's rule over the candidates still free at the arrival.
+    problem_.range_candidates(state, node, candidates_);
+    if (range_available_) {
+      std::erase_if(candidates_, [this](int j) { return !range_available_(j); });
+    }
+    const double arrive_in_episode_s = state.time_s + (arrive_s - leg_depart_s) + v.flight_s + v.ground_s;
+    problem_.shared_hover(state, node, arrive_in_episode_s, candidates_, v.range);
+    if (range_claim_) {
+      for (const RangeCollection& c : v.range) range_claim_(c.node);
+    }
+    radio_links_.at(node)->set_bandwidth(problem_.node(node).service.rate_bps / 8.0);  // right below
+    if (!v.range.empty()) {
+      hover_sharing(node, arrive_s, v);
+      const double end_s = sg4::Engine::get_clock();
+      v.flight_s += leg_flight_s;
+      v.hover_s = end_s - arrive_s;
+      v.energy_j = problem_.energy_j(v.flight_s, v.hover_s);
+      battery_.spend(problem_.energy_j(leg_flight_s, v.hover_s));
+      XBT_VERB("node-%d: flew %.3f m in %.6f s, hovered %.6f s with %zu uploads in range", node + 1, v.distance_m,
+               v.flight_s, v.hover_s, v.range.size());
+      return v;
+    }
+  }
+
   SensorNode& sensor = *nodes_[node];
-  const std::uint64_t visit = ++visits_;
+  const std::uint64_t visit = ++*visit_counter_;
   sensor.request_upload(visit);
   try {
     const double timeout_s = problem_.hover_timeout_s();
@@ -95,6 +121,94 @@ Visit SimulatedWorld::visit(const State& state, int node) {
              v.hover_s, failure_name(v.failure));
   }
   return v;
+}
+
+void SimulatedWorld::hover_sharing(int node, double arrive_s, Visit& v) {
+  // Flow 0 is the node below, flow k the k-th upload in range: each node's link at its rate from here, all
+  // through the receiver, and SimGrid shares it.
+  const std::size_t m = v.range.size() + 1;
+  std::vector<int> flow_node(m);
+  flow_node[0] = node;
+  for (std::size_t k = 1; k < m; ++k) {
+    flow_node[k] = v.range[k - 1].node;
+    double rate_bps = 0.0;
+    for (const RangeNeighbour& n : problem_.in_range(node)) {
+      if (n.node == flow_node[k]) rate_bps = n.rate_bps;
+    }
+    radio_links_.at(flow_node[k])->set_bandwidth(rate_bps / 8.0);
+  }
+  std::vector<std::uint64_t> visit(m);
+  std::vector<UploadReport*> report(m, nullptr);
+  std::vector<sg4::CommPtr> comm(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    visit[k] = ++*visit_counter_;
+    nodes_[flow_node[k]]->request_upload(visit[k]);
+    comm[k] = nodes_[flow_node[k]]->uplink()->get_async<UploadReport>(&report[k]);
+  }
+  std::vector<ServiceFailure> failure(m, ServiceFailure::none);
+  std::vector<double> end_s(m, 0.0);
+  std::vector<std::size_t> pending(m);
+  for (std::size_t k = 0; k < m; ++k) pending[k] = k;
+  const double deadline_s = arrive_s + problem_.hover_timeout_s();
+  auto failed_now = [&](std::size_t k, ServiceFailure why) {
+    failure[k] = why;
+    end_s[k] = sg4::Engine::get_clock() - arrive_s;
+  };
+  while (!pending.empty()) {
+    const double left_s = deadline_s - sg4::Engine::get_clock();
+    if (!(left_s > 0.0)) break;
+    std::vector<sg4::CommPtr> waiting;
+    for (std::size_t k : pending) waiting.push_back(comm[k]);
+    try {
+      const ssize_t done = sg4::Comm::wait_any_for(waiting, std::isinf(left_s) ? -1.0 : left_s);
+      if (done < 0) break;  // the hover timeout
+      const std::size_t k = pending[static_cast<std::size_t>(done)];
+      end_s[k] = sg4::Engine::get_clock() - arrive_s;
+      pending.erase(pending.begin() + done);
+    } catch (const simgrid::Exception&) {
+      // One of them failed (its link or host went off, its node died): find which by testing each.
+      std::vector<std::size_t> still;
+      for (std::size_t k : pending) {
+        try {
+          if (comm[k]->test()) {
+            end_s[k] = sg4::Engine::get_clock() - arrive_s;
+          } else {
+            still.push_back(k);
+          }
+        } catch (const simgrid::Exception&) {
+          const SensorNode& sensor = *nodes_[flow_node[k]];
+          failed_now(k, sensor.powered() ? ServiceFailure::link_down : ServiceFailure::node_off);
+        }
+      }
+      pending.swap(still);
+    }
+  }
+  for (std::size_t k : pending) {
+    comm[k]->cancel();
+    failed_now(k, ServiceFailure::timeout);
+  }
+  for (std::size_t k = 0; k < m; ++k) {
+    SensorNode& sensor = *nodes_[flow_node[k]];
+    if (failure[k] != ServiceFailure::none && !sensor.alive(sg4::Engine::get_clock())) failure[k] = ServiceFailure::node_dead;
+    sensor.withdraw_request();
+    if (failure[k] == ServiceFailure::none && report[k]->visit != visit[k]) {
+      throw std::logic_error("node-" + std::to_string(flow_node[k] + 1) + " answered visit " +
+                             std::to_string(report[k]->visit) + " during visit " + std::to_string(visit[k]));
+    }
+  }
+  v.failure = failure[0];
+  v.target_upload_s = end_s[0];
+  if (failure[0] == ServiceFailure::none) {
+    v.reported_residual_j = report[0]->residual_j;
+    v.uploaded_bytes = report[0]->bytes;
+  }
+  for (std::size_t k = 1; k < m; ++k) {
+    RangeCollection& c = v.range[k - 1];
+    c.end_s = end_s[k];
+    c.collected = failure[k] == ServiceFailure::none;
+    c.uploaded_bytes = c.collected ? report[k]->bytes : 0.0;
+    c.reported_residual_j = c.collected ? report[k]->residual_j : std::numeric_limits<double>::quiet_NaN();
+  }
 }
 
 }  // namespace uavsim

@@ -6,6 +6,7 @@
 #include "uavsim/run/mission.hpp"
 #include "uavsim/run/model_world.hpp"
 #include "uavsim/sim/fault_injector.hpp"
+#include "uavsim/sim/fleet.hpp"
 #include "uavsim/sim/uav.hpp"
 
 XBT_LOG_NEW_CATEGORY(uavsim, "uavsim: UAV base station simulator");
@@ -34,7 +35,11 @@ std::vector<std::string> Simulation::default_simgrid_args() {
   return args;
 }
 
-Simulation::Simulation(const Scenario& scenario_in, const std::vector<std::string>& simgrid_args) : scenario_(scenario_in) {
+Simulation::Simulation(const Scenario& scenario, const std::vector<std::string>& simgrid_args)
+    : Simulation(scenario, simgrid_args, false) {}
+
+Simulation::Simulation(const Scenario& scenario_in, const std::vector<std::string>& simgrid_args, bool as_fleet)
+    : scenario_(scenario_in), as_fleet_(as_fleet) {
   const Scenario& scenario = scenario_;
   std::vector<std::string> args{"uavsim"};
   for (const std::string& a : default_simgrid_args()) args.push_back(a);
@@ -48,12 +53,25 @@ Simulation::Simulation(const Scenario& scenario_in, const std::vector<std::strin
   const int n = static_cast<int>(scenario.nodes.size());
   hosts_ = scenario.platform_file.empty() ? build_field_platform(scenario)
                                           : load_field_platform(*engine_, scenario.platform_file, n);
-  problem_ = std::make_unique<DecisionProblem>(problem_config(scenario, route_uplinks(hosts_)));
+  DecisionProblem::Config config = problem_config(scenario, route_uplinks(hosts_));
+  config.start_m = scenario.base_of(0);
+  problem_ = std::make_unique<DecisionProblem>(config);
+  for (int k = 1; k < scenario.fleet.uavs; ++k) {
+    config.start_m = scenario.base_of(k);
+    fleet_problems_.push_back(std::make_unique<DecisionProblem>(config));
+  }
   for (int i = 0; i < n; ++i) {
     const NodeParams params = node_params(scenario, i);
     nodes_.push_back(std::make_unique<SensorNode>(i, hosts_.nodes[i], params.energy, params.data));
   }
-  runs_ = make_policy_runs(scenario, *problem_, recorder_);
+  make_runs();
+}
+
+void Simulation::make_runs() {
+  runs_.clear();
+  fleet_runs_.clear();
+  runs_ = make_policy_runs(scenario_, *problem_, recorder_);
+  for (int k = 1; k < scenario_.fleet.uavs; ++k) fleet_runs_.push_back(make_fleet_policy_runs(scenario_, problem_of(k), k));
 }
 
 Simulation::~Simulation() = default;
@@ -64,7 +82,7 @@ const Recorder& Simulation::run(TrainingMonitor* monitor) {
   if (ran_) {
     runs_.clear();
     recorder_ = Recorder();
-    runs_ = make_policy_runs(scenario_, *problem_, recorder_);
+    make_runs();
   }
   ran_ = true;
 
@@ -78,7 +96,19 @@ const Recorder& Simulation::run(TrainingMonitor* monitor) {
     faults = std::make_unique<FaultInjector>(scenario_.faults, nodes, hosts_.uav);
     faults->start();
   }
+  if (scenario_.fleet.uavs > 1 || as_fleet_) {
+    std::vector<const DecisionProblem*> problems;
+    std::vector<std::vector<PolicyRun>*> runs{&runs_};
+    for (int k = 0; k < scenario_.fleet.uavs; ++k) problems.push_back(&problem_of(k));
+    for (auto& r : fleet_runs_) runs.push_back(&r);
+    Fleet fleet(scenario_, problems, hosts_.uavs, nodes, hosts_.radios, faults.get(), runs, monitor);
+    fleet.start();
+    engine_->run();
+    fleet.check_finished();
+    return recorder_;
+  }
   Uav uav(hosts_.uav, *problem_, nodes, faults.get());
+  if (problem_->shares_medium()) uav.world().set_radio_links(hosts_.radios);
   // [training] engine = model: learners train here, off the engine, meeting the same faults.
   ModelWorld model(*problem_, &scenario_.faults);
   uav.start([&](World& world) {

@@ -32,6 +32,19 @@
 // eq. 5 with served priority 0: no w1 reward, while the delay penalty of the other waiting nodes and the
 // energy penalty of the flight and the hover apply in full.
 //
+// The channel (model/channel.hpp) sets each node's uplink rate: `fixed` (the paper's reproduction) or the
+// air-to-ground model at the UAV's altitude, whose rate right above a node is the node's NodeService rate.
+// The shared medium (uavsim's extension, [radio] range_m > 0): hovering over node a, the UAV also collects
+// from other nodes waiting within range_m metres of a (horizontally), nearest first, each at the channel's
+// rate from above a, as long as every upload still ends within the hover timeout; the uploads share the
+// UAV's receiver (capacity: the rate right below it) as model/shared_medium.hpp says, and the hover lasts
+// until the last of them ends. The step then serves the set S (a, if its upload completed, and the nodes
+// collected): eq. 5 generalised, with the other waiting nodes' sp the delay term charges,
+//
+//   R = w1 sum_{j in S} sp_j - w2 (sum_{i waiting, i not in S} sp_i) t_s - w3 E
+//
+// and every node of S leaves the waiting set. With range_m = 0 (the default) S is {a}: eq. 5 as above.
+//
 // Size: a problem holds any number of nodes; it keeps the (n + 1) x n distances (8 bytes each: 8 MB at
 // 1000 nodes). Only the tabular learners (a state key below 2^64: kMaxKeyedNodes) and the exact optimum
 // ((n + 1) 2^n values) have limits of their own.
@@ -43,6 +56,7 @@
 #include <span>
 #include <vector>
 
+#include "uavsim/model/channel.hpp"
 #include "uavsim/model/geometry.hpp"
 #include "uavsim/model/propulsion.hpp"
 #include "uavsim/model/radio.hpp"
@@ -90,6 +104,22 @@ struct NodeSite {
   Position position_m;  ///< where the node stands
   int priority = 1;     ///< its service priority at the start, 1..4
   NodeService service;  ///< its upload (none by default: the paper's negligible service time)
+};
+
+/// A node collected over the shared medium while the UAV hovered over another one (radio.range_m).
+struct RangeCollection {
+  int node = 0;                 ///< 0-based
+  double uploaded_bytes = 0.0;  ///< what its upload carried
+  double end_s = 0.0;           ///< from the UAV's arrival: the end of its upload (or when it failed)
+  double reported_residual_j = std::numeric_limits<double>::quiet_NaN();  ///< its report (NaN: none)
+  bool collected = true;        ///< false: its upload failed; the node still waits
+};
+
+/// A node within range of another: which, and its uplink's rate when the UAV hovers over the other.
+struct RangeNeighbour {
+  int node = 0;          ///< 0-based
+  double distance_m = 0.0;  ///< horizontal
+  double rate_bps = 0.0;    ///< the channel's rate at that distance
 };
 
 /// What each node held at the start of an episode or round, when it is not the scenario's data (the
@@ -152,6 +182,10 @@ class DecisionProblem {
     double hover_timeout_s = std::numeric_limits<double>::infinity();
     /// The UAV's battery: every node must be reachable from the base and back on a full one.
     UavBatteryParams uav_battery;
+    /// The radio channel, for the shared medium's rates (the nodes' own rates are in their NodeService).
+    Channel channel;
+    /// The shared medium's range, m (horizontal): 0, only the node below uploads.
+    double range_m = 0.0;
   };
 
   /// Checks the configuration (at least one node, priorities 1..4, speed > 0, hover timeout > 0 and
@@ -185,6 +219,20 @@ class DecisionProblem {
   /// The UAV at `location`, node i waiting with `priorities[i]` (1..4) or already served (0), at time 0
   /// of an episode whose nodes held `start_bytes` at its start (null: their scenario data).
   State initial_state(std::span<const int> priorities, int location = 0, StartData start_bytes = nullptr) const;
+
+  /// Writes into `out` (reusing its storage) the state with the UAV at `location`, `time_s` into its episode,
+  /// node i waiting with `priorities[i]` (0: not waiting), the nodes holding their scenario data at its start.
+  void assign_state(std::span<const std::uint8_t> priorities, int location, double time_s, State& out) const;
+
+  /// Takes `node` (waiting) out of the waiting set of `state`, the UAV staying where it is: a node the shared
+  /// medium collected.
+  void remove_waiting(State& state, int node) const {
+    const int sp = state.priority[node];
+    state.priority[node] = 0;
+    state.priority_sum -= sp;
+    --state.waiting_count;
+    if (keyed_) state.key -= sp * power_of_5_[node];
+  }
 
   /// Whether no node waits: the end of an episode.
   static bool is_terminal(const State& state) { return state.waiting_count == 0; }
@@ -233,9 +281,11 @@ class DecisionProblem {
     return config_.nodes[node].service.upload_time_s(upload_bytes_at(state, node, arrive_s));
   }
 
-  /// The leg from `state`'s location to `node`, with the service time at the arrival: the exact step.
+  /// The leg from `state`'s location to `node`, with the service time at the arrival: the exact step (with
+  /// the shared medium, the hover over every node it collects there: shared_hover()).
   Leg leg(const State& state, int node) const {
     const double flight_s = distance_m(state.location, node) / config_.speed_mps;
+    if (shares_medium()) return make_leg(state.location, node, predicted_shared_hover(state, node, flight_s).hover_s);
     return make_leg(state.location, node, service_time_s(state, node, state.time_s + flight_s));
   }
   /// The leg from `from_location` to `node` with the node's service time as it would be at the start of
@@ -285,11 +335,62 @@ class DecisionProblem {
                            energy_j);
   }
 
-  /// The model's prediction for serving `node` from `state`.
+  /// Eq. 5 generalised to a step that served nodes of priorities adding up to `served_priority` and left
+  /// `other_waiting_priority` waiting (the shared medium's step; also a fleet's, whose waiting term counts
+  /// every node of the pool still waiting).
+  double revenue_of(int served_priority, int other_waiting_priority, double elapsed_s, double energy_j) const {
+    return uavsim::revenue(config_.weights, served_priority, other_waiting_priority, elapsed_s, energy_j);
+  }
+
+  /// The model's prediction for serving `node` from `state` (with the shared medium, the nodes collected in
+  /// range count in the revenue as served).
   StepOutcome step(const State& state, int node) const {
+    if (shares_medium()) {
+      const double flight_s = distance_m(state.location, node) / config_.speed_mps;
+      const SharedHover hover = predicted_shared_hover(state, node, flight_s);
+      const Leg l = make_leg(state.location, node, hover.hover_s);
+      const int served = state.priority[node] + hover.collected_priority;
+      return {l, revenue_of(served, state.priority_sum - served, l.duration_s(), l.energy_j)};
+    }
     const Leg l = leg(state, node);
     return {l, revenue(state, node, l.duration_s(), l.energy_j)};
   }
+
+  /// Whether the UAV collects from nodes in range of the one it hovers over (radio.range_m > 0).
+  bool shares_medium() const { return config_.range_m > 0.0; }
+  /// The shared medium's range, m.
+  double range_m() const { return config_.range_m; }
+  /// The other nodes within range of node `node`, nearest first (ties: lowest index), with their rates from
+  /// above it (empty without the shared medium).
+  std::span<const RangeNeighbour> in_range(int node) const {
+    return in_range_.empty() ? std::span<const RangeNeighbour>() : std::span<const RangeNeighbour>(in_range_[node]);
+  }
+  /// The capacity of the UAV's receiver, bit/s: the channel's rate right below it.
+  double receiver_rate_bps() const { return config_.channel.rate_below_bps(); }
+
+  /// A hover with the shared medium: how long it lasts, and when the node below is served.
+  struct SharedHover {
+    double target_s = 0.0;       ///< from the arrival to the end of the upload of the node below
+    double hover_s = 0.0;        ///< from the arrival to the end of the last upload
+    int collected_priority = 0;  ///< sum of the sp (in the state) of the nodes collected in range
+  };
+  /// The hover over `node`, the UAV arriving `arrive_s` after the start of `state`'s episode, with the
+  /// `candidates` (nodes within range of it, waiting, nearest first: range_candidates()): each is taken, in
+  /// that order, if every upload of the hover, its own included, still ends within the hover timeout when
+  /// they all share the receiver (shared_upload_ends). Fills `collected` with the candidates taken (bytes,
+  /// ends from the arrival) and returns the hover. The simulation decides its hover with this same rule.
+  SharedHover shared_hover(const State& state, int node, double arrive_s, std::span<const int> candidates,
+                           std::vector<RangeCollection>& collected) const;
+  /// The nodes waiting in `state` within range of `node` (other than it), nearest first.
+  void range_candidates(const State& state, int node, std::vector<int>& out) const {
+    out.clear();
+    for (const RangeNeighbour& n : in_range(node)) {
+      if (state.priority[n.node] != 0) out.push_back(n.node);
+    }
+  }
+  /// The hover over `node` after a flight of `flight_s` from `state`, with every candidate waiting in `state`.
+  SharedHover predicted_shared_hover(const State& state, int node, double flight_s,
+                                     std::vector<RangeCollection>* collected = nullptr) const;
 
   /// Whether states carry an integer key (n <= kMaxKeyedNodes): what tabular learners index by.
   bool keyed() const { return keyed_; }
@@ -315,6 +416,7 @@ class DecisionProblem {
   bool keyed_;
   std::uint64_t location_stride_ = 0;     // 5^n
   std::vector<std::uint64_t> power_of_5_; // 5^i
+  std::vector<std::vector<RangeNeighbour>> in_range_;  // per node, with the shared medium
 };
 
 }  // namespace uavsim

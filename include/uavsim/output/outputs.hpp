@@ -16,7 +16,9 @@ struct PolicyLoad;  // uavsim/persistence/policy_file.hpp
 /// summary.json: scenario, seed and one object per policy run; with `policy_in` (what --policy-in loaded),
 /// a policy_in object: the file, its version, whether it was a transfer and the settings that differ.
 std::string summary_json(const Scenario& scenario, const Recorder& recorder, const PolicyLoad* policy_in = nullptr);
-/// episodes.csv: one row per training episode per policy.
+/// episodes.csv: one row per training episode per policy (a fleet's: per UAV too, with a `uav` column).
+std::string episodes_csv(const Scenario& scenario, const Recorder& recorder);
+/// episodes.csv of one UAV's run.
 std::string episodes_csv(const Recorder& recorder);
 /// trajectory.csv: the legs of each policy's evaluation round.
 std::string trajectory_csv(const Scenario& scenario, const Recorder& recorder);

@@ -24,6 +24,9 @@ struct PolicyRun {
 /// Builds every policy of `scenario` (InputError for an unknown one, SettingError for a bad option),
 /// each recording into `recorder`.
 std::vector<PolicyRun> make_policy_runs(const Scenario& scenario, const DecisionProblem& problem, Recorder& recorder);
+/// The policies of UAV `uav` (0-based) of a fleet, on its own `problem`, without records (the fleet records):
+/// UAV 1's generators are seeded as one UAV's are, UAV k's from the policy's name and "@uav-k".
+std::vector<PolicyRun> make_fleet_policy_runs(const Scenario& scenario, const DecisionProblem& problem, int uav);
 
 /// Trains each run in `training_world` and evaluates it in `evaluation_world`, in order; stops at the
 /// first run the monitor interrupts (a stop requested between runs also counts), and marks it and every

@@ -4,7 +4,10 @@
 // meets the plan's faults as FaultPlan::upload() predicts them (times from the start of each episode).
 // The UAV's battery is accounted as in the simulation: a step that could strand the UAV starts with a
 // flight home and a battery swap. Nodes are not modelled beyond their service time (read_node() knows
-// nothing of their batteries or buffers).
+// nothing of their batteries or buffers). With the shared medium, a visit also collects the nodes in range
+// that the decision problem's shared hover takes.
+
+#include <vector>
 
 #include "uavsim/model/decision_problem.hpp"
 #include "uavsim/model/faults.hpp"
@@ -45,7 +48,16 @@ class ModelWorld final : public World {
     v.flight_s += leg_flight_s;
     // What the node holds when the UAV arrives: the decision problem's service time at that instant.
     const double arrive_s = state.time_s + v.flight_s + v.ground_s;
-    v.hover_s = problem_.service_time_s(state, node, arrive_s);
+    if (problem_.shares_medium()) {
+      // The nodes in range upload with it, as the decision problem's shared hover says (no faults: the
+      // scenario reader refuses [faults] with the shared medium).
+      problem_.range_candidates(state, node, candidates_);
+      const DecisionProblem::SharedHover hover = problem_.shared_hover(state, node, arrive_s, candidates_, v.range);
+      v.hover_s = hover.hover_s;
+      v.target_upload_s = hover.target_s;
+    } else {
+      v.hover_s = problem_.service_time_s(state, node, arrive_s);
+    }
     v.uploaded_bytes = problem_.upload_bytes_at(state, node, arrive_s);
     if (faults_ != nullptr) {
       const UploadOutcome upload =
@@ -83,6 +95,7 @@ class ModelWorld final : public World {
   UavBattery battery_;
   double clock_s_ = 0.0;
   double episode_start_s_ = 0.0;
+  std::vector<int> candidates_;  // the shared medium's, reused from visit to visit
 };
 
 }  // namespace uavsim

@@ -33,6 +33,9 @@ struct LegRecord {
   int battery_swaps = 0;        ///< 1: the UAV first flew home to swap its battery (counted in the leg)
   double uploaded_bytes = 0.0;  ///< data the node uploaded
   double decision_wall_s = 0.0;  ///< wall-clock time the policy took to choose this node (not reproducible)
+  int uav = 0;                   ///< which UAV of a fleet flew it (0-based; always 0 for one UAV)
+  double target_end_s = 0.0;     ///< end of the node's own upload (service_end_s unless the UAV stayed for uploads in range)
+  std::vector<RangeCollection> range;  ///< the shared medium: the nodes collected in range during the hover
 };
 
 /// Totals of one episode.
@@ -50,6 +53,7 @@ struct EpisodeTotals {
 /// One training episode: a row of episodes.csv.
 struct EpisodeRow {
   int episode = 0;  ///< 1-based
+  int uav = 0;      ///< which UAV of a fleet (0-based): a fleet has a row per UAV per episode
   double epsilon = 0.0;  ///< exploration rate of the episode
   EpisodeTotals totals;  ///< what the episode earned and cost
   std::uint32_t order_begin = 0;  ///< where its service order starts in PolicyRecord::orders
@@ -94,6 +98,15 @@ struct RoundRecord {
   }
 };
 
+/// One UAV of a fleet in the evaluation round (the fleet's totals are the Evaluation's).
+struct UavRecord {
+  Position base_m{0.0, 0.0};  ///< where it starts
+  EpisodeTotals totals;       ///< its own steps: revenue, return, energy, distance, duration, failures, swaps
+  std::vector<int> order;     ///< 0-based nodes it visited, in order
+  std::vector<int> part;      ///< the partition mode: the nodes it was given (0-based); empty when shared
+  int collected_in_range = 0; ///< nodes it collected over the shared medium
+};
+
 /// Everything recorded of one policy's run.
 struct PolicyRecord {
   std::string policy;  ///< its name
@@ -105,8 +118,10 @@ struct PolicyRecord {
   bool interrupted = false;  ///< stopped (or never started) before its evaluation: episodes cut short, no evaluation
   Evaluation evaluation;  ///< the evaluation round (empty if interrupted, and in the rounds mode)
   std::vector<RoundRecord> rounds;  ///< the rounds mode's rounds, in order
-  std::vector<NodeReading> nodes_at_end;  ///< the rounds mode: every node at the end of the mission
+  std::vector<NodeReading> nodes_at_end;  ///< every node at the end of the mission (the rounds mode), or of the evaluation (a fleet, the shared medium)
   std::vector<std::pair<std::string, std::string>> info;  ///< what the policy said of its run (Policy::info())
+  std::vector<UavRecord> uavs;  ///< a fleet (fleet.uavs > 1): one per UAV; empty for one UAV
+  double makespan_s = 0.0;      ///< a fleet: when the evaluation's last service ended, from its start
 
   /// The service order of a training episode, 0-based nodes.
   std::span<const std::uint8_t> order_of(const EpisodeRow& row) const {

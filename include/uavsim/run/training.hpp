@@ -41,6 +41,10 @@ void train(const DecisionProblem& problem, double gamma, const TrainingSchedule&
 void train_and_evaluate(const DecisionProblem& problem, double gamma, const TrainingSchedule& schedule, Policy& policy,
                         World& training_world, World& evaluation_world, PolicyRecord& record,
                         TrainingMonitor* monitor = nullptr);
+/// Each node's service delay from the legs of a round (times from its start): the end of its own upload, for
+/// the node visited and for the nodes collected in range; `delay_s` keeps what it held for the others.
+void record_service_delays(const std::vector<LegRecord>& legs, std::vector<double>& delay_s);
+
 /// Trains and evaluates in the same world.
 void train_and_evaluate(const DecisionProblem& problem, double gamma, const TrainingSchedule& schedule, Policy& policy,
                         World& world, PolicyRecord& record, TrainingMonitor* monitor = nullptr);

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "uavsim/model/decision_problem.hpp"
 #include "uavsim/model/faults.hpp"
@@ -22,9 +23,15 @@ struct Visit {
   double uploaded_bytes = 0.0;  ///< data the node uploaded in the hover (the model world: what the service model predicts)
   ServiceFailure failure = ServiceFailure::none;  ///< why the upload failed; none: the node was served
   int battery_swaps = 0;  ///< 1 if the UAV flew home first to swap its battery (the leg would have stranded it)
+  /// The shared medium (radio.range_m): the other nodes whose uploads the UAV took during the hover.
+  std::vector<RangeCollection> range;
+  double target_upload_s = 0.0;  ///< with `range`: from the arrival to the end of the node's own upload
 
   /// Everything the step took: flight (with any detour home), time landed, hover.
   double elapsed_s() const { return flight_s + ground_s + hover_s; }
+  /// From the arrival to the end of the node's own upload (or its failure): the hover, unless the UAV
+  /// stayed for uploads in range after it.
+  double target_end_s() const { return range.empty() ? hover_s : target_upload_s; }
 };
 
 /// What a node holds at some instant: the world's ground truth, for the metrics (the UAV knows only what

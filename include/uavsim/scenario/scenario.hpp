@@ -3,13 +3,16 @@
 // they are the paper's (Table I, Sec. IV-A) where the paper gives a value, and documented where it does
 // not. scenario_reader.hpp fills a Scenario from an INI file and the command line.
 
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "uavsim/model/battery.hpp"
+#include "uavsim/model/channel.hpp"
 #include "uavsim/model/data_buffer.hpp"
 #include "uavsim/model/priority.hpp"
 #include "uavsim/model/uav_battery.hpp"
@@ -38,6 +41,9 @@ struct NodeParams {
   NodeDataParams data;      ///< buffer and generation
 };
 
+/// The largest fleet a scenario may have (fleet.uavs).
+inline constexpr int kMaxFleetUavs = 64;
+
 /// Everything a run needs; every default is the paper's (Table I, Sec. IV-A) or documented.
 struct Scenario {
   std::string name = "unnamed";  ///< copied into the outputs
@@ -56,7 +62,20 @@ struct Scenario {
     /// flash at 250 kbit/s (32 s), so that it never cuts a real upload short.
     double hover_timeout_s = 60.0;
     UavBatteryParams battery;    ///< 18 minutes of hover (docs/dynamics.md)
+    /// Level flight at this altitude, m (P(V) is level flight's, so it does not change the energy). Unset
+    /// (NaN): 0 with the fixed radio model, kA2gDefaultAltitudeM with a2g (altitude_m()).
+    double altitude_m = std::numeric_limits<double>::quiet_NaN();
   } uav;  ///< [uav]
+
+  /// The UAV's altitude under model = a2g when [uav] altitude_m is not set: 100 m, a typical low-altitude
+  /// platform (Al-Hourani et al.'s optimum for a few hundred metres of coverage in urban settings is of
+  /// this order) and within the 120 m that most civil aviation rules allow.
+  static constexpr double kA2gDefaultAltitudeM = 100.0;
+  /// The altitude the UAV flies at: [uav] altitude_m, or its default for the radio model.
+  double altitude_m() const {
+    if (!std::isnan(uav.altitude_m)) return uav.altitude_m;
+    return radio.model == RadioModel::a2g ? kA2gDefaultAltitudeM : 0.0;
+  }
 
   std::vector<NodeSpec> nodes;  ///< node-1 .. node-n in file order
 
@@ -69,11 +88,34 @@ struct Scenario {
     PriorityThresholds priority_thresholds;  ///< residual fraction -> priority (quartiles)
   } node_settings;  ///< [nodes]
 
-  /// [radio]: each node's dedicated link when the platform is built in code.
+  /// [radio]: each node's uplink when the platform is built in code.
   struct Radio {
-    double rate_bps = 250000.0;  ///< IEEE 802.15.4 at 2.4 GHz: 250 kbit/s
+    RadioModel model = RadioModel::fixed;  ///< fixed (rate_bps) or a2g (the air-to-ground channel)
+    double rate_bps = 250000.0;  ///< the fixed model's: IEEE 802.15.4 at 2.4 GHz, 250 kbit/s
     double latency_s = 0.0;      ///< per upload; 0 keeps the paper's negligible service time
+    A2gParams a2g;               ///< the a2g model's: environment, frequency_hz, bandwidth_hz, tx_power_dbm, noise
+    /// The shared medium: hovering over a node, the UAV also collects from the nodes waiting within range_m
+    /// metres (horizontal) of it. 0: only the node below.
+    double range_m = 0.0;
   } radio;  ///< [radio]
+
+  /// [fleet]: how many UAVs, where they start, and how they share the nodes.
+  struct Fleet {
+    /// How the nodes are shared: one pool, each UAV claiming its next node when it is free, or parts fixed
+    /// before the mission.
+    enum class Mode { shared, partition };
+    /// How the partition mode splits the nodes.
+    enum class Partition { kmeans, sectors };
+    int uavs = 1;                  ///< K; 1 is the paper's single UAV
+    std::vector<Position> bases;   ///< one per UAV, or none: every UAV at uav.start_m
+    Mode mode = Mode::shared;      ///< fleet.mode
+    Partition partition = Partition::kmeans;  ///< fleet.partition (the partition mode's)
+  } fleet;  ///< [fleet]
+
+  /// Where UAV `uav` (0-based) starts: its fleet.base, or uav.start_m.
+  Position base_of(int uav_index) const {
+    return fleet.bases.empty() ? uav.start_m : fleet.bases.at(static_cast<std::size_t>(uav_index));
+  }
 
   RevenueWeights revenue;  ///< [revenue] w1, w2, w3 (eq. 5)
 
@@ -115,7 +157,11 @@ DecisionProblem::Config problem_config(const Scenario& scenario, std::span<const
 /// The decision problem of a scenario whose nodes upload over the [radio] links (radio_uplinks()).
 DecisionProblem::Config problem_config(const Scenario& scenario);
 
-/// Every node's uplink when the platform is built from [radio]: its dedicated link.
+/// The radio channel of a scenario: [radio] model with its parameters, at the UAV's altitude.
+Channel scenario_channel(const Scenario& scenario);
+
+/// Every node's uplink when the platform is built from [radio]: its dedicated link, at the channel's rate right
+/// above the node (the fixed rate_bps, or the a2g rate at the UAV's altitude).
 std::vector<Uplink> radio_uplinks(const Scenario& scenario);
 
 /// Node `index`'s energy and data parameters: the [nodes] defaults with its own overrides applied.

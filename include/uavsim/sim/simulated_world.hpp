@@ -6,8 +6,17 @@
 // ends the hover there and makes the visit a failed step. The UAV's battery (UavBattery) is drawn down by
 // what each step measured; a step that could strand the UAV starts with a flight home and a battery swap
 // on the ground. Call visit(), fly_home() and wait_s() from the UAV's actor only.
+//
+// The shared medium (radio.range_m > 0): arrived over a node, the UAV takes, besides its upload, those of
+// the nodes the decision problem's shared hover takes among the candidates in range (DecisionProblem::
+// shared_hover: the one rule), each over its own link set to the channel's rate from where the UAV hovers,
+// all through the UAV's receiver link, which SimGrid shares among them; it hovers until the last ends. In a
+// fleet, a candidate must still be free on the claim board when the UAV arrives (set_range_claims).
+
+#include <simgrid/forward.h>
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "uavsim/model/decision_problem.hpp"
@@ -36,12 +45,35 @@ class SimulatedWorld final : public World {
   /// What is left in the UAV's battery.
   double battery_remaining_j() const { return battery_.remaining_j(); }
 
+  /// A fresh battery, nothing else (a fleet's other UAVs: the nodes are reset once per episode).
+  void reset_battery() { battery_.swap(); }
+  /// Numbers the visits' requests with `counter` (shared by a fleet's worlds, so that two UAVs never ask a
+  /// node for the same visit number); by default the world's own.
+  void share_visit_counter(std::uint64_t* counter) { visit_counter_ = counter; }
+  /// The shared medium: node i's own link (its bandwidth set to the channel's rate from where the UAV
+  /// hovers, before each upload).
+  void set_radio_links(std::vector<simgrid::s4u::Link*> links) { radio_links_ = std::move(links); }
+  /// The shared medium in a fleet: `available(node)` says whether a node in range is still free for this
+  /// UAV at its arrival, `claim(node)` takes it. Without them, every candidate waiting in the state is.
+  void set_range_claims(std::function<bool(int)> available, std::function<void(int)> claim) {
+    range_available_ = std::move(available);
+    range_claim_ = std::move(claim);
+  }
+
  private:
+  /// The hover over `node` with the uploads in range `v.range` (already chosen and claimed).
+  void hover_sharing(int node, double arrive_s, Visit& v);
+
   const DecisionProblem& problem_;
   std::vector<SensorNode*> nodes_;
   FaultInjector* faults_;
   UavBattery battery_;
   std::uint64_t visits_ = 0;  // numbers each visit's request, checked against the node's report
+  std::uint64_t* visit_counter_ = &visits_;
+  std::vector<simgrid::s4u::Link*> radio_links_;
+  std::function<bool(int)> range_available_;
+  std::function<void(int)> range_claim_;
+  std::vector<int> candidates_;  // scratch
 };
 
 }  // namespace uavsim

@@ -76,6 +76,9 @@ class Uav {
   /// The host the UAV flies from.
   simgrid::s4u::Host* host() const { return host_; }
 
+  /// The world the UAV flies in (to give it the shared medium's links before the run).
+  SimulatedWorld& world() { return world_; }
+
  private:
   class ObservedWorld;
 
