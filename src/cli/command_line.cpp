@@ -130,6 +130,12 @@ Invocation parse_command_line(const std::vector<std::string>& args) {
   } else {
     invocation.scenario = read(default_scenario_text(), "embedded paper-scenario1.ini", "", &cli, invocation.sources);
   }
+  // A policy file holds one UAV's tables (here, so that the command and the Python module both refuse it).
+  const int uavs = invocation.scenario.fleet.uavs;
+  if (uavs > 1 && (!options.policy_in.empty() || !options.policy_out.empty())) {
+    throw InputError(std::string("command line: ") + (options.policy_in.empty() ? "--policy-out" : "--policy-in") +
+                     " holds one UAV's tables, and fleet.uavs = " + std::to_string(uavs) + " gives every UAV its own");
+  }
   return invocation;
 }
 

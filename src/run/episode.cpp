@@ -36,23 +36,12 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
       throw InputError("policy chose node " + std::to_string(node + 1) + ", which is not waiting to be served");
     }
     const double depart_s = record_legs ? world.now_s() - start_s : 0.0;
-    const Visit visit = world.visit(state, node);
+    const StepResult step = take_step(problem_, world, state, node, next);
+    const Visit& visit = step.visit;
     const double elapsed_s = visit.elapsed_s();
-    const bool served = visit.failure == ServiceFailure::none;
-    // The shared medium's uploads in range are served in the same step (decision_problem.hpp).
-    int range_priority = 0;
-    for (const RangeCollection& c : visit.range) range_priority += c.collected ? state.priority[c.node] : 0;
-    const int sp = state.priority[node];
-    const double revenue =
-        visit.range.empty()
-            ? problem_.revenue(state, node, elapsed_s, visit.energy_j, served ? ServiceEnd::served : ServiceEnd::failed)
-            : problem_.revenue_of((served ? sp : 0) + range_priority, state.priority_sum - sp - range_priority, elapsed_s,
-                                  visit.energy_j);
-    problem_.next_state(state, node, elapsed_s, next);
-    for (const RangeCollection& c : visit.range) {
-      if (c.collected) problem_.remove_waiting(next, c.node);
-    }
-    const Transition transition{state, node, revenue, next, served ? ServiceEnd::served : ServiceEnd::failed};
+    const bool served = step.end == ServiceEnd::served;
+    const double revenue = step.revenue;
+    const Transition transition{state, node, revenue, next, step.end};
     policy.observe(transition);
     if (context.learning) policy.learn(transition);
 
