@@ -46,7 +46,7 @@ def main():
             energy = statistics.mean(e["energy_j"] for e in evaluations) / 1000
             revenue = statistics.mean(e["revenue"] for e in evaluations)
             orders = [" ".join(map(str, e["order"])) for e in evaluations]
-            order = max(set(orders), key=orders.count)
+            order = max(orders, key=orders.count)  # ties: the first seed's (a set's order varies with the hash seed)
             rows.append((w, policy, energy, revenue, order))
             print(f"{w:7g} {policy:9} {energy:9.3f} {revenue:12.1f}  {order}")
 

@@ -42,6 +42,7 @@ struct DdqnTrainingPlan {
 /// of 10 iterations, the validation's budget) and acts, and the learner stores every step as its own.
 class DdqnDemonstrationPolicy final : public Policy {
  public:
+  /// ils on `layout`'s decision problem, each of its steps stored into `learner` (discount `gamma`).
   DdqnDemonstrationPolicy(std::shared_ptr<const DdqnLayout> layout, DdqnLearner& learner, double gamma);
   bool learns() const override { return true; }
   void begin_episode(const EpisodeContext& context) override { ils_.begin_episode(context); }
