@@ -91,6 +91,8 @@ gtest_discover_tests(fleet_sim_tests DISCOVERY_TIMEOUT 30)
 # The fleet, the a2g channel and the shared medium through the command: one UAV byte-identical to before,
 # the issue's command lines, bad values refused.
 add_test(NAME fleet COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fleet_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})
+# scripts/reproduce-fleet --quick: its rows are docs/fleet/data's for the same runs (a few seconds).
+add_test(NAME reproduce_fleet COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_fleet_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})
 
 # The tour planner (uavsim_model) alone: its evaluator, its neighbourhoods and ils against exact optima.
 add_executable(plan_tests plan_test.cpp)

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Trajectories as the paper's Figs. 3 and 4: the grid of cells, the nodes coloured by priority, the
 UAV's start, and the evaluation round's legs as arrows numbered in service order; one panel per policy.
+A fleet's run (fleet.uavs > 1) draws each UAV's legs from its base in its own colour.
 
     scripts/plots/trajectories.py --panel "Greedy=RUN_DIR:greedy" --panel "Double Q=RUN_DIR:double-q" \\
         --out docs/results/fig3-trajectories
@@ -49,25 +50,34 @@ def draw_trajectory(ax, summary, legs, title, cells, cell_m):
     ax.grid(True, color="0.88", linewidth=0.6, zorder=0)  # the ticks are the cell edges
     ax.set_axisbelow(True)
 
-    # The legs: arrows from where the UAV was to the node it serves, numbered in service order.
-    x0, y0 = start
-    for i, leg in enumerate(legs, start=1):
+    # The legs: arrows from where the UAV was to the node it serves, numbered in service order. A fleet's
+    # UAVs each from their base, in their own colour, each numbered in its own order.
+    bases = summary.get("fleet", {}).get("bases_m") or [start]
+    fleet = "fleet" in summary
+    where = {}
+    count = {}
+    for leg in legs:
+        k = leg.get("uav", 1)
+        x0, y0 = where.get(k, bases[k - 1])
+        count[k] = count.get(k, 0) + 1
+        colour = uav_colour(k) if fleet else "0.15"
         x1, y1 = leg["x"], leg["y"]
         # A leg that would run across another node bends around it, so that no one reads it as two legs.
         bend = 0.3 if passes_over(x0, y0, x1, y1, nodes, cell_m) else 0.0
         ax.annotate("", xy=(x1, y1), xytext=(x0, y0), zorder=2,
-                    arrowprops={"arrowstyle": "-|>", "color": "0.15", "linewidth": 1.1, "shrinkA": 4, "shrinkB": 9,
+                    arrowprops={"arrowstyle": "-|>", "color": colour, "linewidth": 1.1, "shrinkA": 4, "shrinkB": 9,
                                 "mutation_scale": 9, "connectionstyle": f"arc3,rad={bend}"})
         mx, my = label_position(x0, y0, x1, y1, nodes, cell_m, bend)
-        ax.text(mx, my, str(i), ha="center", va="center", fontsize=6.5, color="0.1", zorder=4,
-                bbox={"boxstyle": "circle,pad=0.18", "facecolor": "white", "edgecolor": "0.3", "linewidth": 0.6})
-        x0, y0 = x1, y1
+        ax.text(mx, my, str(count[k]), ha="center", va="center", fontsize=6.5, color="0.1", zorder=4,
+                bbox={"boxstyle": "circle,pad=0.18", "facecolor": "white", "edgecolor": "0.3" if not fleet else colour,
+                      "linewidth": 0.6})
+        where[k] = (x1, y1)
 
     for k, n in enumerate(nodes, start=1):
         ax.scatter(n["x_m"], n["y_m"], s=150, color=ur.PRIORITY_COLOURS[n["priority"]], edgecolor="0.2",
                    linewidth=0.7, zorder=3)
         ax.text(n["x_m"], n["y_m"], str(k), ha="center", va="center", fontsize=7, fontweight="bold", zorder=5)
-    ax.scatter([start[0]], [start[1]], marker="s", s=70, color="black", zorder=5, clip_on=False)
+    ax.scatter([b[0] for b in bases], [b[1] for b in bases], marker="s", s=70, color="black", zorder=5, clip_on=False)
 
     pad = 0.03 * max(extent_x, extent_y)
     ax.set_xlim(-pad, extent_x + pad)
@@ -80,7 +90,12 @@ def draw_trajectory(ax, summary, legs, title, cells, cell_m):
     ax.set_title(title, loc="left")
 
 
-def legend_handles(priorities):
+def uav_colour(k):
+    """UAV k's colour (1-based) in a fleet's panel."""
+    return ur.plt.get_cmap("tab10")((k - 1) % 10)
+
+
+def legend_handles(priorities, uavs=0):
     handles = [mlines.Line2D([], [], linestyle="", marker="o", markersize=8, markerfacecolor=ur.PRIORITY_COLOURS[p],
                              markeredgecolor="0.2", label=f"priority {p} ({ur.PRIORITY_NAMES[p]})")
                for p in sorted(priorities)]
@@ -89,6 +104,8 @@ def legend_handles(priorities):
                                  label="leg; its number: the service order"))
     handles.append(mlines.Line2D([], [], linestyle="", marker="$k$", markersize=7, color="black",
                                  label="node number k (scenario file order)"))
+    for k in range(1, uavs + 1):
+        handles.append(mlines.Line2D([], [], color=uav_colour(k), label=f"UAV {k}'s legs"))
     return handles
 
 
@@ -100,8 +117,10 @@ def plot_trajectories(panels, out_base, cells=6, cell_m=50.0, columns=None, subt
     fig, axes = ur.plt.subplots(rows, columns, figsize=(3.4 * columns, 3.5 * rows + 0.4), constrained_layout=True,
                                 squeeze=False)
     priorities = set()
+    uavs = 0
     for ax, (label, run_dir, policy) in zip(axes.flat, panels):
         summary = ur.read_summary(run_dir)
+        uavs = max(uavs, summary.get("fleet", {}).get("uavs", 0))
         e = ur.policy_run(summary, policy)["evaluation"]
         legs = ur.read_legs(run_dir, policy)
         priorities |= {n["priority"] for n in summary["nodes"]}
@@ -109,7 +128,7 @@ def plot_trajectories(panels, out_base, cells=6, cell_m=50.0, columns=None, subt
         draw_trajectory(ax, summary, legs, title, cells, cell_m)
     for ax in list(axes.flat)[len(panels):]:
         ax.set_visible(False)
-    fig.legend(handles=legend_handles(priorities), loc="upper center", bbox_to_anchor=(0.5, 0.0),
+    fig.legend(handles=legend_handles(priorities, uavs), loc="upper center", bbox_to_anchor=(0.5, 0.0),
                ncol=3, frameon=False)
     if subtitle:
         fig.suptitle(subtitle, fontsize=9)

@@ -82,10 +82,11 @@ def read_episodes(run_dir, policy):
 
 
 def read_legs(run_dir, policy):
-    """The evaluation legs of `policy`, in order: dicts with to (1-based node), x, y, distance_m."""
+    """The evaluation legs of `policy`, in order (a fleet's: UAV by UAV): dicts with uav (1-based; 1 for one
+    UAV), to (1-based node), x, y, distance_m."""
     legs = [r for r in read_csv(os.path.join(run_dir, "trajectory.csv")) if r["policy"] == policy]
-    legs.sort(key=lambda r: int(r["leg"]))
-    return [{"to": int(r["to"]), "x": float(r["x"]), "y": float(r["y"]),
+    legs.sort(key=lambda r: (int(r.get("uav") or 1), int(r["leg"])))
+    return [{"uav": int(r.get("uav") or 1), "to": int(r["to"]), "x": float(r["x"]), "y": float(r["y"]),
              "distance_m": float(r["distance_m"])} for r in legs]
 
 
