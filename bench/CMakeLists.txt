@@ -17,7 +17,8 @@ add_executable(bench_simgrid_floor baselines/simgrid_floor.cpp)
 target_link_libraries(bench_simgrid_floor PRIVATE PkgConfig::SimGrid benchmark::benchmark uavsim_warnings)
 
 # A fleet training in the simulation, K = 1..4 UAVs, and its floor: a bare SimGrid program doing the same
-# activities with K actors (run by hand: bench_fleet --uavs=K and bench_fleet_floor --uavs=K, one process per K).
+# activities with K actors (bench_fleet --uavs=K and bench_fleet_floor --uavs=K, one process per K;
+# scripts/reproduce-fleet runs them).
 add_executable(bench_fleet fleet_bench.cpp)
 target_link_libraries(bench_fleet PRIVATE uavsim_sim uavsim_io benchmark::benchmark uavsim_warnings)
 add_executable(bench_fleet_floor baselines/fleet_floor.cpp)
