@@ -105,12 +105,22 @@ class Observer {
 
 // ---- the model environment ---------------------------------------------------------------------------
 
+/// An environment steps one UAV's decisions: a fleet (fleet.uavs > 1) is refused, in either engine (run()
+/// flies one).
+void check_one_uav(const Scenario& scenario) {
+  if (scenario.fleet.uavs > 1) {
+    throw InputError("fleet.uavs = " + std::to_string(scenario.fleet.uavs) +
+                     ": an environment steps one UAV's decisions (uavsim.run() flies a fleet)");
+  }
+}
+
 /// One layout stepped in the engine-free ModelWorld: every step is the episode loop's own (take_step).
 class ModelCore {
  public:
   explicit ModelCore(const std::vector<std::string>& args) {
     Invocation invocation = read_invocation(args);
     scenario_ = std::move(invocation.scenario);
+    check_one_uav(scenario_);
     if (!scenario_.platform_file.empty()) {
       // A platform's routes give the simulation its service times; without SimGrid there are none to read.
       throw InputError("platform = '" + scenario_.platform_file +
@@ -589,6 +599,8 @@ PYBIND11_MODULE(_uavsim, m) {
     auto [obs, info] = Observer(problem).observe(state);
     return py::make_tuple(std::move(obs), std::move(info));
   }, "the environments' observation and info (action_mask, time_s) of `state`");
+  m.def("check_env_scenario", [](const std::vector<std::string>& args) { check_one_uav(read_invocation(args).scenario); },
+        py::arg("args"), "Refuses a scenario an environment cannot step (a fleet), as its engine would.");
   m.def("run_simulation", &run_simulation, py::arg("args"), py::arg("policies"),
         "the uavsim command's run of command line `args` with Python policies [(name, summary, options, factory)], in "
         "this process: once per process (uavsim.run calls it in a child)");

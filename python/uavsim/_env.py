@@ -265,6 +265,7 @@ class _SimulationCore:
                 raise ValueError(f"Env(engine='simulation'): {key} is the environment's own")
         if not isinstance(max_episodes, int) or max_episodes < 1:
             raise ValueError(f"max_episodes = {max_episodes!r}: must be a positive integer")
+        _uavsim.check_env_scenario(args)  # here, before the child: a fleet would make one policy per UAV
         args = args + ["--policy=python-env", f"--training.episodes={max_episodes}", "--training.engine=simulation"]
         here, there = multiprocessing.Pipe()
 

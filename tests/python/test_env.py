@@ -141,6 +141,13 @@ def test_the_simulation_engine_reports_a_bad_scenario(uavsim):
         uavsim.Env(SCENARIO1, engine="gpu")
 
 
+@pytest.mark.parametrize("engine", ["model", "simulation"])
+def test_an_environment_refuses_a_fleet(uavsim, engine):
+    # An environment steps one UAV's decisions; uavsim.run() flies a fleet.
+    with pytest.raises(ValueError, match="fleet.uavs = 2: an environment steps one UAV's decisions"):
+        uavsim.Env(SCENARIO1, {"fleet.uavs": 2}, engine=engine)
+
+
 def layout(seed, n):
     rng = np.random.default_rng(seed)
     cells = rng.choice(36, size=n, replace=False)
