@@ -176,3 +176,14 @@ def test_a_learner_class_gets_the_training_loop(uavsim):
     # The policy's generator is seeded from the scenario's seed and its name: the same draws again.
     again = u.run(SCENARIO1, {"training.episodes": 50, "counter.scale": 2.5}, policies={"counter": Counter})
     assert again["runs"][0]["policy_info"]["draws"] == info["draws"]
+
+
+def test_run_flies_a_fleet_as_the_command_does(uavsim, tmp_path):
+    # A fleet through run(): the command's summary, wall-clock fields aside; and run() refuses a policy file
+    # with a fleet, as the command does.
+    expected = command_summary(tmp_path, SCENARIO1, "--policy=greedy", "--fleet.uavs=3")
+    got = uavsim.run(SCENARIO1, {"policy": "greedy", "fleet.uavs": 3})
+    assert without_wall(got) == without_wall(expected)
+    assert got["fleet"]["uavs"] == 3 and len(got["runs"][0]["evaluation"]["uavs"]) == 3
+    with pytest.raises(ValueError, match="--policy-out holds one UAV's tables"):
+        uavsim.run(SCENARIO1, {"policy": "double-q", "fleet.uavs": 2}, policy_out=str(tmp_path / "p.json"))
