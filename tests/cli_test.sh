@@ -369,6 +369,15 @@ assert ddqn["policy_info"]["trained.nodes"] == "5-8"
 PY
 "$uavsim" "$source_dir/scenarios/paper-scenario1.ini" --policy=ddqn --ddqn.model="$work/m-a.json" --mission.mode=rounds \
   --mission.rounds=3 --quiet >/dev/null || fail "ddqn in the rounds mode exited $?"
+# In a fleet: each UAV its own instance of the model, the nodes the others claimed served for it.
+"$uavsim" "$source_dir/scenarios/paper-scenario1.ini" --policy=ddqn --ddqn.model="$work/m-a.json" --fleet.uavs=3 \
+  --output="$work/served-fleet" || fail "ddqn in a fleet exited $?"
+/usr/bin/python3 - "$work/served-fleet/summary.json" <<'PY' || fail "ddqn in a fleet: the summary"
+import json, sys
+e = json.load(open(sys.argv[1]))["runs"][0]["evaluation"]
+assert sorted(e["order"]) == [1, 2, 3, 4, 5, 6] and e["served"] == 6, e
+assert sorted(n for u in e["uavs"] for n in u["order"]) == [1, 2, 3, 4, 5, 6]
+PY
 
 # A model is found from the scenario file's folder.
 mkdir -p "$work/proj"
