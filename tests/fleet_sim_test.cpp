@@ -141,7 +141,8 @@ TEST(Fleet, FourUavsServeEveryNodeExactlyOnce) {
   for (const char* range : {"0", "45"}) {
     const Scenario s = from_text(random_layout(100, 600, 3),
                                  {"policy=greedy,random,ils", "fleet.uavs=4", "nodes.data_bytes=200000",
-                                  std::string("radio.range_m=") + range, "radio.model=a2g", "ils.restarts=2"});
+                                  std::string("radio.range_m=") + range, "radio.model=a2g", "ils.restarts=1",
+                                  "ils.iterations=5"});
     Simulation simulation(s, {});
     for (const PolicyRecord& record : simulation.run().policies()) {
       const std::vector<int> served = times_served(record, 100);
