@@ -73,6 +73,8 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
       leg.battery_swaps = visit.battery_swaps;
       leg.uploaded_bytes = visit.uploaded_bytes;
       leg.decision_wall_s = decision_wall_s;
+      leg.target_end_s = leg.arrive_s + visit.target_end_s();
+      leg.range = visit.range;
     }
     std::swap(state, next);
   }

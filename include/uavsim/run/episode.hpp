@@ -23,7 +23,8 @@ struct StepResult {
 
 /// One step of an episode, as the episode loop takes it: `world` carries out the visit from `state` to
 /// `node` (which must be waiting), the revenue is eq. 5 over what the world measured (served priority 0 for
-/// a failed visit), and the state after it is written into `next` (its storage reused). The one step of
+/// a failed visit; with the shared medium, the nodes collected in range count as served and leave the
+/// waiting set too), and the state after it is written into `next` (its storage reused). The one step of
 /// every loop and of the Python module's environments (python/), so that none computes a step of its own.
 template <class AnyWorld>
 inline StepResult take_step(const DecisionProblem& problem, AnyWorld& world, const State& state, int node, State& next) {
@@ -31,8 +32,20 @@ inline StepResult take_step(const DecisionProblem& problem, AnyWorld& world, con
   step.visit = world.visit(state, node);
   const double elapsed_s = step.visit.elapsed_s();
   step.end = step.visit.failure == ServiceFailure::none ? ServiceEnd::served : ServiceEnd::failed;
-  step.revenue = problem.revenue(state, node, elapsed_s, step.visit.energy_j, step.end);
+  if (step.visit.range.empty()) {
+    step.revenue = problem.revenue(state, node, elapsed_s, step.visit.energy_j, step.end);
+  } else {
+    // The shared medium's uploads in range are served in the same step (decision_problem.hpp).
+    int range_priority = 0;
+    for (const RangeCollection& c : step.visit.range) range_priority += c.collected ? state.priority[c.node] : 0;
+    const int sp = step.end == ServiceEnd::served ? state.priority[node] : 0;
+    step.revenue = problem.revenue_of(sp + range_priority, state.priority_sum - state.priority[node] - range_priority,
+                                      elapsed_s, step.visit.energy_j);
+  }
   problem.next_state(state, node, elapsed_s, next);
+  for (const RangeCollection& c : step.visit.range) {
+    if (c.collected) problem.remove_waiting(next, c.node);
+  }
   return step;
 }
 
