@@ -3,7 +3,11 @@
 // revenue is computed from what was measured; until no node waits. The same loop serves training,
 // evaluation, the simulation and the offline model.
 
+#include <chrono>
+#include <string>
 #include <vector>
+
+#include "uavsim/common/errors.hpp"
 
 #include "uavsim/model/decision_problem.hpp"
 #include "uavsim/policy/policy.hpp"
@@ -47,6 +51,57 @@ inline StepResult take_step(const DecisionProblem& problem, AnyWorld& world, con
     if (c.collected) problem.remove_waiting(next, c.node);
   }
   return step;
+}
+
+/// The policy's choice in `state`, timed when `timed` (into decision_wall_s; else 0). Throws InputError if
+/// the node is not waiting: a policy's error, which no loop may carry out.
+inline int checked_choice(Policy& policy, const State& state, int node_count, bool timed, double& decision_wall_s) {
+  const auto start = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
+  const int node = policy.choose(state);
+  decision_wall_s = timed ? std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() : 0.0;
+  if (node < 0 || node >= node_count || !DecisionProblem::is_waiting(state, node)) {
+    throw InputError("policy chose node " + std::to_string(node + 1) + ", which is not waiting to be served");
+  }
+  return node;
+}
+
+/// Adds one step to an episode's totals: its revenue, discounted by `discount` (which it then advances by
+/// gamma), and what the world measured of the visit. The one place the totals grow, for one UAV and a fleet.
+inline void add_step(EpisodeTotals& t, double& discount, double gamma, const Visit& visit, double revenue, bool served) {
+  t.revenue += revenue;
+  t.discounted_return += discount * revenue;
+  discount *= gamma;
+  t.energy_j += visit.energy_j;
+  t.distance_m += visit.distance_m;
+  t.duration_s += visit.elapsed_s();
+  ++t.decisions;
+  if (!served) ++t.failures;
+  t.battery_swaps += visit.battery_swaps;
+}
+
+/// The trajectory record of a step (its `uav` left 0): leg `leg_number` from `from` to `node` at `to_m`,
+/// departing `depart_s` after the episode's start.
+inline LegRecord leg_record(int leg_number, const State& from, int node, Position to_m, double depart_s,
+                            const Visit& visit, double revenue, double decision_wall_s) {
+  LegRecord leg;
+  leg.leg = leg_number;
+  leg.from_location = from.location;
+  leg.node = node;
+  leg.to_m = to_m;
+  leg.depart_s = depart_s;
+  leg.arrive_s = depart_s + visit.flight_s + visit.ground_s;
+  leg.service_end_s = leg.arrive_s + visit.hover_s;
+  leg.target_end_s = leg.arrive_s + visit.target_end_s();
+  leg.distance_m = visit.distance_m;
+  leg.energy_j = visit.energy_j;
+  leg.revenue = revenue;
+  leg.reported_residual_j = visit.reported_residual_j;
+  leg.failure = visit.failure;
+  leg.battery_swaps = visit.battery_swaps;
+  leg.uploaded_bytes = visit.uploaded_bytes;
+  leg.decision_wall_s = decision_wall_s;
+  leg.range = visit.range;
+  return leg;
 }
 
 /// What one episode produced. Reused from episode to episode, so its vectors stop allocating.
