@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
+#include "uavs_main.hpp"
 #include "uavsim/scenario/scenario_reader.hpp"
 #include "uavsim/sim/simulation.hpp"
 
@@ -59,18 +60,4 @@ BENCHMARK(BM_FleetTrainSimulation)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  std::vector<char*> rest{argv[0]};
-  for (int i = 1; i < argc; ++i) {
-    if (std::strncmp(argv[i], "--uavs=", 7) == 0) {
-      g_uavs = std::atoi(argv[i] + 7);
-    } else {
-      rest.push_back(argv[i]);
-    }
-  }
-  int rest_argc = static_cast<int>(rest.size());
-  benchmark::Initialize(&rest_argc, rest.data());
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+int main(int argc, char** argv) { return bench::run_benchmarks_with_uavs_option(argc, argv, g_uavs); }

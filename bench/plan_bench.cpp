@@ -7,28 +7,12 @@
 #include <benchmark/benchmark.h>
 
 #include "plan_instances.hpp"
+#include "nearest_tour.hpp"
 #include "uavsim/plan/ils.hpp"
 
 namespace {
 
 using namespace uavsim;
-
-// The tour that always flies to the nearest waiting node (ties to the lower index).
-std::vector<int> nearest_neighbour(const TourProblem& p) {
-  std::vector<bool> served(static_cast<std::size_t>(p.node_count), false);
-  std::vector<int> order;
-  int from = 0;
-  for (int k = 0; k < p.node_count; ++k) {
-    int best = -1;
-    for (int node = 0; node < p.node_count; ++node) {
-      if (!served[node] && (best < 0 || p.leg_time_s(from, node) < p.leg_time_s(from, best))) best = node;
-    }
-    served[best] = true;
-    order.push_back(best);
-    from = best + 1;
-  }
-  return order;
-}
 
 void BM_PlanIls(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
@@ -41,7 +25,7 @@ void BM_PlanIls(benchmark::State& state) {
     benchmark::DoNotOptimize(result.order.data());
   }
   state.counters["J"] = result.discounted_return;
-  state.counters["J_greedy_nn"] = tour_return(problem, nearest_neighbour(problem));
+  state.counters["J_greedy_nn"] = tour_return(problem, bench::nearest_neighbour(problem));
   state.counters["ils_iterations"] = result.iterations_run;
   state.counters["time_limit_hit"] = result.time_limit_hit ? 1 : 0;
 }

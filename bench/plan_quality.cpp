@@ -25,27 +25,12 @@
 #include <vector>
 
 #include "plan_instances.hpp"
+#include "nearest_tour.hpp"
 #include "uavsim/plan/ils.hpp"
 
 namespace {
 
 using namespace uavsim;
-
-std::vector<int> nearest_neighbour(const TourProblem& p) {
-  std::vector<bool> served(static_cast<std::size_t>(p.node_count), false);
-  std::vector<int> order;
-  int from = 0;
-  for (int k = 0; k < p.node_count; ++k) {
-    int best = -1;
-    for (int node = 0; node < p.node_count; ++node) {
-      if (!served[node] && (best < 0 || p.leg_time_s(from, node) < p.leg_time_s(from, best))) best = node;
-    }
-    served[best] = true;
-    order.push_back(best);
-    from = best + 1;
-  }
-  return order;
-}
 
 struct Summary {
   double mean = 0.0;
@@ -185,7 +170,7 @@ int main(int argc, char** argv) {
       // ils and the DP sum in different orders: a plan "above" the optimum by rounding is at the optimum.
       const double g = std::max(0.0, (optimum - r.discounted_return) / std::abs(optimum));
       gap.add(100.0 * g, layouts);
-      greedy_gap.add(100.0 * (optimum - tour_return(p, nearest_neighbour(p))) / std::abs(optimum), layouts);
+      greedy_gap.add(100.0 * (optimum - tour_return(p, bench::nearest_neighbour(p))) / std::abs(optimum), layouts);
       plan_s.add(r.elapsed_s, layouts);
       optimal += g <= 1e-9 ? 1 : 0;
       limited += r.time_limit_hit ? 1 : 0;
@@ -220,7 +205,7 @@ int main(int argc, char** argv) {
     int limited = 0;
     for (int k = 0; k < layouts; ++k) {
       const TourProblem p = test::grid_layout_problem(layout_rng, n);
-      const double greedy = tour_return(p, nearest_neighbour(p));
+      const double greedy = tour_return(p, bench::nearest_neighbour(p));
       Rng rng = Rng::for_stream(seed + k, "plan-quality-ils");
       double cpu = 0.0;
       const IlsResult r = timed_plan(p, settings, rng, cpu);

@@ -17,6 +17,8 @@
 #include <vector>
 
 #include "../allocation_counter.hpp"
+#include "floor_engine.hpp"
+#include "../uavs_main.hpp"
 
 namespace sg4 = simgrid::s4u;
 
@@ -39,13 +41,7 @@ struct Field {
 Field& field() {
   static Field f = [] {
     Field built;
-    std::vector<std::string> args{"fleet_floor", "--log=xbt_cfg.thres:warning", "--cfg=network/model:CM02",
-                                  "--cfg=network/crosstraffic:0", "--cfg=network/TCP-gamma:0"};
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    int argc = static_cast<int>(args.size());
-    built.engine = std::make_unique<sg4::Engine>(&argc, argv.data());
+    built.engine = uavsim::bench::floor_engine("fleet_floor");
     auto* zone = sg4::create_star_zone("field");
     for (int k = 1; k <= g_uavs; ++k) built.uavs.push_back(zone->create_host("uav-" + std::to_string(k), 1e9));
     for (int i = 1; i <= kNodes; ++i) {
@@ -128,18 +124,4 @@ BENCHMARK(BM_FleetFloor)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  std::vector<char*> rest{argv[0]};
-  for (int i = 1; i < argc; ++i) {
-    if (std::strncmp(argv[i], "--uavs=", 7) == 0) {
-      g_uavs = std::atoi(argv[i] + 7);
-    } else {
-      rest.push_back(argv[i]);
-    }
-  }
-  int rest_argc = static_cast<int>(rest.size());
-  benchmark::Initialize(&rest_argc, rest.data());
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+int main(int argc, char** argv) { return uavsim::bench::run_benchmarks_with_uavs_option(argc, argv, g_uavs); }

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "../allocation_counter.hpp"
+#include "floor_engine.hpp"
 
 namespace sg4 = simgrid::s4u;
 
@@ -37,13 +38,7 @@ struct Field {
 Field& field() {
   static Field f = [] {
     Field built;
-    std::vector<std::string> args{"simgrid_floor", "--log=xbt_cfg.thres:warning", "--cfg=network/model:CM02",
-                                  "--cfg=network/crosstraffic:0", "--cfg=network/TCP-gamma:0"};
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    int argc = static_cast<int>(args.size());
-    built.engine = std::make_unique<sg4::Engine>(&argc, argv.data());
+    built.engine = uavsim::bench::floor_engine("simgrid_floor");
     auto* zone = sg4::create_star_zone("field");
     built.uav = zone->create_host("uav", 1e9);
     for (int i = 1; i <= kNodes; ++i) {
