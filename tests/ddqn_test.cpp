@@ -41,6 +41,21 @@ DecisionProblem::Config grid(int nodes, std::uint64_t seed, bool) {
   return c;
 }
 
+/// A model of a small untrained network (widths 8, seed 3) with the settings of the three-node layout.
+DdqnModel small_model() {
+  nn::SetQConfig config;
+  config.item_features = DdqnFeatures::kNodeFeatures;
+  config.global_features = DdqnFeatures::kStateFeatures;
+  config.encoder_width = config.context_width = config.scorer_width = 8;
+  Rng rng(3);
+  const nn::SetQNetwork<float> network(config, rng);
+  DdqnModel model;
+  model.network = config;
+  model.parameters.assign(network.parameters().begin(), network.parameters().end());
+  model.settings = ddqn_settings_of(DecisionProblem(three_nodes()), 0.95);
+  return model;
+}
+
 DdqnTrainingPlan small_plan(long steps, std::uint64_t seed) {
   DdqnTrainingPlan plan;
   plan.learning.steps = steps;
@@ -176,16 +191,8 @@ TEST(DdqnLearner, AnEpisodeCutShortBootstraps) {
 }
 
 TEST(DdqnModel, FileRoundTripAndItsChecks) {
-  nn::SetQConfig config;
-  config.item_features = DdqnFeatures::kNodeFeatures;
-  config.global_features = DdqnFeatures::kStateFeatures;
-  config.encoder_width = config.context_width = config.scorer_width = 8;
-  Rng rng(3);
-  const nn::SetQNetwork<float> network(config, rng);
-  DdqnModel model;
-  model.network = config;
-  model.parameters.assign(network.parameters().begin(), network.parameters().end());
-  model.settings = ddqn_settings_of(DecisionProblem(three_nodes()), 0.95);
+  DdqnModel model = small_model();
+  const nn::SetQConfig& config = model.network;
   model.training = {{"nodes", "5-8"}};
   const std::string text = ddqn_model_text(model);
   const DdqnModel back = parse_ddqn_model(text, "m.json");
@@ -225,16 +232,8 @@ TEST(DdqnModel, FileRoundTripAndItsChecks) {
 }
 
 TEST(DdqnPolicy, RefusesAMismatchUnlessTransferredAndSaysSo) {
-  nn::SetQConfig config;
-  config.item_features = DdqnFeatures::kNodeFeatures;
-  config.global_features = DdqnFeatures::kStateFeatures;
-  config.encoder_width = config.context_width = config.scorer_width = 8;
-  Rng rng(3);
-  const nn::SetQNetwork<float> network(config, rng);
-  DdqnModel model;
-  model.network = config;
-  model.parameters.assign(network.parameters().begin(), network.parameters().end());
-  model.settings = ddqn_settings_of(DecisionProblem(three_nodes()), 0.95);
+  DdqnModel model = small_model();
+  Rng rng(3);  // the policies' (greedy decoding draws nothing)
   const std::string path = ::testing::TempDir() + "uavsim-ddqn-model.json";
   {
     std::ofstream out(path);
