@@ -296,6 +296,7 @@ TEST(DdqnTrainer, ADemonstrationStoresTheTourOfIls) {
     ASSERT_EQ(replay.size(), 7u);
     double discounted = 0.0, discount = 1.0;
     for (std::size_t t = 0; t < replay.size(); ++t) {
+      EXPECT_TRUE(replay[t].demonstrated) << "step " << t;  // the margin loss applies to it
       discounted += discount * replay[t].reward * layout->features.reward_scale(replay[t].from);
       discount *= 0.95;
       if (t + 1 < replay.size()) {
@@ -306,6 +307,11 @@ TEST(DdqnTrainer, ADemonstrationStoresTheTourOfIls) {
     const double optimum = optimal.value(layout->problem.initial_state());
     EXPECT_NEAR(discounted, optimum, 1e-5 * std::abs(optimum)) << "layout " << i;
     EXPECT_TRUE(DecisionProblem::is_terminal(replay.back().to));
+    // The learner's own episode on the same layout is not a demonstration.
+    DdqnPolicy own(layout, learner);
+    EpisodeRunner(layout->problem, 0.95).run(own, world, EpisodeContext{2, 1.0, true}, false, result);
+    ASSERT_EQ(replay.size(), 14u);
+    for (std::size_t t = 7; t < replay.size(); ++t) EXPECT_FALSE(replay[t].demonstrated) << "step " << t;
   }
 }
 

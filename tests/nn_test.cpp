@@ -615,6 +615,85 @@ TEST(DoubleQUpdate, RefusesBadTransitions) {
   EXPECT_THROW(learn::DoubleQUpdate<float>(settings, pool), InputError);
 }
 
+// DQfD's large-margin loss (Hester et al. 2018, eq. 2) on the demonstrated transitions of a batch:
+//   L = (1 / B) sum_b Huber(Q(s_b, a_b) - y_b) + lambda (1 / B) sum_{b demonstrated} J_E(b),
+//   J_E(b) = max_i [Q(s_b, i) + l [i != a_b]] - Q(s_b, a_b),
+// evaluated here from the network's single-set forwards, y from evaluate() (no gradient flows through y).
+// The update's margin loss must equal it, and its gradient the central finite differences of L.
+TEST(DoubleQUpdate, MarginLossOfDemonstrationsMatchesItsFormulaAndFiniteDifferences) {
+  const SetQConfig config = small_config(Architecture::pooled);
+  Rng rng(37);
+  SetQNetwork<double> online(config), target(config);
+  randomise(online, rng);
+  randomise(target, rng);
+  auto batch = random_transitions<double>(config, 16, 6, rng);
+  const int size = batch.size();
+  for (int b = 0; b < size; ++b) {
+    batch.demonstrated[static_cast<std::size_t>(b)] = b % 2;
+    if (b % 4 != 1) continue;  // half of the demonstrated actions are the network's greedy ones
+    const auto q = online.q_values(batch.states.items(b), batch.states.globals(b));
+    batch.actions[static_cast<std::size_t>(b)] = static_cast<int>(std::max_element(q.begin(), q.end()) - q.begin());
+  }
+  learn::DoubleQConfig settings;
+  settings.max_gradient_norm = 1e6;  // no clipping: the gradient is the loss's
+  settings.margin = 0.01;  // of the order of the Q differences of this random network
+  settings.margin_weight = 0.7;
+  nn::WorkerPool pool(2);
+  learn::DoubleQUpdate<double> update(settings, pool);
+  std::vector<double> q_taken(size), y(size);
+  std::vector<int> next_actions(size);
+  update.evaluate(online, target, batch, q_taken, y, next_actions);
+
+  bool leads = false, trails = false;  // the batch has demonstrated actions both ahead by l and not
+  auto loss_of = [&](SetQNetwork<double>& network, double* margin_part) {
+    double td = 0.0, margin = 0.0;
+    for (int b = 0; b < size; ++b) {
+      const auto q = network.q_values(batch.states.items(b), batch.states.globals(b));
+      const int a = batch.actions[static_cast<std::size_t>(b)];
+      td += nn::huber(q[a] - y[static_cast<std::size_t>(b)], 1.0) / size;
+      if (batch.demonstrated[static_cast<std::size_t>(b)] == 0) continue;
+      double best = q[a];
+      for (std::size_t i = 0; i < q.size(); ++i) {
+        if (static_cast<int>(i) != a) best = std::max(best, q[i] + settings.margin);
+      }
+      margin += (best - q[a]) / size;
+      if (q.size() > 1) (best == q[a] ? leads : trails) = true;
+    }
+    if (margin_part != nullptr) *margin_part = margin;
+    return td + settings.margin_weight * margin;
+  };
+  double expected_margin = 0.0;
+  loss_of(online, &expected_margin);
+  ASSERT_TRUE(leads && trails) << "the batch does not test both sides of the margin";
+
+  SetQNetwork<double> probe = online;
+  nn::Adam<double> adam(online.parameter_count());
+  const auto stats = update.update(online, target, adam, batch);
+  EXPECT_NEAR(stats.margin_loss, expected_margin, 1e-12);
+  const double eps = 1e-6;
+  for (std::size_t p = 0; p < probe.parameter_count(); ++p) {
+    const double saved = probe.parameters()[p];
+    probe.parameters()[p] = saved + eps;
+    const double up = loss_of(probe, nullptr);
+    probe.parameters()[p] = saved - eps;
+    const double down = loss_of(probe, nullptr);
+    probe.parameters()[p] = saved;
+    EXPECT_NEAR(update.gradient()[p], (up - down) / (2 * eps), 1e-6) << "parameter " << p;
+  }
+
+  // With no margin the demonstrated transitions are plain transitions: the same gradient as unmarked.
+  learn::DoubleQConfig plain;
+  plain.max_gradient_norm = 1e6;
+  learn::DoubleQUpdate<double> without(plain, pool), unmarked(plain, pool);
+  SetQNetwork<double> a = probe, b = probe;
+  nn::Adam<double> adam_a(a.parameter_count()), adam_b(b.parameter_count());
+  EXPECT_EQ(without.update(a, target, adam_a, batch).margin_loss, 0.0);
+  auto cleared = batch;
+  std::fill(cleared.demonstrated.begin(), cleared.demonstrated.end(), 0);
+  unmarked.update(b, target, adam_b, cleared);
+  for (std::size_t p = 0; p < a.parameter_count(); ++p) EXPECT_EQ(without.gradient()[p], unmarked.gradient()[p]);
+}
+
 // A regression of a set function: the reward of taking item a of a set is
 //   r = x_a[0] * mean_j x_j[1] + max_j x_j[2] - 0.5 g[0],
 // which needs the item, the pooled summary (mean and max) and the globals. With d = 0 the update is a

@@ -97,6 +97,8 @@ DdqnLearningSettings learning_settings(const Scenario& scenario) {
   s.n_step = static_cast<int>(o.integer("n_step", 1, 1000));
   s.max_episode_steps = static_cast<int>(o.integer("max_episode_steps", 0, 100000000));
   s.demonstrations = o.real("demonstrations", 0.0, 1.0);
+  s.margin = o.real("margin", 0.0, 1e3);
+  s.margin_weight = o.real("margin_weight", 0.0, 1e3);
   s.learning_rate = o.real("learning_rate", 1e-9, 1.0);
   s.final_learning_rate = o.real("final_learning_rate", 1e-9, 1.0);
   s.epsilon_start = o.real("epsilon_start", 0.0, 1.0);

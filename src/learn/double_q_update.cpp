@@ -5,6 +5,14 @@
 //   L    = (1 / B) sum_b Huber_delta(Q_online(s_b, a_b) - y_b)
 //   g    = dL/dtheta_online,  g <- g min(1, max_norm / ||g||),  then one Adam step on theta_online.
 //
+// With a margin l > 0, the transitions marked as demonstrated (a_b the demonstrator's action) add the
+// large-margin loss of DQfD (Hester et al. 2018, eq. 2), weighted by lambda:
+//
+//   J_E(b) = max_i [Q_online(s_b, i) + l [i != a_b]] - Q_online(s_b, a_b)   (>= 0; 0 once a_b leads by l)
+//   L     += lambda (1 / B) sum_{b demonstrated} J_E(b)
+//
+// whose gradient is +lambda / B at the maximising item and -lambda / B at a_b (nothing when they coincide).
+//
 // The online network picks a*, the target network values it: the max of the target network alone
 // over-estimates (van Hasselt 2010). The batch is split into fixed chunks (chunk_bounds() on both s and s'),
 // each chunk runs its three forward passes and its backward pass on one worker, and the chunks' gradients
@@ -30,6 +38,12 @@ void DoubleQConfig::validate() const {
   if (chunk_count < 1 || chunk_count > 1024) {
     throw InputError("ddqn.chunk_count = " + std::to_string(chunk_count) + ": must be in [1, 1024]");
   }
+  if (!(margin >= 0.0) || !std::isfinite(margin)) {
+    throw InputError("ddqn.margin = " + std::to_string(margin) + ": must be >= 0");
+  }
+  if (!(margin_weight >= 0.0) || !std::isfinite(margin_weight)) {
+    throw InputError("ddqn.margin_weight = " + std::to_string(margin_weight) + ": must be >= 0");
+  }
 }
 
 template <typename Scalar>
@@ -54,7 +68,7 @@ void DoubleQUpdate<Scalar>::check(const nn::SetQNetwork<Scalar>& online, const n
   const int size = batch.size();
   const auto n = static_cast<std::size_t>(size);
   if (size < 1 || batch.next_states.set_count() != size || batch.actions.size() != n || batch.rewards.size() != n ||
-      batch.discounts.size() != n) {
+      batch.discounts.size() != n || (!batch.demonstrated.empty() && batch.demonstrated.size() != n)) {
     throw std::invalid_argument("Double DQN: a batch of " + std::to_string(size) + " states, " +
                                 std::to_string(batch.next_states.set_count()) + " next states, " +
                                 std::to_string(batch.actions.size()) + " actions, " + std::to_string(batch.rewards.size()) +
@@ -117,8 +131,65 @@ void DoubleQUpdate<Scalar>::run_chunk(int k, const nn::SetQNetwork<Scalar>& onli
     const Scalar td = q_taken_[b] - targets_[b];
     losses_[b] = nn::huber(td, delta);
     dq_[b] = nn::huber_gradient(td, delta) * per_transition;
+    margin_losses_[b] = Scalar(0);
   }
+  if (margin_applies(batch, begin, count)) add_margin_loss(k, online, batch);
   online.backward_chosen(c.state_tape, std::span<const Scalar>(dq_).subspan(begin, count), chunk_gradients_[chunk]);
+}
+
+template <typename Scalar>
+bool DoubleQUpdate<Scalar>::margin_applies(const TransitionBatch<Scalar>& batch, std::size_t begin,
+                                           std::size_t count) const {
+  if (config_.margin <= 0.0 || batch.demonstrated.empty()) return false;
+  for (std::size_t b = begin; b < begin + count; ++b) {
+    if (batch.demonstrated[b] != 0) return true;
+  }
+  return false;
+}
+
+template <typename Scalar>
+void DoubleQUpdate<Scalar>::add_margin_loss(int k, const nn::SetQNetwork<Scalar>& online,
+                                            const TransitionBatch<Scalar>& batch) {
+  const auto chunk = static_cast<std::size_t>(k);
+  const int first = bounds_[chunk], last = bounds_[chunk + 1];
+  const auto begin = static_cast<std::size_t>(first), count = static_cast<std::size_t>(last - first);
+  Chunk& c = chunks_[chunk];
+  const auto offsets = batch.states.offsets();
+  const auto item_begin = static_cast<std::size_t>(offsets[first]);
+  const auto item_end = static_cast<std::size_t>(offsets[last]);
+  online.forward_all(batch.states, first, last, c.margin_tape,
+                     std::span<Scalar>(q_state_all_).subspan(item_begin, item_end - item_begin));
+  const auto margin = static_cast<Scalar>(config_.margin);
+  const Scalar weight = static_cast<Scalar>(config_.margin_weight) / static_cast<Scalar>(batch.size());
+  bool any = false;
+  for (int b = first; b < last; ++b) {
+    const auto t = static_cast<std::size_t>(b);
+    margin_actions_[t] = batch.actions[t];
+    dq_margin_[t] = Scalar(0);
+    if (batch.demonstrated[t] == 0) continue;
+    const Scalar* q = q_state_all_.data() + offsets[b];
+    const int m = offsets[b + 1] - offsets[b], expert = batch.actions[t];
+    int best = expert;
+    Scalar best_value = q[expert];
+    for (int i = 0; i < m; ++i) {
+      if (i != expert && q[i] + margin > best_value) {
+        best = i;
+        best_value = q[i] + margin;
+      }
+    }
+    margin_losses_[t] = best_value - q[expert];
+    if (best == expert) continue;
+    margin_actions_[t] = best;
+    dq_margin_[t] = weight;
+    dq_[t] -= weight;
+    any = true;
+  }
+  if (!any) return;
+  // The maximising items' pass, for its tape (their values are known already).
+  online.forward_chosen(batch.states, first, last, std::span<const int>(margin_actions_).subspan(begin, count),
+                        c.margin_tape, std::span<Scalar>(q_margin_).subspan(begin, count));
+  online.backward_chosen(c.margin_tape, std::span<const Scalar>(dq_margin_).subspan(begin, count),
+                         chunk_gradients_[chunk]);
 }
 
 template <typename Scalar>
@@ -137,18 +208,25 @@ UpdateStats DoubleQUpdate<Scalar>::update(nn::SetQNetwork<Scalar>& online, const
   targets_.resize(n);
   dq_.resize(n);
   losses_.resize(n);
+  q_state_all_.resize(static_cast<std::size_t>(batch.states.item_count()));
+  margin_actions_.resize(n);
+  margin_losses_.resize(n);
+  dq_margin_.resize(n);
+  q_margin_.resize(n);
   gradient_.resize(online.parameter_count());
   nn::chunk_bounds(batch.states.offsets(), batch.next_states.offsets(), config_.chunk_count, bounds_);
   pool_.run(config_.chunk_count, [&](int k) { run_chunk(k, online, target, batch, true); });
   nn::add_in_order<Scalar>(pool_, chunk_gradients_, gradient_);
 
   UpdateStats stats;
-  double loss = 0.0, abs_td = 0.0;
+  double loss = 0.0, abs_td = 0.0, margin_loss = 0.0;
   for (std::size_t b = 0; b < n; ++b) {  // in batch order: the same sums with any thread count
     loss += static_cast<double>(losses_[b]);
     abs_td += std::abs(static_cast<double>(q_taken_[b]) - static_cast<double>(targets_[b]));
+    margin_loss += static_cast<double>(margin_losses_[b]);
   }
   stats.loss = loss / static_cast<double>(n);
+  stats.margin_loss = margin_loss / static_cast<double>(n);
   stats.mean_abs_td_error = abs_td / static_cast<double>(n);
   stats.gradient_norm = nn::clip_global_norm(std::span<Scalar>(gradient_), config_.max_gradient_norm);
   adam.step(online.parameters(), gradient_);

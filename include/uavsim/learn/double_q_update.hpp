@@ -3,6 +3,10 @@
 // Learning with Double Q-learning", AAAI 2016, eq. 4): the online network picks the next action, the
 // target network values it. The equations are at the top of src/learn/double_q_update.cpp.
 //
+// With a margin l > 0 it adds, on the transitions marked as demonstrated, the large-margin loss of Deep
+// Q-learning from Demonstrations (Hester et al., AAAI 2018, eq. 2), which makes the demonstrated action the
+// network's greedy one by at least l.
+//
 // It owns nothing of the replay memory or the environment: the learner brings the two networks, Adam's
 // state and a batch, and decides when to update the target (hard_update(), polyak_update()).
 
@@ -32,15 +36,19 @@ struct TransitionBatch {
   std::vector<int> actions;          ///< a, 0 <= a < |s|
   std::vector<Scalar> rewards;       ///< r
   std::vector<Scalar> discounts;     ///< d >= 0
+  /// 1 where a is a demonstrator's action (the margin loss applies), else 0.
+  std::vector<unsigned char> demonstrated;
 
   /// Appends a transition.
   void add(nn::ItemsRef<Scalar> state_items, nn::VectorRef<Scalar> state_globals, int action, Scalar reward,
-           Scalar discount, nn::ItemsRef<Scalar> next_items, nn::VectorRef<Scalar> next_globals) {
+           Scalar discount, nn::ItemsRef<Scalar> next_items, nn::VectorRef<Scalar> next_globals,
+           bool is_demonstrated = false) {
     states.add_set(state_items, state_globals);
     next_states.add_set(next_items, next_globals);
     actions.push_back(action);
     rewards.push_back(reward);
     discounts.push_back(discount);
+    demonstrated.push_back(is_demonstrated ? 1 : 0);
   }
   /// Removes every transition; the memory is kept.
   void clear() {
@@ -49,6 +57,7 @@ struct TransitionBatch {
     actions.clear();
     rewards.clear();
     discounts.clear();
+    demonstrated.clear();
   }
   int size() const { return states.set_count(); }  ///< B
 };
@@ -58,6 +67,8 @@ struct DoubleQConfig {
   double huber_delta = 1.0;        ///< the Huber loss's delta (> 0)
   double max_gradient_norm = 10.0; ///< the global gradient norm is clipped to this (> 0)
   int chunk_count = 8;             ///< chunks of a batch (1 .. 1024): fixes every sum's order, not the threads
+  double margin = 0.0;             ///< l of the large-margin loss on demonstrated transitions (>= 0; 0: none)
+  double margin_weight = 1.0;      ///< its weight lambda in the loss (>= 0)
   /// Throws InputError naming the first setting out of its range.
   void validate() const;
 };
@@ -67,10 +78,11 @@ struct UpdateStats {
   double loss = 0.0;               ///< mean over the batch of Huber(Q_online(s, a) - y)
   double gradient_norm = 0.0;      ///< the global gradient norm before clipping
   double mean_abs_td_error = 0.0;  ///< mean over the batch of |Q_online(s, a) - y|
+  double margin_loss = 0.0;        ///< (1 / B) sum over demonstrated transitions of the margin loss (unweighted)
 };
 
 /// The Double DQN update: y = r + d Q_target(s', argmax_i Q_online(s', i)); loss = mean Huber(Q_online(s, a)
-/// - y); backward; clip the global gradient norm; one Adam step on the online network. Multi-threaded
+/// - y) (plus lambda times the mean margin loss of the demonstrated transitions); backward; clip the global gradient norm; one Adam step on the online network. Multi-threaded
 /// over the batch on a WorkerPool, with results independent of the thread count.
 template <typename Scalar>
 class DoubleQUpdate {
@@ -105,12 +117,17 @@ class DoubleQUpdate {
   struct Chunk {
     nn::SetQTape<Scalar> next_tape;   // s': the online network's pass, then the target's
     nn::SetQTape<Scalar> state_tape;  // s: the online network's pass, kept for the backward pass
+    nn::SetQTape<Scalar> margin_tape; // s again for the margin loss: every item, then its argmax item
   };
   void check(const nn::SetQNetwork<Scalar>& online, const nn::SetQNetwork<Scalar>& target,
              const TransitionBatch<Scalar>& batch) const;
   // Runs the forward passes of chunk k (and its backward pass when `learn`).
   void run_chunk(int k, const nn::SetQNetwork<Scalar>& online, const nn::SetQNetwork<Scalar>& target,
                  const TransitionBatch<Scalar>& batch, bool learn);
+  // Whether transitions [begin, begin + count) hold a demonstrated one and the margin loss is on.
+  bool margin_applies(const TransitionBatch<Scalar>& batch, std::size_t begin, std::size_t count) const;
+  // Adds chunk k's margin loss and its gradient (dq_ at the demonstrated actions, a pass at the maximisers).
+  void add_margin_loss(int k, const nn::SetQNetwork<Scalar>& online, const TransitionBatch<Scalar>& batch);
 
   DoubleQConfig config_;
   nn::WorkerPool& pool_;
@@ -126,6 +143,11 @@ class DoubleQUpdate {
   std::vector<Scalar> targets_;     // y
   std::vector<Scalar> dq_;          // dLoss/dQ_online(s, a)
   std::vector<Scalar> losses_;      // Huber(Q_online(s, a) - y)
+  std::vector<Scalar> q_state_all_; // Q_online(s, i) for every item of every s (margin loss only)
+  std::vector<int> margin_actions_; // argmax_i Q_online(s, i) + l [i != a]
+  std::vector<Scalar> margin_losses_;  // that max minus Q_online(s, a), 0 if not demonstrated
+  std::vector<Scalar> dq_margin_;   // dLoss/dQ_online(s, margin action)
+  std::vector<Scalar> q_margin_;    // Q_online(s, margin action)
 };
 
 extern template class DoubleQUpdate<float>;

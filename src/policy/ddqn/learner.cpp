@@ -27,6 +27,8 @@ learn::DoubleQConfig update_config(const DdqnLearningSettings& settings) {
   learn::DoubleQConfig config;
   config.huber_delta = settings.huber_delta;
   config.max_gradient_norm = settings.max_gradient_norm;
+  config.margin = settings.margin;
+  config.margin_weight = settings.margin_weight;
   return config;
 }
 
@@ -56,12 +58,12 @@ double DdqnLearner::learning_rate() const {
 }
 
 void DdqnLearner::observe(const std::shared_ptr<const DdqnLayout>& layout, const State& from, int action,
-                          double revenue, const State& to) {
+                          double revenue, const State& to, bool demonstrated) {
   if (layout != layout_) {
     pending_.clear();  // a new layout without end_episode(): the steps of the old one go unstored
     layout_ = layout;
   }
-  pending_.push_back(Pending{from, action, revenue, layout->features.reward_scale(from)});
+  pending_.push_back(Pending{from, action, revenue, layout->features.reward_scale(from), demonstrated});
   last_to_ = to;
   ++steps_;
   const bool terminal = DecisionProblem::is_terminal(to);
@@ -93,7 +95,7 @@ void DdqnLearner::store(const State& to, bool terminal_flush) {
   DdqnReplayEntry entry{layout_, first.from, first.action, static_cast<float>(discounted / first.scale),
               terminal_flush ? 0.0f
                              : static_cast<float>(discount * layout_->features.reward_scale(to) / first.scale),
-              to};
+              to, first.demonstrated};
   if (static_cast<int>(replay_.size()) < settings_.replay_capacity) {
     replay_.push_back(std::move(entry));
   } else {
@@ -117,6 +119,7 @@ void DdqnLearner::update() {
     batch_.actions.push_back(action);
     batch_.rewards.push_back(e.reward);
     batch_.discounts.push_back(e.discount);
+    batch_.demonstrated.push_back(e.demonstrated ? 1 : 0);
   }
   adam_.set_learning_rate(learning_rate());
   const learn::UpdateStats stats = update_.update(online_, target_, adam_, batch_);

@@ -49,7 +49,7 @@ DdqnDemonstrationPolicy::DdqnDemonstrationPolicy(std::shared_ptr<const DdqnLayou
                                                  double gamma)
     : layout_(std::move(layout)), learner_(learner), ils_(layout_->problem, gamma, reference_settings(), learner.rng()) {}
 
-void DdqnDemonstrationPolicy::learn(const Transition& t) { learner_.observe(layout_, t.from, t.action, t.revenue, t.to); }
+void DdqnDemonstrationPolicy::learn(const Transition& t) { learner_.observe(layout_, t.from, t.action, t.revenue, t.to, true); }
 
 DdqnTrainer::DdqnTrainer(DdqnTrainingPlan plan) : plan_(std::move(plan)) {
   if (plan_.min_nodes < 1 || plan_.max_nodes < plan_.min_nodes) {
@@ -118,6 +118,7 @@ DdqnModel DdqnTrainer::model_of(const nn::SetQNetwork<float>& network) const {
       {"n_step", std::to_string(l.n_step)},
       {"max_episode_steps", std::to_string(l.max_episode_steps)},
       {"demonstrations", shortest_text(l.demonstrations)},
+      {"margin", shortest_text(l.margin) + " (weight " + shortest_text(l.margin_weight) + ")"},
       {"learning_rate", shortest_text(l.learning_rate) + " -> " + shortest_text(l.final_learning_rate)},
       {"epsilon", shortest_text(l.epsilon_start) + " -> " + shortest_text(l.epsilon_end) + " over " +
                       shortest_text(l.epsilon_fraction) + " of the steps"},

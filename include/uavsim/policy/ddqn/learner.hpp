@@ -39,10 +39,14 @@ struct DdqnLearningSettings {
   int n_step = 3;                  ///< N of the N-step return
   int max_episode_steps = 0;       ///< training episodes end after this many steps (0: when every node is served)
   /// Fraction of the training episodes played by ils (a short plan, the validation's budget) instead of the
-  /// epsilon-greedy network, their transitions stored in the replay like any other: demonstrations, as in
-  /// Deep Q-learning from Demonstrations (Hester et al. 2018) without its supervised margin loss. Off-policy
-  /// targets make them valid transitions; they show the learner tours exploration alone rarely finds.
+  /// epsilon-greedy network, their transitions stored in the replay like any other and marked as
+  /// demonstrated: Deep Q-learning from Demonstrations (Hester et al. 2018), its margin loss set by `margin`.
+  /// Off-policy targets make them valid transitions; they show the learner tours exploration alone rarely finds.
   double demonstrations = 0.0;
+  /// l of DQfD's large-margin loss on the demonstrated transitions (0: none, demonstrations are only replayed):
+  /// the demonstrated node's Q~ must lead every other's by l (Q~ is Q / c(s), learn/double_q_update.hpp).
+  double margin = 0.0;
+  double margin_weight = 1.0;      ///< lambda, the margin loss's weight against the TD loss
   double learning_rate = 1e-3;     ///< Adam's at the start
   double final_learning_rate = 1e-4;  ///< at the end: linear in between
   double epsilon_start = 1.0;      ///< exploration at the start
@@ -75,6 +79,7 @@ struct DdqnReplayEntry {
   float reward = 0.0f;    ///< (sum_{k<N} gamma^k r_k) / c(s_0)
   float discount = 0.0f;  ///< gamma^N c(s_N) / c(s_0); 0 when s_N is terminal
   State to;        ///< s_N
+  bool demonstrated = false;  ///< a_0 is a demonstrator's (ils's) choice
 };
 
 /// Deep Double Q-learning with replay, N-step returns and per-state value scaling.
@@ -95,8 +100,9 @@ class DdqnLearner {
 
   /// A step taken in `layout`: from `from`, node `action` earned `revenue` and led to `to`. Stores the
   /// N-step transitions it completes, and updates the network every train_every steps once enough are stored.
+  /// `demonstrated`: the action is a demonstrator's (the margin loss applies to it).
   void observe(const std::shared_ptr<const DdqnLayout>& layout, const State& from, int action, double revenue,
-               const State& to);
+               const State& to, bool demonstrated = false);
   /// The episode ended (its last step was observed). If it was cut short with nodes still waiting, the
   /// pending steps become shorter transitions that bootstrap on its last state (a time limit is not a
   /// terminal state).
@@ -116,6 +122,7 @@ class DdqnLearner {
     int action;
     double revenue;
     double scale;  // c(from)
+    bool demonstrated;
   };
   void store(const State& to, bool terminal_flush);
   void update();
