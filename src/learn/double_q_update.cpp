@@ -88,6 +88,21 @@ void DoubleQUpdate<Scalar>::check(const nn::SetQNetwork<Scalar>& online, const n
   }
 }
 
+namespace {
+
+// Q of every item of sets [first, last) of `sets` into their slice of `values` (one value per item of the
+// whole batch, in batch order).
+template <typename Scalar>
+void forward_every_item(const nn::SetQNetwork<Scalar>& network, const nn::SetBatch<Scalar>& sets, int first, int last,
+                        nn::SetQTape<Scalar>& tape, std::vector<Scalar>& values) {
+  const auto offsets = sets.offsets();
+  const auto item_begin = static_cast<std::size_t>(offsets[first]);
+  const auto item_end = static_cast<std::size_t>(offsets[last]);
+  network.forward_all(sets, first, last, tape, std::span<Scalar>(values).subspan(item_begin, item_end - item_begin));
+}
+
+}  // namespace
+
 template <typename Scalar>
 void DoubleQUpdate<Scalar>::run_chunk(int k, const nn::SetQNetwork<Scalar>& online,
                                       const nn::SetQNetwork<Scalar>& target, const TransitionBatch<Scalar>& batch,
@@ -101,10 +116,7 @@ void DoubleQUpdate<Scalar>::run_chunk(int k, const nn::SetQNetwork<Scalar>& onli
 
   // a* from the online network over every item of s'.
   const auto next_offsets = batch.next_states.offsets();
-  const auto item_begin = static_cast<std::size_t>(next_offsets[first]);
-  const auto item_end = static_cast<std::size_t>(next_offsets[last]);
-  online.forward_all(batch.next_states, first, last, c.next_tape,
-                     std::span<Scalar>(q_next_all_).subspan(item_begin, item_end - item_begin));
+  forward_every_item(online, batch.next_states, first, last, c.next_tape, q_next_all_);
   for (int b = first; b < last; ++b) {
     const int i0 = next_offsets[b], i1 = next_offsets[b + 1];
     int best = i1 > i0 ? 0 : -1;
@@ -155,10 +167,7 @@ void DoubleQUpdate<Scalar>::add_margin_loss(int k, const nn::SetQNetwork<Scalar>
   const auto begin = static_cast<std::size_t>(first), count = static_cast<std::size_t>(last - first);
   Chunk& c = chunks_[chunk];
   const auto offsets = batch.states.offsets();
-  const auto item_begin = static_cast<std::size_t>(offsets[first]);
-  const auto item_end = static_cast<std::size_t>(offsets[last]);
-  online.forward_all(batch.states, first, last, c.margin_tape,
-                     std::span<Scalar>(q_state_all_).subspan(item_begin, item_end - item_begin));
+  forward_every_item(online, batch.states, first, last, c.margin_tape, q_state_all_);
   const auto margin = static_cast<Scalar>(config_.margin);
   const Scalar weight = static_cast<Scalar>(config_.margin_weight) / static_cast<Scalar>(batch.size());
   bool any = false;
