@@ -91,6 +91,7 @@ std::vector<learn::TransitionBatch<float>> make_batches(int n) {
       batch.actions.push_back(action);
       batch.rewards.push_back(uniform(rng, -1, 1));
       batch.discounts.push_back(terminal ? 0.0f : static_cast<float>(kGamma));
+      batch.demonstrated.push_back(0);
     }
   }
   return batches;

@@ -68,7 +68,7 @@ void DoubleQUpdate<Scalar>::check(const nn::SetQNetwork<Scalar>& online, const n
   const int size = batch.size();
   const auto n = static_cast<std::size_t>(size);
   if (size < 1 || batch.next_states.set_count() != size || batch.actions.size() != n || batch.rewards.size() != n ||
-      batch.discounts.size() != n || (!batch.demonstrated.empty() && batch.demonstrated.size() != n)) {
+      batch.discounts.size() != n || batch.demonstrated.size() != n) {
     throw std::invalid_argument("Double DQN: a batch of " + std::to_string(size) + " states, " +
                                 std::to_string(batch.next_states.set_count()) + " next states, " +
                                 std::to_string(batch.actions.size()) + " actions, " + std::to_string(batch.rewards.size()) +
@@ -152,7 +152,7 @@ void DoubleQUpdate<Scalar>::run_chunk(int k, const nn::SetQNetwork<Scalar>& onli
 template <typename Scalar>
 bool DoubleQUpdate<Scalar>::margin_applies(const TransitionBatch<Scalar>& batch, std::size_t begin,
                                            std::size_t count) const {
-  if (config_.margin <= 0.0 || batch.demonstrated.empty()) return false;
+  if (config_.margin <= 0.0) return false;
   for (std::size_t b = begin; b < begin + count; ++b) {
     if (batch.demonstrated[b] != 0) return true;
   }

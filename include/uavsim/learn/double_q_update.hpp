@@ -36,7 +36,7 @@ struct TransitionBatch {
   std::vector<int> actions;          ///< a, 0 <= a < |s|
   std::vector<Scalar> rewards;       ///< r
   std::vector<Scalar> discounts;     ///< d >= 0
-  /// 1 where a is a demonstrator's action (the margin loss applies), else 0.
+  /// 1 where a is a demonstrator's action (the margin loss applies), else 0; B values like the others.
   std::vector<unsigned char> demonstrated;
 
   /// Appends a transition.
@@ -82,8 +82,9 @@ struct UpdateStats {
 };
 
 /// The Double DQN update: y = r + d Q_target(s', argmax_i Q_online(s', i)); loss = mean Huber(Q_online(s, a)
-/// - y) (plus lambda times the mean margin loss of the demonstrated transitions); backward; clip the global gradient norm; one Adam step on the online network. Multi-threaded
-/// over the batch on a WorkerPool, with results independent of the thread count.
+/// - y), plus lambda times the mean margin loss of the demonstrated transitions; backward; clip the global
+/// gradient norm; one Adam step on the online network. Multi-threaded over the batch on a WorkerPool, with
+/// results independent of the thread count.
 template <typename Scalar>
 class DoubleQUpdate {
  public:
