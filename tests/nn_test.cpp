@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <vector>
@@ -204,6 +205,37 @@ void check_gradients(Architecture architecture) {
 }
 
 TEST(SetQNetwork, PooledGradientsMatchFiniteDifferences) { check_gradients(Architecture::pooled); }
+
+// Eigen blocks a product's depth by the CPU's cache sizes, so the same gradient sums in another order on a
+// CPU with other caches (here, as if on one with 16 KiB of L1 and 256 KiB of L2: a weight gradient over the
+// 3000 items of a set). Every network pins the sizes when it is built, so the products give the same bits
+// whatever the machine's caches.
+TEST(SetQNetwork, PinsEigensBlockingSoThatGradientsDoNotDependOnTheCpusCaches) {
+  const SetQConfig config = small_config(Architecture::pooled);
+  Rng rng(31);
+  SetQNetwork<float> network(config);
+  randomise(network, rng);
+  const std::array<long, 3> pinned_bytes{nn::kGemmBlockingCacheBytes[0], nn::kGemmBlockingCacheBytes[1],
+                                         nn::kGemmBlockingCacheBytes[2]};
+  EXPECT_EQ(nn::gemm_blocking(), pinned_bytes);
+  const SetBatch<float> batch = random_batch<float>(config, {3000}, rng);
+  auto gradient = [&] {
+    nn::SetQTape<float> tape;
+    std::vector<float> q(1), g(network.parameter_count(), 0.0f);
+    network.forward_chosen(batch, 0, 1, std::vector<int>{17}, tape, q);
+    network.backward_chosen(tape, std::vector<float>{1.0f}, g);
+    return g;
+  };
+  const std::vector<float> pinned = gradient();
+  nn::set_gemm_blocking(16384, 262144, 8388608);  // another CPU's
+  EXPECT_EQ(nn::gemm_blocking(), (std::array<long, 3>{16384, 262144, 8388608}));
+  const std::vector<float> other_cpu = gradient();
+  const SetQNetwork<float> another(config);  // pins again
+  EXPECT_EQ(nn::gemm_blocking(), pinned_bytes);
+  EXPECT_TRUE(gradient() == pinned) << "the same product, other bits after pinning";
+  // The check has teeth only while other caches change the bits: they do with Eigen 3.4.
+  EXPECT_FALSE(other_cpu == pinned) << "other cache sizes gave the same bits: Eigen no longer blocks by them";
+}
 TEST(SetQNetwork, AttentionGradientsMatchFiniteDifferences) { check_gradients(Architecture::attention); }
 
 // The max's gradient goes to the item that attains it: a set where item 1 has the larger value of every

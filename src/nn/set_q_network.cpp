@@ -42,6 +42,14 @@
 
 namespace uavsim::nn {
 
+void pin_gemm_blocking() {
+  set_gemm_blocking(kGemmBlockingCacheBytes[0], kGemmBlockingCacheBytes[1], kGemmBlockingCacheBytes[2]);
+}
+
+void set_gemm_blocking(long l1_bytes, long l2_bytes, long l3_bytes) { Eigen::setCpuCacheSizes(l1_bytes, l2_bytes, l3_bytes); }
+
+std::array<long, 3> gemm_blocking() { return {Eigen::l1CacheSize(), Eigen::l2CacheSize(), Eigen::l3CacheSize()}; }
+
 namespace {
 
 template <typename T>
@@ -221,7 +229,9 @@ SetQTape<Scalar>& SetQTape<Scalar>::operator=(SetQTape&&) noexcept = default;
 template <typename Scalar>
 SetQNetwork<Scalar>::SetQNetwork(const Config& config)
     : config_(config), blocks_(parameter_layout(config)),
-      parameters_(blocks_.back().offset + blocks_.back().size(), Scalar(0)) {}
+      parameters_(blocks_.back().offset + blocks_.back().size(), Scalar(0)) {
+  pin_gemm_blocking();
+}
 
 template <typename Scalar>
 SetQNetwork<Scalar>::SetQNetwork(const Config& config, Rng& rng) : SetQNetwork(config) {
@@ -230,7 +240,9 @@ SetQNetwork<Scalar>::SetQNetwork(const Config& config, Rng& rng) : SetQNetwork(c
 
 template <typename Scalar>
 SetQNetwork<Scalar>::SetQNetwork(const SetQNetwork& other)
-    : config_(other.config_), blocks_(other.blocks_), parameters_(other.parameters_) {}
+    : config_(other.config_), blocks_(other.blocks_), parameters_(other.parameters_) {
+  pin_gemm_blocking();
+}
 
 template <typename Scalar>
 SetQNetwork<Scalar>& SetQNetwork<Scalar>::operator=(const SetQNetwork& other) {

@@ -11,6 +11,7 @@
 // Evaluation runs on a range of sets of a SetBatch and keeps what the backward pass needs in a SetQTape;
 // SetQBatchRunner (batch_runner.hpp) runs whole batches in fixed chunks on a WorkerPool.
 
+#include <array>
 #include <cstddef>
 #include <memory>
 #include <span>
@@ -70,6 +71,23 @@ struct ParameterBlock {
 std::vector<ParameterBlock> parameter_layout(const SetQConfig& config);
 /// The number of parameters of a network of `config` (the size of its flat vector).
 std::size_t parameter_count(const SetQConfig& config);
+
+/// The cache sizes, in bytes, that Eigen's matrix products block for (L1, L2, L3), whatever the CPU's.
+/// Eigen reads them from the CPU and blocks the depth of a product by them, so on a CPU with other caches
+/// the same product sums in another order and training drifts apart from the first update on; pinned, the
+/// same seed gives the same model on any x86-64 machine with the same build (docs/nn.md). The L1 is the
+/// one that sets the order of this library's products: 48 KiB, that of the machine where the shipped
+/// model was trained (with it, scripts/train-ddqn-model reproduces that model on a 32 KiB machine).
+inline constexpr long kGemmBlockingCacheBytes[3] = {49152, 524288, 268435456};
+/// Sets the blocking cache sizes of this library's Eigen to kGemmBlockingCacheBytes. Every network's
+/// constructor calls it, so that no product of the library runs before it. (The library's copy of Eigen is
+/// its own: code outside it that sets Eigen's cache sizes does not change the library's, nor the reverse.)
+void pin_gemm_blocking();
+/// Sets them to other values, in bytes (a study of blocking, or a test): products then sum in the order
+/// of those caches until the next network is built.
+void set_gemm_blocking(long l1_bytes, long l2_bytes, long l3_bytes);
+/// The library's blocking cache sizes now, in bytes: L1, L2, L3.
+std::array<long, 3> gemm_blocking();
 
 template <typename Scalar>
 class SetQNetwork;
