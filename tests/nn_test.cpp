@@ -206,6 +206,8 @@ void check_gradients(Architecture architecture) {
 
 TEST(SetQNetwork, PooledGradientsMatchFiniteDifferences) { check_gradients(Architecture::pooled); }
 
+TEST(SetQNetwork, AttentionGradientsMatchFiniteDifferences) { check_gradients(Architecture::attention); }
+
 // Eigen blocks a product's depth by the CPU's cache sizes, so the same gradient sums in another order on a
 // CPU with other caches (here, as if on one with 16 KiB of L1 and 256 KiB of L2: a weight gradient over the
 // 3000 items of a set). Every network pins the sizes when it is built, so the products give the same bits
@@ -215,9 +217,7 @@ TEST(SetQNetwork, PinsEigensBlockingSoThatGradientsDoNotDependOnTheCpusCaches) {
   Rng rng(31);
   SetQNetwork<float> network(config);
   randomise(network, rng);
-  const std::array<long, 3> pinned_bytes{nn::kGemmBlockingCacheBytes[0], nn::kGemmBlockingCacheBytes[1],
-                                         nn::kGemmBlockingCacheBytes[2]};
-  EXPECT_EQ(nn::gemm_blocking(), pinned_bytes);
+  EXPECT_EQ(nn::gemm_blocking(), nn::kGemmBlockingCacheBytes);
   const SetBatch<float> batch = random_batch<float>(config, {3000}, rng);
   auto gradient = [&] {
     nn::SetQTape<float> tape;
@@ -231,12 +231,11 @@ TEST(SetQNetwork, PinsEigensBlockingSoThatGradientsDoNotDependOnTheCpusCaches) {
   EXPECT_EQ(nn::gemm_blocking(), (std::array<long, 3>{16384, 262144, 8388608}));
   const std::vector<float> other_cpu = gradient();
   const SetQNetwork<float> another(config);  // pins again
-  EXPECT_EQ(nn::gemm_blocking(), pinned_bytes);
+  EXPECT_EQ(nn::gemm_blocking(), nn::kGemmBlockingCacheBytes);
   EXPECT_TRUE(gradient() == pinned) << "the same product, other bits after pinning";
   // The check has teeth only while other caches change the bits: they do with Eigen 3.4.
   EXPECT_FALSE(other_cpu == pinned) << "other cache sizes gave the same bits: Eigen no longer blocks by them";
 }
-TEST(SetQNetwork, AttentionGradientsMatchFiniteDifferences) { check_gradients(Architecture::attention); }
 
 // The max's gradient goes to the item that attains it: a set where item 1 has the larger value of every
 // feature, checked on the first encoder bias with the context reading the max only.

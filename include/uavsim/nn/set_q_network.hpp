@@ -78,7 +78,7 @@ std::size_t parameter_count(const SetQConfig& config);
 /// same seed gives the same model on any x86-64 machine with the same build (docs/nn.md). The L1 is the
 /// one that sets the order of this library's products: 48 KiB, that of the machine where the shipped
 /// model was trained (with it, scripts/train-ddqn-model reproduces that model on a 32 KiB machine).
-inline constexpr long kGemmBlockingCacheBytes[3] = {49152, 524288, 268435456};
+inline constexpr std::array<long, 3> kGemmBlockingCacheBytes{49152, 524288, 268435456};
 /// Sets the blocking cache sizes of this library's Eigen to kGemmBlockingCacheBytes. Every network's
 /// constructor calls it, so that no product of the library runs before it. (The library's copy of Eigen is
 /// its own: code outside it that sets Eigen's cache sizes does not change the library's, nor the reverse.)
