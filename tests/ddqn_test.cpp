@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <set>
 
 #include "test_support.hpp"
 #include "uavsim/common/errors.hpp"
@@ -278,6 +279,103 @@ TEST(DdqnPolicy, RefusesAMismatchUnlessTransferredAndSaysSo) {
 // A demonstration episode stores ils's tour in the replay as the learner's own steps: on 7-node layouts
 // (where ils finds the optimum) the stored one-step rewards, unscaled and discounted, add up to the
 // optimum's value worked out by the dynamic programme, and the stored steps follow one another.
+namespace {
+
+struct CacheRun {
+  std::vector<float> parameters;  // after the training
+  std::vector<DdqnReplayEntry> replay;
+  long cached_bytes = 0;
+};
+
+// 4000 steps of a small learner on 12-node grid layouts, epsilon-greedy, replay capacity `capacity`.
+CacheRun train_with_cache(long feature_cache_mb, int capacity) {
+  DdqnLearningSettings settings;
+  settings.steps = 4000;
+  settings.batch = 16;
+  settings.learning_starts = 100;
+  settings.replay_capacity = capacity;
+  settings.network.encoder_width = settings.network.context_width = settings.network.scorer_width = 8;
+  settings.feature_cache_mb = feature_cache_mb;
+  Rng rng(11);
+  DdqnLearner learner(settings, rng);
+  Rng layouts(12);
+  EpisodeResult result;
+  for (int episode = 1; learner.steps() < settings.steps; ++episode) {
+    auto layout = std::make_shared<const DdqnLayout>(grid(12, layouts.below(1000000), true));
+    DdqnPolicy policy(layout, learner);
+    ModelWorld world(layout->problem);
+    EpisodeRunner(layout->problem, 0.95).run(policy, world, EpisodeContext{episode, learner.epsilon(), true}, false, result);
+  }
+  return {{learner.online().parameters().begin(), learner.online().parameters().end()}, learner.replay(),
+          learner.cached_input_bytes()};
+}
+
+// What one state's cached inputs take (the learner's accounting: the struct and its floats).
+long input_bytes(const DdqnStateInputs& inputs) {
+  return static_cast<long>(sizeof(DdqnStateInputs) + (inputs.node_features.size() + inputs.state_features.size()) * sizeof(float));
+}
+
+}  // namespace
+
+// The replay keeps each state's network inputs, computed once. They are the state's features, recomputed
+// here; a state's inputs are shared by the transition that ends at it and the one that starts there; and
+// training with them gives the very parameters that computing the features at every draw gives, also when
+// the budget runs out midway (1 MiB holds about 2900 of these states: 4000 steps need more).
+TEST(DdqnLearner, CachedInputsAreTheStatesFeaturesAndChangeNoResult) {
+  const CacheRun uncached = train_with_cache(0, 5000);
+  const CacheRun cached = train_with_cache(4096, 5000);
+  const CacheRun capped = train_with_cache(1, 5000);
+  EXPECT_EQ(cached.parameters, uncached.parameters);
+  EXPECT_EQ(capped.parameters, uncached.parameters);
+  EXPECT_EQ(uncached.cached_bytes, 0);
+  for (const DdqnReplayEntry& e : uncached.replay) EXPECT_TRUE(!e.from_inputs && !e.to_inputs);
+
+  std::vector<int> nodes;
+  std::vector<float> node_features, state_features;
+  std::size_t shared = 0;
+  for (std::size_t t = 0; t < cached.replay.size(); ++t) {
+    const DdqnReplayEntry& e = cached.replay[t];
+    ASSERT_TRUE(e.from_inputs && e.to_inputs) << "entry " << t;
+    e.layout->features.compute(e.from, nodes, node_features, state_features);
+    EXPECT_EQ(e.from_inputs->node_features, node_features) << "entry " << t;
+    EXPECT_EQ(e.from_inputs->state_features, state_features) << "entry " << t;
+    ASSERT_LT(e.action_row, static_cast<int>(nodes.size()));
+    EXPECT_EQ(nodes[e.action_row], e.action) << "entry " << t;
+    e.layout->features.compute(e.to, nodes, node_features, state_features);
+    EXPECT_EQ(e.to_inputs->node_features, node_features) << "entry " << t;
+    EXPECT_EQ(e.to_inputs->state_features, state_features) << "entry " << t;
+    // N = 3: within an episode, entry t ends where entry t + 3 starts.
+    if (t + 3 < cached.replay.size() && cached.replay[t + 3].layout == e.layout &&
+        cached.replay[t + 3].from.waiting_count + 3 == e.from.waiting_count) {
+      EXPECT_EQ(cached.replay[t + 3].from_inputs, e.to_inputs) << "entry " << t;
+      ++shared;
+    }
+  }
+  EXPECT_GT(shared, cached.replay.size() / 2);
+
+  std::size_t without = 0;
+  for (const DdqnReplayEntry& e : capped.replay) without += !e.from_inputs;
+  EXPECT_GT(without, 500u) << "the 1 MiB budget did not run out";
+  EXPECT_LT(without, capped.replay.size() - 500) << "the 1 MiB budget held almost nothing";
+  EXPECT_LE(capped.cached_bytes, 1L << 20);
+}
+
+// The count of cached bytes follows the entries the ring overwrites: with 600 entries kept, after a whole
+// episode (nothing pending), it is what the distinct inputs they hold take.
+TEST(DdqnLearner, CachedBytesFollowTheEntriesKept) {
+  const CacheRun run = train_with_cache(4096, 600);
+  ASSERT_EQ(run.replay.size(), 600u);
+  std::set<const DdqnStateInputs*> distinct;
+  long bytes = 0;
+  for (const DdqnReplayEntry& e : run.replay) {
+    for (const DdqnStateInputs* inputs : {e.from_inputs.get(), e.to_inputs.get()}) {
+      if (distinct.insert(inputs).second) bytes += input_bytes(*inputs);
+    }
+  }
+  EXPECT_EQ(run.cached_bytes, bytes);
+  EXPECT_GT(bytes, 600 * input_bytes(DdqnStateInputs{}));
+}
+
 TEST(DdqnTrainer, ADemonstrationStoresTheTourOfIls) {
   Rng layouts(5);
   for (int i = 0; i < 4; ++i) {

@@ -109,6 +109,7 @@ DdqnLearningSettings learning_settings(const Scenario& scenario) {
   s.huber_delta = o.real("huber_delta", 1e-9, 1e9);
   s.max_gradient_norm = o.real("max_gradient_norm", 1e-9, 1e9);
   s.threads = static_cast<int>(o.integer("threads", 1, 256));
+  s.feature_cache_mb = o.integer("feature_cache_mb", 0, 1L << 30);
   s.gamma = scenario.training.learning.gamma;
   if (s.replay_capacity < s.batch) {
     throw SettingError("ddqn.replay_capacity", std::to_string(s.replay_capacity),

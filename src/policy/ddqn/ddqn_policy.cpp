@@ -140,6 +140,8 @@ std::vector<PolicyOption> ddqn_options() {
       {"huber_delta", shortest_text(d.huber_delta), "uavsim train: delta of the Huber loss"},
       {"max_gradient_norm", shortest_text(d.max_gradient_norm), "uavsim train: the global gradient norm is clipped to it"},
       {"threads", integer(d.threads), "uavsim train: threads of an update (the model does not depend on them)"},
+      {"feature_cache_mb", integer(d.feature_cache_mb),
+       "uavsim train: MiB for the replay's precomputed network inputs (0: none; the model does not depend on it)"},
       {"validate_every", integer(plan.validate_every), "uavsim train: environment steps between validations and checkpoints"},
       {"validation_seeds", integer(plan.validation_seeds), "uavsim train: validation layouts per size and placement"},
   };

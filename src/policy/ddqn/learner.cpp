@@ -23,6 +23,13 @@ nn::AdamConfig adam_config(const DdqnLearningSettings& settings) {
   return config;
 }
 
+// Two states give the same network inputs: the features read the location, the clock (a sensing node's
+// data grows with it), the waiting set with its priorities and the start data.
+bool same_inputs(const State& a, const State& b) {
+  return a.location == b.location && a.time_s == b.time_s && a.priority_sum == b.priority_sum &&
+         a.start_bytes == b.start_bytes && a.priority == b.priority;
+}
+
 learn::DoubleQConfig update_config(const DdqnLearningSettings& settings) {
   learn::DoubleQConfig config;
   config.huber_delta = settings.huber_delta;
@@ -43,6 +50,9 @@ DdqnLearner::DdqnLearner(const DdqnLearningSettings& settings, Rng& rng)
       settings_.train_every < 1 || settings_.steps < 1) {
     throw InputError("ddqn: batch, replay capacity (>= batch), n_step, train_every and steps must be >= 1");
   }
+  if (settings_.feature_cache_mb < 0) {
+    throw SettingError("ddqn.feature_cache_mb", std::to_string(settings_.feature_cache_mb), "must be >= 0 (0: no cache)");
+  }
   replay_.reserve(static_cast<std::size_t>(std::min(settings_.replay_capacity, 1 << 20)));
 }
 
@@ -57,20 +67,48 @@ double DdqnLearner::learning_rate() const {
   return settings_.learning_rate + (settings_.final_learning_rate - settings_.learning_rate) * progress;
 }
 
+std::shared_ptr<const DdqnStateInputs> DdqnLearner::inputs_of(const State& state) {
+  const long budget_bytes = settings_.feature_cache_mb << 20;
+  const long bytes = static_cast<long>(sizeof(DdqnStateInputs) +
+                                       (static_cast<std::size_t>(state.waiting_count) * DdqnFeatures::kNodeFeatures +
+                                        DdqnFeatures::kStateFeatures) * sizeof(float));
+  if (*cached_input_bytes_ + bytes > budget_bytes) return nullptr;
+  auto inputs = std::make_unique<DdqnStateInputs>();
+  layout_->features.compute(state, nodes_, inputs->node_features, inputs->state_features);
+  *cached_input_bytes_ += bytes;
+  return {inputs.release(), [counter = cached_input_bytes_, bytes](const DdqnStateInputs* p) {
+            *counter -= bytes;
+            delete p;
+          }};
+}
+
+const DdqnStateInputs& DdqnLearner::inputs_for(const DdqnReplayEntry& entry, bool from) {
+  const std::shared_ptr<const DdqnStateInputs>& cached = from ? entry.from_inputs : entry.to_inputs;
+  if (cached) return *cached;
+  entry.layout->features.compute(from ? entry.from : entry.to, nodes_, scratch_.node_features, scratch_.state_features);
+  return scratch_;
+}
+
 void DdqnLearner::observe(const std::shared_ptr<const DdqnLayout>& layout, const State& from, int action,
                           double revenue, const State& to, bool demonstrated) {
   if (layout != layout_) {
     pending_.clear();  // a new layout without end_episode(): the steps of the old one go unstored
     layout_ = layout;
+    last_to_inputs_.reset();
   }
-  pending_.push_back(Pending{from, action, revenue, layout->features.reward_scale(from), demonstrated});
+  // Within an episode `from` is the last step's `to`: its inputs are computed already.
+  std::shared_ptr<const DdqnStateInputs> from_inputs =
+      last_to_inputs_ && same_inputs(from, last_to_) ? last_to_inputs_ : inputs_of(from);
+  pending_.push_back(Pending{from, action, revenue, layout->features.reward_scale(from), demonstrated,
+                             std::move(from_inputs)});
   last_to_ = to;
+  last_to_inputs_ = inputs_of(to);
   ++steps_;
   const bool terminal = DecisionProblem::is_terminal(to);
   if (terminal) {
-    while (!pending_.empty()) store(to, true);
+    while (!pending_.empty()) store(true);
   } else if (static_cast<int>(pending_.size()) == settings_.n_step) {
-    store(to, false);
+    store(false);
   }
   if (static_cast<int>(replay_.size()) >= std::max(settings_.learning_starts, settings_.batch) &&
       steps_ % settings_.train_every == 0) {
@@ -80,11 +118,12 @@ void DdqnLearner::observe(const std::shared_ptr<const DdqnLayout>& layout, const
 
 void DdqnLearner::end_episode() {
   // After a terminal step observe() has flushed everything; cut short, the last steps bootstrap.
-  while (!pending_.empty()) store(last_to_, false);
+  while (!pending_.empty()) store(false);
 }
 
-void DdqnLearner::store(const State& to, bool terminal_flush) {
-  // The oldest pending step's N-step transition: its return over the pending steps, bootstrapped at `to`.
+void DdqnLearner::store(bool terminal_flush) {
+  // The oldest pending step's N-step transition: its return over the pending steps, bootstrapped at the
+  // last observed state.
   const Pending& first = pending_.front();
   double discounted = 0.0;
   double discount = 1.0;
@@ -92,10 +131,12 @@ void DdqnLearner::store(const State& to, bool terminal_flush) {
     discounted += discount * p.revenue;
     discount *= settings_.gamma;
   }
+  int action_row = 0;  // the action's row: the waiting nodes below it
+  for (int node = 0; node < first.action; ++node) action_row += DecisionProblem::is_waiting(first.from, node);
   DdqnReplayEntry entry{layout_, first.from, first.action, static_cast<float>(discounted / first.scale),
               terminal_flush ? 0.0f
-                             : static_cast<float>(discount * layout_->features.reward_scale(to) / first.scale),
-              to, first.demonstrated};
+                             : static_cast<float>(discount * layout_->features.reward_scale(last_to_) / first.scale),
+              last_to_, first.demonstrated, action_row, first.inputs, last_to_inputs_};
   if (static_cast<int>(replay_.size()) < settings_.replay_capacity) {
     replay_.push_back(std::move(entry));
   } else {
@@ -110,13 +151,11 @@ void DdqnLearner::update() {
   const auto count = static_cast<std::uint32_t>(replay_.size());
   for (int b = 0; b < settings_.batch; ++b) {
     const DdqnReplayEntry& e = replay_[rng_.below(count)];
-    const DdqnFeatures& features = e.layout->features;
-    features.compute(e.from, nodes_, node_features_, state_features_);
-    const int action = static_cast<int>(std::lower_bound(nodes_.begin(), nodes_.end(), e.action) - nodes_.begin());
-    batch_.states.add_set(node_features_, state_features_);
-    features.compute(e.to, nodes_, node_features_, state_features_);
-    batch_.next_states.add_set(node_features_, state_features_);
-    batch_.actions.push_back(action);
+    const DdqnStateInputs& from = inputs_for(e, true);
+    batch_.states.add_set(from.node_features, from.state_features);
+    const DdqnStateInputs& to = inputs_for(e, false);  // may overwrite scratch_: from is added already
+    batch_.next_states.add_set(to.node_features, to.state_features);
+    batch_.actions.push_back(e.action_row);
     batch_.rewards.push_back(e.reward);
     batch_.discounts.push_back(e.discount);
     batch_.demonstrated.push_back(e.demonstrated ? 1 : 0);

@@ -11,7 +11,11 @@
 //
 // The learner owns the networks, Adam's state, the replay memory and the schedules (epsilon, learning
 // rate); a DdqnPolicy acts for it on one layout at a time and hands it every step. Replay entries keep the
-// layout they came from (shared), and their states; features are computed when a batch is drawn.
+// layout they came from (shared), their states, and the network's inputs for both states, computed once
+// when the state is observed: an entry is drawn about batch / train_every times while it stays in the
+// replay, and computing both states' features at every draw took 29% of the training thread's time.
+// One state's inputs are shared by the entry it starts and the one it ends. Past feature_cache_mb, new
+// entries keep none and their features are computed when drawn: the same numbers either way.
 
 #include <cstdint>
 #include <deque>
@@ -57,6 +61,9 @@ struct DdqnLearningSettings {
   double huber_delta = 1.0;        ///< the loss's
   double max_gradient_norm = 10.0; ///< global gradient norm clipped to it
   int threads = 2;                 ///< worker threads of an update (the results do not depend on them)
+  /// Memory for the replay's precomputed network inputs, MiB (0: none, features computed at each draw).
+  /// The results do not depend on it; only the speed does.
+  long feature_cache_mb = 4096;
   double gamma = 0.95;             ///< the discount (the scenario's [training] gamma)
 };
 
@@ -70,6 +77,13 @@ struct DdqnLayout {
   DdqnFeatures features;    ///< its features
 };
 
+/// The network's inputs for one state (DdqnFeatures::compute): a row of node features per waiting node,
+/// lowest index first, and the state's features.
+struct DdqnStateInputs {
+  std::vector<float> node_features;   ///< waiting x DdqnFeatures::kNodeFeatures
+  std::vector<float> state_features;  ///< DdqnFeatures::kStateFeatures
+};
+
 /// One transition of the replay memory: an N-step transition of one layout, its return and bootstrap
 /// discount already scaled by c(from).
 struct DdqnReplayEntry {
@@ -80,6 +94,10 @@ struct DdqnReplayEntry {
   float discount = 0.0f;  ///< gamma^N c(s_N) / c(s_0); 0 when s_N is terminal
   State to;        ///< s_N
   bool demonstrated = false;  ///< a_0 is a demonstrator's (ils's) choice
+  int action_row = 0;         ///< a_0's row among from's waiting nodes
+  /// The network's inputs for `from`, or null when the cache was full (computed when drawn).
+  std::shared_ptr<const DdqnStateInputs> from_inputs;
+  std::shared_ptr<const DdqnStateInputs> to_inputs;  ///< the same for `to`
 };
 
 /// Deep Double Q-learning with replay, N-step returns and per-state value scaling.
@@ -115,6 +133,8 @@ class DdqnLearner {
   const std::vector<DdqnReplayEntry>& replay() const { return replay_; }
   /// Mean loss of the updates since the last call (NaN if none), and resets it.
   double take_mean_loss();
+  /// Bytes of network inputs the replay memory holds now (at most feature_cache_mb MiB).
+  long cached_input_bytes() const { return *cached_input_bytes_; }
 
  private:
   struct Pending {
@@ -123,8 +143,14 @@ class DdqnLearner {
     double revenue;
     double scale;  // c(from)
     bool demonstrated;
+    std::shared_ptr<const DdqnStateInputs> inputs;  // from's, or null
   };
-  void store(const State& to, bool terminal_flush);
+  // The inputs of `state` in the current layout, cached if the budget allows, else null.
+  std::shared_ptr<const DdqnStateInputs> inputs_of(const State& state);
+  // The inputs of an entry's state (`from`, else `to`): its cached ones, or computed into scratch_.
+  const DdqnStateInputs& inputs_for(const DdqnReplayEntry& entry, bool from);
+  // Stores the oldest pending step's transition, bootstrapped at last_to_ (unless terminal_flush).
+  void store(bool terminal_flush);
   void update();
 
   DdqnLearningSettings settings_;
@@ -136,19 +162,20 @@ class DdqnLearner {
   learn::DoubleQUpdate<float> update_;
   learn::TransitionBatch<float> batch_;
 
+  std::shared_ptr<long> cached_input_bytes_ = std::make_shared<long>(0);  // counted down by the inputs' deleters
   std::shared_ptr<const DdqnLayout> layout_;  // of the pending steps
   std::deque<Pending> pending_;               // the current episode's last steps, not yet N-step transitions
   State last_to_;                             // the state the last observed step led to
+  std::shared_ptr<const DdqnStateInputs> last_to_inputs_;  // its inputs, or null
   std::vector<DdqnReplayEntry> replay_;       // a ring of replay_capacity entries
   std::size_t replay_next_ = 0;
   long steps_ = 0;
   long updates_ = 0;
   double loss_sum_ = 0.0;
   long loss_count_ = 0;
-  // Scratch of feature computation for a batch.
+  // Scratch of feature computation.
   std::vector<int> nodes_;
-  std::vector<float> node_features_;
-  std::vector<float> state_features_;
+  DdqnStateInputs scratch_;
 };
 
 }  // namespace uavsim
