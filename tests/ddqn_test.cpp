@@ -276,9 +276,6 @@ TEST(DdqnPolicy, RefusesAMismatchUnlessTransferredAndSaysSo) {
 
 // A few seconds of training on 5-8-node grids: the same seed gives the same model, bit for bit, and the
 // trained network decodes better tours on the validation layouts than the one it started from.
-// A demonstration episode stores ils's tour in the replay as the learner's own steps: on 7-node layouts
-// (where ils finds the optimum) the stored one-step rewards, unscaled and discounted, add up to the
-// optimum's value worked out by the dynamic programme, and the stored steps follow one another.
 namespace {
 
 struct CacheRun {
@@ -320,7 +317,8 @@ long input_bytes(const DdqnStateInputs& inputs) {
 // The replay keeps each state's network inputs, computed once. They are the state's features, recomputed
 // here; a state's inputs are shared by the transition that ends at it and the one that starts there; and
 // training with them gives the very parameters that computing the features at every draw gives, also when
-// the budget runs out midway (1 MiB holds about 2900 of these states: 4000 steps need more).
+// the budget runs out midway (1 MiB holds fewer of these states than 4000 steps make; the test checks that
+// the run has entries both with and without inputs).
 TEST(DdqnLearner, CachedInputsAreTheStatesFeaturesAndChangeNoResult) {
   const CacheRun uncached = train_with_cache(0, 5000);
   const CacheRun cached = train_with_cache(4096, 5000);
@@ -376,6 +374,9 @@ TEST(DdqnLearner, CachedBytesFollowTheEntriesKept) {
   EXPECT_GT(bytes, 600 * input_bytes(DdqnStateInputs{}));
 }
 
+// A demonstration episode stores ils's tour in the replay as the learner's own steps: on 7-node layouts
+// (where ils finds the optimum) the stored one-step rewards, unscaled and discounted, add up to the
+// optimum's value worked out by the dynamic programme, and the stored steps follow one another.
 TEST(DdqnTrainer, ADemonstrationStoresTheTourOfIls) {
   Rng layouts(5);
   for (int i = 0; i < 4; ++i) {
