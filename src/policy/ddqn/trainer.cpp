@@ -34,6 +34,13 @@ int log_uniform_nodes(Rng& rng, int min_nodes, int max_nodes) {
 
 double gap(double reference, double achieved) { return (reference - achieved) / std::abs(reference); }
 
+/// A 64-bit seed from two 32-bit draws, the high half first. Two draws in one expression (`(a() << 32) |
+/// b()`) would leave their order to the compiler, and with it the layouts and the model.
+std::uint64_t draw_seed(Rng& rng) {
+  const std::uint64_t high = rng.below(0xffffffffu);
+  return (high << 32) | rng.below(0xffffffffu);
+}
+
 
 }  // namespace
 
@@ -178,7 +185,7 @@ DdqnModel DdqnTrainer::train(TrainingMonitor* monitor, const std::function<void(
     const int nodes = log_uniform_nodes(layouts, plan_.min_nodes, plan_.max_nodes);
     const bool on_cells = plan_.placement == LayoutPlacement::cells ||
                           (plan_.placement == LayoutPlacement::mixed && layouts.coin());
-    const std::uint64_t seed = (static_cast<std::uint64_t>(layouts.below(0xffffffffu)) << 32) | layouts.below(0xffffffffu);
+    const std::uint64_t seed = draw_seed(layouts);
     auto layout = std::make_shared<const DdqnLayout>(plan_.layout(nodes, seed, on_cells), plan_.learning.gamma);
     DdqnPolicy network_policy(layout, learner);
     const bool demonstration = plan_.learning.demonstrations > 0.0 && demonstrations.uniform01() < plan_.learning.demonstrations;
