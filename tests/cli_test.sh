@@ -348,11 +348,22 @@ import csv, json, sys
 rows = list(csv.DictReader(open(sys.argv[1] + "/training.csv")))
 assert [int(r["step"]) for r in rows] == sorted(int(r["step"]) for r in rows) and len(rows) == 3, rows
 assert 3000 <= int(rows[-1]["step"]) < 3010  # the last episode ends past the 3000th step
+assert all(float(r["margin_loss"]) == 0 for r in rows), rows  # no margin, no margin loss
 model = json.load(open(sys.argv[2]))
 assert model["format"] == "uavsim-ddqn-model" and model["settings"]["revenue.w1"] == "30"
 assert len(model["parameters"].split()) == model["parameter_count"]
 best = min(float(r["validation_gap"]) for r in rows)
 assert abs(float(model["training"]["validation_gap"]) - best) < 1e-12, (model["training"], best)
+PY
+
+# With ils's demonstrations and a margin, the curve has the margin loss of the updates: positive, as a network
+# this young rarely puts ils's choice ahead of every other node by the margin.
+"$uavsim" train "${tiny[@]}" --ddqn.demonstrations=0.5 --ddqn.margin=0.2 --seed=3 \
+  --model-out="$work/m-margin.json" --output="$work/train-margin" 2>/dev/null || fail "train with a margin exited $?"
+/usr/bin/python3 - "$work/train-margin/training.csv" <<'PY' || fail "the margin loss in training.csv"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert rows and all(float(r["margin_loss"]) > 0 for r in rows), rows
 PY
 
 # Served: on the paper's scenario 1 (6 nodes, inside the 5-8 it was trained on), in a run and in the rounds mode.

@@ -374,6 +374,25 @@ TEST(DdqnLearner, CachedBytesFollowTheEntriesKept) {
   EXPECT_GT(bytes, 600 * input_bytes(DdqnStateInputs{}));
 }
 
+// The cache's budget is refused outside 0 .. 2^30 MiB (past it, its bytes would overflow), in one line
+// that names the key and the value.
+TEST(DdqnLearner, RefusesACacheBudgetOutsideItsRange) {
+  DdqnLearningSettings settings;
+  settings.network.encoder_width = settings.network.context_width = settings.network.scorer_width = 8;
+  Rng rng(1);
+  for (long mb : {-1L, (1L << 30) + 1, 1L << 40}) {
+    settings.feature_cache_mb = mb;
+    try {
+      DdqnLearner refused(settings, rng);
+      ADD_FAILURE() << "accepted feature_cache_mb = " << mb;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), "ddqn.feature_cache_mb = '" + std::to_string(mb) + "': must be in 0..1073741824 (0: no cache)");
+    }
+  }
+  settings.feature_cache_mb = 1L << 30;
+  EXPECT_NO_THROW(DdqnLearner(settings, rng));
+}
+
 // A demonstration episode stores ils's tour in the replay as the learner's own steps: on 7-node layouts
 // (where ils finds the optimum) the stored one-step rewards, unscaled and discounted, add up to the
 // optimum's value worked out by the dynamic programme, and the stored steps follow one another.

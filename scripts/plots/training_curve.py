@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """The learning curve of a ddqn training (the training.csv that uavsim train writes): the validation gap to
-ils under greedy decoding, and the mean Huber loss, against the training steps.
+ils under greedy decoding, and the mean losses (the TD errors' Huber loss, and DQfD's margin loss where the
+training had one), against the training steps.
 
     training_curve.py --curve training.csv --out BASE      writes BASE.png and BASE.svg
 """
@@ -24,11 +25,15 @@ def main():
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(4.2, 3.6), sharex=True)
     top.plot(steps, [100 * float(r["validation_gap"]) for r in rows], color="#D55E00", marker="o", ms=2, lw=1)
     top.set_ylabel("validation gap\nto ils (%)")
-    losses = [(s, float(r["loss"])) for s, r in zip(steps, rows) if not math.isnan(float(r["loss"]))]
-    if losses:
-        bottom.plot(*zip(*losses), color="0.3", lw=1)
+    for column, label, style in (("loss", "TD (Huber)", "-"), ("margin_loss", "margin", "--")):
+        points = [(s, float(r[column])) for s, r in zip(steps, rows)
+                  if column in r and not math.isnan(float(r[column])) and float(r[column]) > 0]
+        if points:
+            bottom.plot(*zip(*points), color="0.3", lw=1, ls=style, label=label)
     bottom.set_yscale("log")
-    bottom.set_ylabel("Huber loss")
+    bottom.set_ylabel("mean loss")
+    if bottom.get_legend_handles_labels()[0]:
+        bottom.legend(frameon=False, fontsize=7)
     bottom.set_xlabel("training steps (thousands)")
     ur.save_figure(fig, args.out)
 

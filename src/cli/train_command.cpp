@@ -109,7 +109,7 @@ DdqnLearningSettings learning_settings(const Scenario& scenario) {
   s.huber_delta = o.real("huber_delta", 1e-9, 1e9);
   s.max_gradient_norm = o.real("max_gradient_norm", 1e-9, 1e9);
   s.threads = static_cast<int>(o.integer("threads", 1, 256));
-  s.feature_cache_mb = o.integer("feature_cache_mb", 0, 1L << 30);
+  s.feature_cache_mb = o.integer("feature_cache_mb", 0, kMaxFeatureCacheMb);
   s.gamma = scenario.training.learning.gamma;
   if (s.replay_capacity < s.batch) {
     throw SettingError("ddqn.replay_capacity", std::to_string(s.replay_capacity),
@@ -211,7 +211,7 @@ int train_command(const std::vector<std::string>& args) {
     InterruptMonitor interrupt;
     monitors.add(interrupt);
 
-    std::string curve = "step,episodes,updates,epsilon,learning_rate,loss,mean_return,validation_gap,wall_s\n";
+    std::string curve = "step,episodes,updates,epsilon,learning_rate,loss,margin_loss,mean_return,validation_gap,wall_s\n";
     const fs::path dir(output);
     if (!output.empty()) fs::create_directories(dir / "checkpoints");
     const DdqnModel model = trainer.train(
@@ -219,7 +219,7 @@ int train_command(const std::vector<std::string>& args) {
         [&](const DdqnTrainingRow& r) {
           curve += std::to_string(r.step) + "," + std::to_string(r.episodes) + "," + std::to_string(r.updates) + "," +
                    csv_number(r.epsilon) + "," + csv_number(r.learning_rate) + "," + csv_number(r.loss) + "," +
-                   csv_number(r.mean_return) + "," + csv_number(r.validation_gap) + "," + csv_number(r.wall_s) + "\n";
+                   csv_number(r.margin_loss) + "," + csv_number(r.mean_return) + "," + csv_number(r.validation_gap) + "," + csv_number(r.wall_s) + "\n";
           if (!output.empty()) write_file_atomically(dir / "training.csv", curve);
         },
         [&](const DdqnModel& best, const DdqnModel& last) {

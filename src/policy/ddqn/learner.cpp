@@ -50,8 +50,9 @@ DdqnLearner::DdqnLearner(const DdqnLearningSettings& settings, Rng& rng)
       settings_.train_every < 1 || settings_.steps < 1) {
     throw InputError("ddqn: batch, replay capacity (>= batch), n_step, train_every and steps must be >= 1");
   }
-  if (settings_.feature_cache_mb < 0) {
-    throw SettingError("ddqn.feature_cache_mb", std::to_string(settings_.feature_cache_mb), "must be >= 0 (0: no cache)");
+  if (settings_.feature_cache_mb < 0 || settings_.feature_cache_mb > kMaxFeatureCacheMb) {
+    throw SettingError("ddqn.feature_cache_mb", std::to_string(settings_.feature_cache_mb),
+                       "must be in 0.." + std::to_string(kMaxFeatureCacheMb) + " (0: no cache)");
   }
   replay_.reserve(static_cast<std::size_t>(std::min(settings_.replay_capacity, 1 << 20)));
 }
@@ -164,6 +165,7 @@ void DdqnLearner::update() {
   const learn::UpdateStats stats = update_.update(online_, target_, adam_, batch_);
   ++updates_;
   loss_sum_ += stats.loss;
+  margin_loss_sum_ += stats.margin_loss;
   ++loss_count_;
   if (settings_.target_tau > 0.0) {
     learn::DoubleQUpdate<float>::polyak_update(target_, online_, static_cast<float>(settings_.target_tau));
@@ -172,9 +174,11 @@ void DdqnLearner::update() {
   }
 }
 
-double DdqnLearner::take_mean_loss() {
-  const double mean = loss_count_ == 0 ? std::numeric_limits<double>::quiet_NaN() : loss_sum_ / loss_count_;
-  loss_sum_ = 0.0;
+DdqnMeanLosses DdqnLearner::take_mean_losses() {
+  const double none = std::numeric_limits<double>::quiet_NaN();
+  const DdqnMeanLosses mean{loss_count_ == 0 ? none : loss_sum_ / static_cast<double>(loss_count_),
+                            loss_count_ == 0 ? none : margin_loss_sum_ / static_cast<double>(loss_count_)};
+  loss_sum_ = margin_loss_sum_ = 0.0;
   loss_count_ = 0;
   return mean;
 }

@@ -162,7 +162,9 @@ DdqnModel DdqnTrainer::train(TrainingMonitor* monitor, const std::function<void(
     row.updates = learner.updates();
     row.epsilon = learner.epsilon();
     row.learning_rate = learner.learning_rate();
-    row.loss = learner.take_mean_loss();
+    const DdqnMeanLosses losses = learner.take_mean_losses();
+    row.loss = losses.td;
+    row.margin_loss = losses.margin;
     row.mean_return = return_count == 0 ? std::numeric_limits<double>::quiet_NaN() : return_sum / return_count;
     row.validation_gap = validation_gap(learner.online());
     row.wall_s = elapsed_s();

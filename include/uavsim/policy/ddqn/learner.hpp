@@ -61,10 +61,20 @@ struct DdqnLearningSettings {
   double huber_delta = 1.0;        ///< the loss's
   double max_gradient_norm = 10.0; ///< global gradient norm clipped to it
   int threads = 2;                 ///< worker threads of an update (the results do not depend on them)
-  /// Memory for the replay's precomputed network inputs, MiB (0: none, features computed at each draw).
-  /// The results do not depend on it; only the speed does.
+  /// Memory for the replay's precomputed network inputs, MiB (0: none, features computed at each draw;
+  /// at most kMaxFeatureCacheMb). The results do not depend on it; only the speed does.
   long feature_cache_mb = 4096;
   double gamma = 0.95;             ///< the discount (the scenario's [training] gamma)
+};
+
+/// The largest DdqnLearningSettings::feature_cache_mb: 1 PiB, far beyond any machine, and its bytes still
+/// fit a long.
+inline constexpr long kMaxFeatureCacheMb = 1L << 30;
+
+/// The losses of a learner's updates, averaged over the updates of a stretch of training.
+struct DdqnMeanLosses {
+  double td = 0.0;      ///< the Huber loss of the TD errors (learn::UpdateStats::loss)
+  double margin = 0.0;  ///< DQfD's margin loss, unweighted (learn::UpdateStats::margin_loss; 0 with no margin)
 };
 
 /// One problem the learner gathers experience on: the decision problem and its features, kept alive by
@@ -131,8 +141,8 @@ class DdqnLearner {
   std::size_t stored() const { return replay_.size(); }  ///< transitions in the replay memory
   /// The replay memory, in storage order (a ring: once full, the oldest entries are overwritten).
   const std::vector<DdqnReplayEntry>& replay() const { return replay_; }
-  /// Mean loss of the updates since the last call (NaN if none), and resets it.
-  double take_mean_loss();
+  /// The mean losses of the updates since the last call (NaN if none), and resets them.
+  DdqnMeanLosses take_mean_losses();
   /// Bytes of network inputs the replay memory holds now (at most feature_cache_mb MiB).
   long cached_input_bytes() const { return *cached_input_bytes_; }
 
@@ -171,7 +181,8 @@ class DdqnLearner {
   std::size_t replay_next_ = 0;
   long steps_ = 0;
   long updates_ = 0;
-  double loss_sum_ = 0.0;
+  double loss_sum_ = 0.0;         // Huber, of the updates since take_mean_losses()
+  double margin_loss_sum_ = 0.0;  // the margin loss (unweighted), of the same updates
   long loss_count_ = 0;
   // Scratch of feature computation.
   std::vector<int> nodes_;

@@ -64,6 +64,7 @@ struct DdqnTrainingRow {
   double epsilon = 0.0;       ///< exploration now
   double learning_rate = 0.0; ///< Adam's now
   double loss = 0.0;          ///< mean Huber loss of the updates since the last row (NaN: none)
+  double margin_loss = 0.0;   ///< their mean margin loss, unweighted (0 with no margin; NaN: no update)
   double mean_return = 0.0;   ///< mean discounted return of the training episodes since the last row
   double validation_gap = 0.0;  ///< mean over the validation layouts of (J_ref - J) / |J_ref|, greedy decoding
   double wall_s = 0.0;        ///< wall-clock time so far (not reproducible)
