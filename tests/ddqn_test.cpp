@@ -374,8 +374,8 @@ TEST(DdqnLearner, CachedBytesFollowTheEntriesKept) {
   EXPECT_GT(bytes, 600 * input_bytes(DdqnStateInputs{}));
 }
 
-// The cache's budget is refused outside 0 .. 2^30 MiB (past it, its bytes would overflow), in one line
-// that names the key and the value.
+// The cache's budget is refused outside 0 .. 2^30 MiB (a bound far beyond any machine's memory, which keeps
+// its count of bytes from overflowing), in one line that names the key and the value.
 TEST(DdqnLearner, RefusesACacheBudgetOutsideItsRange) {
   DdqnLearningSettings settings;
   settings.network.encoder_width = settings.network.context_width = settings.network.scorer_width = 8;
@@ -386,7 +386,8 @@ TEST(DdqnLearner, RefusesACacheBudgetOutsideItsRange) {
       DdqnLearner refused(settings, rng);
       ADD_FAILURE() << "accepted feature_cache_mb = " << mb;
     } catch (const InputError& e) {
-      EXPECT_EQ(std::string(e.what()), "ddqn.feature_cache_mb = '" + std::to_string(mb) + "': must be in 0..1073741824 (0: no cache)");
+      EXPECT_EQ(std::string(e.what()),
+                "ddqn.feature_cache_mb = '" + std::to_string(mb) + "': must be in 0..1073741824 (0: no cache)");
     }
   }
   settings.feature_cache_mb = 1L << 30;

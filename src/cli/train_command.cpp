@@ -211,7 +211,8 @@ int train_command(const std::vector<std::string>& args) {
     InterruptMonitor interrupt;
     monitors.add(interrupt);
 
-    std::string curve = "step,episodes,updates,epsilon,learning_rate,loss,margin_loss,mean_return,validation_gap,wall_s\n";
+    std::string curve =
+        "step,episodes,updates,epsilon,learning_rate,loss,margin_loss,mean_return,validation_gap,wall_s\n";
     const fs::path dir(output);
     if (!output.empty()) fs::create_directories(dir / "checkpoints");
     const DdqnModel model = trainer.train(
@@ -219,7 +220,8 @@ int train_command(const std::vector<std::string>& args) {
         [&](const DdqnTrainingRow& r) {
           curve += std::to_string(r.step) + "," + std::to_string(r.episodes) + "," + std::to_string(r.updates) + "," +
                    csv_number(r.epsilon) + "," + csv_number(r.learning_rate) + "," + csv_number(r.loss) + "," +
-                   csv_number(r.margin_loss) + "," + csv_number(r.mean_return) + "," + csv_number(r.validation_gap) + "," + csv_number(r.wall_s) + "\n";
+                   csv_number(r.margin_loss) + "," + csv_number(r.mean_return) + "," +
+                   csv_number(r.validation_gap) + "," + csv_number(r.wall_s) + "\n";
           if (!output.empty()) write_file_atomically(dir / "training.csv", curve);
         },
         [&](const DdqnModel& best, const DdqnModel& last) {
