@@ -274,8 +274,6 @@ TEST(DdqnPolicy, RefusesAMismatchUnlessTransferredAndSaysSo) {
   EXPECT_TRUE(DecisionProblem::is_terminal(s));
 }
 
-// A few seconds of training on 5-8-node grids: the same seed gives the same model, bit for bit, and the
-// trained network decodes better tours on the validation layouts than the one it started from.
 namespace {
 
 struct CacheRun {
@@ -434,6 +432,8 @@ TEST(DdqnTrainer, ADemonstrationStoresTheTourOfIls) {
   }
 }
 
+// A few seconds of training on 5-8-node grids: the same seed gives the same model, bit for bit, and the
+// trained network decodes better tours on the validation layouts than the one it started from.
 TEST(DdqnTrainer, DeterministicAndLearns) {
   DdqnTrainer trainer(small_plan(6000, 7));
   Rng rng = Rng::for_stream(7, "ddqn-train");  // the trainer's own stream: its initial network

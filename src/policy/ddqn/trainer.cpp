@@ -41,7 +41,6 @@ std::uint64_t draw_seed(Rng& rng) {
   return (high << 32) | rng.below(0xffffffffu);
 }
 
-
 }  // namespace
 
 double greedy_episode_return(Policy& policy, const DecisionProblem& problem, double gamma) {
