@@ -354,6 +354,16 @@ assert model["format"] == "uavsim-ddqn-model" and model["settings"]["revenue.w1"
 assert len(model["parameters"].split()) == model["parameter_count"]
 best = min(float(r["validation_gap"]) for r in rows)
 assert abs(float(model["training"]["validation_gap"]) - best) < 1e-12, (model["training"], best)
+# A checkpoint per validation, named by its step: the best row's holds the model's network, the last the
+# last one's.
+import os
+steps = sorted(int(f[5:12]) for f in os.listdir(sys.argv[1] + "/checkpoints") if f.startswith("step-"))
+assert steps == [int(r["step"]) for r in rows], (steps, rows)
+def network(path):
+    return json.load(open(path))["parameters"]
+best_step = next(int(r["step"]) for r in rows if float(r["validation_gap"]) == best)
+assert network(sys.argv[1] + "/checkpoints/step-%07d.json" % best_step) == model["parameters"]
+assert network(sys.argv[1] + "/checkpoints/step-%07d.json" % steps[-1]) == network(sys.argv[1] + "/checkpoints/last.json")
 PY
 
 # With ils's demonstrations and a margin, the curve has the margin loss of the updates: positive, as a network
@@ -416,8 +426,10 @@ run = json.load(open(sys.argv[1]))["runs"][0]
 assert sorted(run["evaluation"]["order"]) == list(range(1, 61)), run["evaluation"]["order"]
 assert os.path.samefile(run["policy_info"]["model"], sys.argv[2]), run["policy_info"]["model"]
 assert run["policy_info"]["trained.nodes"] == "10-200", run["policy_info"]
+assert run["policy_info"]["symmetry"] == "dihedral", run["policy_info"]  # the default: 8 views
 EOF2
 check_bad "the model was trained with uav.speed_mps = 5, this run has 12" --policy=ddqn --uav.speed_mps=12
+check_bad "ddqn.symmetry = 'both': must be one of dihedral, mirror, none" --policy=ddqn --ddqn.symmetry=both
 fi
 
 finish "CLI"

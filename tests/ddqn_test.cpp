@@ -125,6 +125,103 @@ TEST(DdqnFeatures, ByHandOnThreeNodes) {
   EXPECT_NEAR(f[0], 40.0 / L, 1e-6);
 }
 
+namespace {
+
+/// `config` with every position (the nodes' and the UAV's) rotated or reflected as view `view` says
+/// (features.hpp: x and y swapped for view & 1, x negated for & 2, y for & 4), then moved by (1000, 1000).
+DecisionProblem::Config transformed(const DecisionProblem::Config& config, int view) {
+  const auto move = [view](const Position& p) {
+    double x = p.x();
+    double y = p.y();
+    if ((view & 1) != 0) std::swap(x, y);
+    if ((view & 2) != 0) x = -x;
+    if ((view & 4) != 0) y = -y;
+    return Position{x + 1000.0, y + 1000.0};
+  };
+  DecisionProblem::Config out = config;
+  out.start_m = move(config.start_m);
+  for (NodeSite& site : out.nodes) site.position_m = move(site.position_m);
+  return out;
+}
+
+/// The states of a tour of `problem` that serves its nodes in index order.
+std::vector<State> states_in_order(const DecisionProblem& problem) {
+  std::vector<State> states{problem.initial_state()};
+  for (int node = 0; node + 1 < problem.node_count(); ++node) states.push_back(problem.next_state(states.back(), node));
+  return states;
+}
+
+}  // namespace
+
+// A view of a state's features is the features of the same state of the layout rotated or reflected
+// accordingly (and moved, which no feature sees): computed from the moved coordinates, not from the view.
+TEST(DdqnFeatures, AViewIsTheFeaturesOfTheRotatedOrReflectedLayout) {
+  const DecisionProblem::Config config = grid(14, 8, true);
+  const DecisionProblem problem(config);
+  const DdqnFeatures features(problem);
+  const std::vector<State> states = states_in_order(problem);
+  for (int view = 0; view < DdqnFeatures::kViews; ++view) {
+    const DecisionProblem other(transformed(config, view));
+    const DdqnFeatures other_features(other);
+    const std::vector<State> other_states = states_in_order(other);
+    for (std::size_t k = 0; k < states.size(); k += 3) {
+      std::vector<int> nodes, other_nodes;
+      std::vector<float> f, g, other_f, other_g;
+      features.compute(states[k], nodes, f, g);
+      other_features.compute(other_states[k], other_nodes, other_f, other_g);
+      DdqnFeatures::to_view(view, f);
+      ASSERT_EQ(nodes, other_nodes);
+      ASSERT_EQ(f.size(), other_f.size());
+      for (std::size_t i = 0; i < f.size(); ++i) {
+        EXPECT_NEAR(f[i], other_f[i], 2e-5) << "view " << view << ", state " << k << ", feature " << i % DdqnFeatures::kNodeFeatures;
+      }
+      for (std::size_t i = 0; i < g.size(); ++i) EXPECT_NEAR(g[i], other_g[i], 2e-5) << "view " << view;
+    }
+  }
+}
+
+// Served with symmetry = dihedral, the Q-values are the mean of the network's own on the eight rotated
+// and reflected layouts, and so the same on every one of them; the network alone is not invariant (which
+// is what makes this test able to fail). mirror averages the layout and its mirror in x = y.
+TEST(DdqnPolicy, SymmetricValuesAreTheMeanOverTheRotatedAndReflectedLayouts) {
+  const DdqnModel model = small_model();
+  const DecisionProblem::Config config = grid(9, 4, true);
+  const auto network = [&] {
+    auto n = std::make_unique<nn::SetQNetwork<float>>(model.network);
+    n->set_parameters(model.parameters);
+    return n;
+  };
+  Rng rng(1);
+  std::vector<std::unique_ptr<DecisionProblem>> problems;
+  for (int view = 0; view < DdqnFeatures::kViews; ++view) {
+    problems.push_back(std::make_unique<DecisionProblem>(transformed(config, view)));
+  }
+  const auto values = [&](int view, DdqnSymmetry symmetry, std::size_t step) {
+    DdqnPolicy policy(*problems[view], network(), rng, 0.95, symmetry);
+    return policy.q_values(states_in_order(*problems[view])[step]);
+  };
+  for (std::size_t step : {0u, 4u}) {
+    const std::vector<float> dihedral = values(0, DdqnSymmetry::dihedral, step);
+    std::vector<double> mean(dihedral.size(), 0.0);
+    for (int view = 0; view < DdqnFeatures::kViews; ++view) {
+      const std::vector<float> alone = values(view, DdqnSymmetry::none, step);
+      for (std::size_t i = 0; i < mean.size(); ++i) mean[i] += alone[i] / DdqnFeatures::kViews;
+      const std::vector<float> symmetric = values(view, DdqnSymmetry::dihedral, step);
+      for (std::size_t i = 0; i < mean.size(); ++i) EXPECT_NEAR(symmetric[i], dihedral[i], 1e-5) << "view " << view;
+    }
+    for (std::size_t i = 0; i < mean.size(); ++i) EXPECT_NEAR(dihedral[i], mean[i], 1e-5) << "node " << i;
+    const std::vector<float> alone = values(0, DdqnSymmetry::none, step);
+    const std::vector<float> mirrored = values(1, DdqnSymmetry::none, step);
+    const std::vector<float> mirror = values(0, DdqnSymmetry::mirror, step);
+    double largest_difference = 0.0;
+    for (std::size_t i = 0; i < mean.size(); ++i) {
+      EXPECT_NEAR(mirror[i], (alone[i] + mirrored[i]) / 2.0, 1e-5) << "node " << i;
+      largest_difference = std::max(largest_difference, std::abs(static_cast<double>(alone[i]) - mirrored[i]));
+    }
+    EXPECT_GT(largest_difference, 1e-3) << "the network alone gave the mirrored layout the same values";
+  }
+}
+
 // N = 2: the transitions of a three-step episode, by hand from the revenues and c(s).
 TEST(DdqnLearner, StoresNStepTransitionsScaledByTheStatesRewardScale) {
   auto layout = std::make_shared<const DdqnLayout>(three_nodes());

@@ -46,7 +46,7 @@ EOF
   fail "the rerun differs from docs/scaling/data: $(cat "$work/compare.txt")"
 
 block=$(sed -n '/scaling:begin/,/scaling:end/p' "$work/results/scaling.md")
-grep -q "| ddqn (shipped model) |" <<<"$block" || fail "the rerun's block has no ddqn row"
+grep -q "| ddqn (shipped model, 8 views) |" <<<"$block" || fail "the rerun's block has no ddqn row"
 grep -q "Against the floors" <<<"$block" || fail "the rerun's block checks no floor"
 for f in gap training; do
   [[ $(head -c 8 "$work/results/$f.png" | od -An -tx1 | tr -d ' \n') == 89504e470d0a1a0a ]] || fail "$f.png is not a PNG"

@@ -32,10 +32,15 @@ import uavsim_results as ur
 BEGIN = "<!-- scaling:begin (scripts/reproduce-scaling writes this block from docs/scaling/data) -->"
 END = "<!-- scaling:end -->"
 
-POLICIES = ["greedy", "double-q", "ddqn", "ils", "optimal"]
-LABELS = {"greedy": "greedy", "double-q": "double-q (8000 episodes on the layout)", "ddqn": "ddqn (shipped model)",
-          "ils": "ils", "optimal": "optimal"}
-COLOURS = {"greedy": "0.5", "double-q": "#E69F00", "ddqn": "#D55E00", "ils": "#0072B2", "optimal": "#009E73"}
+# ddqn is the shipped model as uavsim serves it by default (its Q-values averaged over the state's eight
+# rotations and reflections, [ddqn] symmetry = dihedral); ddqn-single is the same network alone (symmetry =
+# none), from a sweep of its own (WORK/nN-single).
+POLICIES = ["greedy", "double-q", "ddqn", "ddqn-single", "ils", "optimal"]
+LABELS = {"greedy": "greedy", "double-q": "double-q (8000 episodes on the layout)",
+          "ddqn": "ddqn (shipped model, 8 views)", "ddqn-single": "ddqn, the network alone (1 view)", "ils": "ils",
+          "optimal": "optimal"}
+COLOURS = {"greedy": "0.5", "double-q": "#E69F00", "ddqn": "#D55E00", "ddqn-single": "#CC79A7", "ils": "#0072B2",
+           "optimal": "#009E73"}
 
 
 def mean_ci(values):
@@ -53,14 +58,15 @@ def data(args):
     rows = []
     for n in [int(s) for s in args.sizes.split(",")]:
         by_layout = {}
-        for sweep_name, reference_sweep in ((f"n{n}", False), (f"n{n}-reference", True)):
+        for sweep_name, rename in ((f"n{n}", {}), (f"n{n}-reference", {"ils": "reference"}),
+                                   (f"n{n}-single", {"ddqn": "ddqn-single"})):
             sweep = os.path.join(args.work, sweep_name)
             if not os.path.exists(os.path.join(sweep, "runs.csv")):
                 continue
             for r in ur.read_csv(os.path.join(sweep, "runs.csv")):
                 summary = ur.read_summary(os.path.join(sweep, r["run_dir"]))
                 evaluation = ur.policy_run(summary, r["policy"])["evaluation"]
-                name = "reference" if reference_sweep else r["policy"]
+                name = rename.get(r["policy"], r["policy"])
                 by_layout.setdefault(os.path.basename(r["scenario"])[:-4], {})[name] = (
                     float(r["discounted_return"]), evaluation["decisions_wall_s"], evaluation["first_decision_wall_s"],
                     len(evaluation["order"]))
@@ -96,14 +102,15 @@ def data(args):
 
     rounds = []
     for n in (50, 20):
-        sweep = os.path.join(args.work, f"rounds-{n}")
-        if not os.path.exists(os.path.join(sweep, "runs.csv")):
-            continue
-        for r in ur.read_csv(os.path.join(sweep, "runs.csv")):
-            run = ur.policy_run(ur.read_summary(os.path.join(sweep, r["run_dir"])), r["policy"])
-            t = run["mission_totals"]
-            rounds.append([n, r["policy"], len(run["rounds"]), t["revenue"], t["energy_j"], t["served"], t["failures"],
-                           t["lost_bytes"], t["mean_age_of_information_s"]])
+        for sweep_name, rename in ((f"rounds-{n}", {}), (f"rounds-{n}-single", {"ddqn": "ddqn-single"})):
+            sweep = os.path.join(args.work, sweep_name)
+            if not os.path.exists(os.path.join(sweep, "runs.csv")):
+                continue
+            for r in ur.read_csv(os.path.join(sweep, "runs.csv")):
+                run = ur.policy_run(ur.read_summary(os.path.join(sweep, r["run_dir"])), r["policy"])
+                t = run["mission_totals"]
+                rounds.append([n, rename.get(r["policy"], r["policy"]), len(run["rounds"]), t["revenue"], t["energy_j"],
+                               t["served"], t["failures"], t["lost_bytes"], t["mean_age_of_information_s"]])
     ur.write_csv(os.path.join(out, "rounds.csv"),
                  ["nodes", "policy", "rounds", "revenue", "energy_j", "served", "failures", "lost_bytes",
                   "mean_age_of_information_s"], rounds)
@@ -211,7 +218,7 @@ def render(args):
             lines.append(f"| {LABELS[policy]} | " + " | ".join(cells) + " |")
     lines += ["", "By placement (mean gap):", "", "| policy | placement | " + " | ".join(f"n = {n}" for n in sizes) + " |",
               "|---|---|" + "---|" * len(sizes)]
-    for policy in ("greedy", "ddqn", "ils"):
+    for policy in ("greedy", "ddqn", "ddqn-single", "ils"):
         for placement in ("cells", "uniform"):
             cells = [percent(stat(n, placement, policy)[0]) if stat(n, placement, policy) else "—" for n in sizes]
             lines.append(f"| {policy} | {placement} | " + " | ".join(cells) + " |")
@@ -220,6 +227,7 @@ def render(args):
               "the first decision, which makes the plan:", "",
               "| policy | " + " | ".join(f"n = {n}" for n in sizes) + " |", "|---|" + "---|" * len(sizes)]
     for policy, column, what in (("greedy", "median_decision_s", "per decision"), ("ddqn", "median_decision_s", "per decision"),
+                                 ("ddqn-single", "median_decision_s", "per decision"),
                                  ("ils", "median_first_decision_s", "per plan"), ("optimal", "median_first_decision_s", "per plan")):
         cells = []
         for n in sizes:
@@ -238,22 +246,33 @@ def render(args):
         t = float(stat(100, "all", "ils")[2]["median_first_decision_s"])
         worst = max(float(r["first_decision_s"]) for r in rows if int(r["nodes"]) == 100 and r["policy"] == "ils")
         lines.append(f"- ils, a 100-node plan: median {t:.3g} s, slowest {worst:.3g} s (floor 1 s): {verdict(worst <= 1.0)}.")
-    if stat(20, "all", "ddqn"):
-        g = stat(20, "all", "ddqn")[0]
-        lines.append(f"- ddqn, mean gap to the exact optimum at n = 20: {percent(g)} (floor 2.5%): {verdict(g <= 0.025)}.")
-    for n in (50, 100):
-        if stat(n, "all", "ddqn") and stat(n, "all", "greedy"):
-            d, g = stat(n, "all", "ddqn")[0], stat(n, "all", "greedy")[0]
+    def ddqn_floors(policy):
+        """(n, mean gap, floor, greedy's gap or None where the floor is 2.5%) of the ddqn floors on `policy`'s runs."""
+        checked = [(20, stat(20, "all", policy)[0], 0.025, None)] if stat(20, "all", policy) else []
+        for n in (50, 100):
+            if stat(n, "all", policy) and stat(n, "all", "greedy"):
+                g = stat(n, "all", "greedy")[0]
+                checked.append((n, stat(n, "all", policy)[0], g / 2, g))
+        return checked
+    for n, d, floor, g in ddqn_floors("ddqn"):
+        if g is None:
+            lines.append(f"- ddqn, mean gap to the exact optimum at n = {n}: {percent(d)} (floor 2.5%): {verdict(d <= floor)}.")
+        else:
             lines.append(f"- ddqn at n = {n}: mean gap {percent(d)} to the ils reference, greedy's {percent(g)} "
-                         f"(floor: at most half of greedy's, {percent(g / 2)}): {verdict(d <= g / 2)}.")
+                         f"(floor: at most half of greedy's, {percent(floor)}): {verdict(d <= floor)}.")
     if stat(100, "all", "ddqn"):
         t = float(stat(100, "all", "ddqn")[2]["median_decision_s"])
         lines.append(f"- ddqn, a decision at n = 100: median {1000 * t:.3g} ms (floor 1 ms): {verdict(t <= 0.001)}.")
+    single = [f"{percent(d)} at n = {n} ({'floor 2.5%' if g is None else percent(floor)}: {verdict(d <= floor)})"
+              for n, d, floor, g in ddqn_floors("ddqn-single")]
+    if single:
+        lines.append("- The same network alone (symmetry = none, one view per decision): " + ", ".join(single) + ".")
 
     rounds = ur.read_csv(os.path.join(out, "data", "rounds.csv"))
     if rounds:
         lines += ["", "The rounds mode (nodes drain, so each round has the priorities the nodes last reported; 20 kB to "
-                  "upload a visit, sensing at 200 bit/s): ddqn serves every round with the shipped model, no retraining; "
+                  "upload a visit, sensing at 200 bit/s): ddqn serves every round with the shipped model, no retraining "
+                  "(ddqn-single: the network alone, symmetry = none); "
                   "ils plans each round anew; double-q, where its table fits (20 nodes), is trained on the layout and "
                   "retrained for 2000 episodes from each round's state.", "",
                   "| nodes | policy | rounds | total revenue | energy (kJ) | served | failed visits | lost (kB) | mean AoI (s) |",

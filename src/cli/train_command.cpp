@@ -9,6 +9,7 @@
 // the [ddqn] learning keys such as --ddqn.steps=50000): only the nodes change.
 
 #include <charconv>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -44,8 +45,9 @@ constexpr const char* kUsage =
     "UAV at (0, 0), every other setting from SCENARIO.ini (default: the paper's scenario 1) and the --key=value\n"
     "scenario keys, the [ddqn] learning keys among them (uavsim --help lists them). Writes the model with the\n"
     "lowest gap to ils on its validation layouts to FILE; with --output, also training.csv (the learning\n"
-    "curve), validation.csv, summary.json and checkpoints/{best,last}.json at each validation. The same\n"
-    "arguments and seed give the same model, unless --time-limit-s cuts training short.\n\n";
+    "curve), validation.csv, summary.json, and at each validation checkpoints/best.json, last.json and\n"
+    "step-NNNNNNN.json (the network at that step). The same arguments and seed give the same model, unless\n"
+    "--time-limit-s cuts training short.\n\n";
 
 po::options_description train_options() {
   po::options_description o("Training options");
@@ -215,9 +217,11 @@ int train_command(const std::vector<std::string>& args) {
         "step,episodes,updates,epsilon,learning_rate,loss,margin_loss,mean_return,validation_gap,wall_s\n";
     const fs::path dir(output);
     if (!output.empty()) fs::create_directories(dir / "checkpoints");
+    long checkpoint_step = 0;
     const DdqnModel model = trainer.train(
         &monitors,
         [&](const DdqnTrainingRow& r) {
+          checkpoint_step = r.step;
           curve += std::to_string(r.step) + "," + std::to_string(r.episodes) + "," + std::to_string(r.updates) + "," +
                    csv_number(r.epsilon) + "," + csv_number(r.learning_rate) + "," + csv_number(r.loss) + "," +
                    csv_number(r.margin_loss) + "," + csv_number(r.mean_return) + "," +
@@ -228,6 +232,11 @@ int train_command(const std::vector<std::string>& args) {
           if (output.empty()) return;
           write_file_atomically(dir / "checkpoints" / "best.json", ddqn_model_text(best));
           write_file_atomically(dir / "checkpoints" / "last.json", ddqn_model_text(last));
+          // Every validation's network is kept too (80 kB each at the shipped size), so that the checkpoints
+          // of one training can be evaluated and compared after it (docs/scaling.md does).
+          char name[32];
+          std::snprintf(name, sizeof name, "step-%07ld.json", checkpoint_step);
+          write_file_atomically(dir / "checkpoints" / name, ddqn_model_text(last));
         });
     write_file_atomically(model_out, ddqn_model_text(model));
 

@@ -12,10 +12,19 @@
 
 namespace uavsim {
 
+int view_count(DdqnSymmetry symmetry) {
+  switch (symmetry) {
+    case DdqnSymmetry::none: return 1;
+    case DdqnSymmetry::mirror: return 2;  // views 0 and 1: x and y swapped
+    case DdqnSymmetry::dihedral: return DdqnFeatures::kViews;
+  }
+  return 1;
+}
+
 DdqnPolicy::DdqnPolicy(const DecisionProblem& problem, std::unique_ptr<nn::SetQNetwork<float>> network, Rng& rng,
-                       double gamma, std::vector<std::pair<std::string, std::string>> info)
+                       double gamma, DdqnSymmetry symmetry, std::vector<std::pair<std::string, std::string>> info)
     : own_features_(std::make_unique<DdqnFeatures>(problem, gamma)), own_network_(std::move(network)),
-      network_(own_network_.get()), rng_(&rng), info_(std::move(info)) {
+      network_(own_network_.get()), rng_(&rng), info_(std::move(info)), views_(view_count(symmetry)) {
   features_ = own_features_.get();
   if (network_ == nullptr) throw InputError("ddqn: no network to serve");
 }
@@ -24,13 +33,29 @@ DdqnPolicy::DdqnPolicy(std::shared_ptr<const DdqnLayout> layout, DdqnLearner& le
     : layout_(std::move(layout)), features_(&layout_->features), network_(&learner.online()), learner_(&learner),
       rng_(&learner.rng()) {}
 
+std::span<const float> DdqnPolicy::decision_values(const State& state) {
+  features_->compute(state, nodes_, node_features_, state_features_);
+  const nn::VectorRef<float> globals(
+      Eigen::Map<const nn::Vector<float>>(state_features_.data(), DdqnFeatures::kStateFeatures));
+  const auto items = [&](const std::vector<float>& rows) {
+    return nn::ItemsRef<float>(Eigen::Map<const nn::RowMatrix<float>>(rows.data(), static_cast<long>(nodes_.size()),
+                                                                      DdqnFeatures::kNodeFeatures));
+  };
+  if (views_ == 1) return network_->q_values(items(node_features_), globals);
+  mean_q_.assign(nodes_.size(), 0.0f);
+  for (int view = 0; view < views_; ++view) {
+    view_features_ = node_features_;
+    DdqnFeatures::to_view(view, view_features_);
+    const std::span<const float> q = network_->q_values(items(view_features_), globals);
+    for (std::size_t i = 0; i < q.size(); ++i) mean_q_[i] += q[i];
+  }
+  for (float& q : mean_q_) q /= static_cast<float>(views_);
+  return mean_q_;
+}
+
 int DdqnPolicy::choose(const State& state) {
   if (epsilon_ > 0.0 && rng_->uniform01() < epsilon_) return random_waiting_node(state, *rng_);
-  features_->compute(state, nodes_, node_features_, state_features_);
-  const std::span<const float> q = network_->q_values(
-      nn::ItemsRef<float>(Eigen::Map<const nn::RowMatrix<float>>(node_features_.data(), static_cast<long>(nodes_.size()),
-                                                                 DdqnFeatures::kNodeFeatures)),
-      nn::VectorRef<float>(Eigen::Map<const nn::Vector<float>>(state_features_.data(), DdqnFeatures::kStateFeatures)));
+  const std::span<const float> q = decision_values(state);
   std::size_t best = 0;
   for (std::size_t i = 1; i < q.size(); ++i) {
     if (q[i] > q[best]) best = i;  // ties to the lowest index
@@ -39,11 +64,7 @@ int DdqnPolicy::choose(const State& state) {
 }
 
 std::vector<float> DdqnPolicy::q_values(const State& state) {
-  features_->compute(state, nodes_, node_features_, state_features_);
-  const std::span<const float> q = network_->q_values(
-      nn::ItemsRef<float>(Eigen::Map<const nn::RowMatrix<float>>(node_features_.data(), static_cast<long>(nodes_.size()),
-                                                                 DdqnFeatures::kNodeFeatures)),
-      nn::VectorRef<float>(Eigen::Map<const nn::Vector<float>>(state_features_.data(), DdqnFeatures::kStateFeatures)));
+  const std::span<const float> q = decision_values(state);
   return {q.begin(), q.end()};
 }
 
@@ -74,6 +95,10 @@ namespace {
 std::unique_ptr<Policy> make_ddqn(const PolicyContext& c) {
   const std::string& model_option = c.options.text("model");
   const bool transfer = c.options.choice("transfer", {"false", "true"}) == "true";
+  const std::string symmetry_name = c.options.choice("symmetry", {"dihedral", "mirror", "none"});
+  const DdqnSymmetry symmetry = symmetry_name == "dihedral" ? DdqnSymmetry::dihedral
+                                : symmetry_name == "mirror" ? DdqnSymmetry::mirror
+                                                            : DdqnSymmetry::none;
   std::string path;
   try {
     path = model_option == "shipped" ? shipped_ddqn_model_path() : model_option;
@@ -98,10 +123,12 @@ std::unique_ptr<Policy> make_ddqn(const PolicyContext& c) {
   for (const auto& [key, saved, run] : mismatches) info.emplace_back("transfer." + key, saved + " -> " + run);
   auto network = std::make_unique<nn::SetQNetwork<float>>(model.network);
   network->set_parameters(model.parameters);
-  return std::make_unique<DdqnPolicy>(c.problem, std::move(network), c.rng, c.learning.gamma, std::move(info));
+  info.emplace_back("symmetry", symmetry_name);
+  return std::make_unique<DdqnPolicy>(c.problem, std::move(network), c.rng, c.learning.gamma, symmetry,
+                                      std::move(info));
 }
 
-/// [ddqn]'s keys: serving (model, transfer), then learning (read by uavsim train), their defaults from
+/// [ddqn]'s keys: serving (model, transfer, symmetry), then learning (read by uavsim train), their defaults from
 /// DdqnLearningSettings, the one place they are set.
 std::vector<PolicyOption> ddqn_options() {
   const DdqnLearningSettings d;
@@ -112,6 +139,9 @@ std::vector<PolicyOption> ddqn_options() {
        true},
       {"transfer", "false",
        "true: serve a model trained under other weights, gamma, speed or rotor (summary.json lists the differences)"},
+      {"symmetry", "dihedral",
+       "average the Q-values over the state's 8 rotations and reflections (dihedral), it and its mirror in x = y "
+       "(mirror), or serve the network alone (none)"},
       {"architecture", std::string(nn::to_string(d.network.architecture)),
        "uavsim train: pooled (mean and max of the node encodings) or attention (one self-attention layer first)"},
       {"encoder_width", integer(d.network.encoder_width), "uavsim train: width of the per-node encoder"},

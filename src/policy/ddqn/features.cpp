@@ -118,4 +118,15 @@ double DdqnFeatures::compute(const State& state, std::vector<int>& nodes, std::v
   return scale;
 }
 
+void DdqnFeatures::to_view(int view, std::vector<float>& node_features) {
+  if (view == 0) return;
+  for (std::size_t row = 0; row + kNodeFeatures <= node_features.size(); row += kNodeFeatures) {
+    float& x = node_features[row + 4];
+    float& y = node_features[row + 5];
+    if ((view & 1) != 0) std::swap(x, y);
+    if ((view & 2) != 0) x = -x;
+    if ((view & 4) != 0) y = -y;
+  }
+}
+
 }  // namespace uavsim

@@ -33,6 +33,15 @@
 // with K = 3 / (1 - gamma) (60 at the paper's gamma): the steps that matter to a discounted return. Every
 // feature saturates or is a ratio, so that a state of a 1000-node layout looks like one of a 200-node
 // layout wherever the two differ beyond the discount's horizon.
+//
+// Views. The decision problem is the same after any rotation or reflection of the plane (distances, and so
+// every duration, energy and revenue, are unchanged), so its exact Q-values are too. Of the features, only
+// the direction (4, 5) changes under the eight that keep an axis-aligned box axis-aligned (the symmetries
+// of the square: x and y swapped and either negated), and it changes by the same signed permutation:
+// view v of a state is its features with (4, 5) transformed by
+//   v & 1: swap x and y,   v & 2: negate x,   v & 4: negate y        (v = 0 .. 7; view 0 is the state)
+// which are exactly the features of the state of the layout so transformed (test: DdqnFeatures.Views...).
+// A network is not exactly invariant; averaging its Q-values over the views makes it so (DdqnPolicy).
 
 #include <cstdint>
 #include <vector>
@@ -50,6 +59,12 @@ class DdqnFeatures {
   static constexpr int kNeighbours = 16;     ///< k nearest nodes kept per node
   /// The version of this feature layout: a model file records it, and loading refuses another.
   static constexpr int kVersion = 2;
+  /// The views of a state: the eight symmetries of the square, applied to the direction features.
+  static constexpr int kViews = 8;
+
+  /// Transforms `node_features` (rows of kNodeFeatures, from compute()) into view `view` (0 .. kViews - 1)
+  /// of the same state, in place: view 0 leaves them alone.
+  static void to_view(int view, std::vector<float>& node_features);
 
   /// The features of `problem`'s states under discount `gamma` (the problem must outlive this object).
   explicit DdqnFeatures(const DecisionProblem& problem, double gamma = 0.95);
