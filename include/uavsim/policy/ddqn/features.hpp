@@ -40,7 +40,8 @@
 // of the square: x and y swapped and either negated), and it changes by the same signed permutation:
 // view v of a state is its features with (4, 5) transformed by
 //   v & 1: swap x and y,   v & 2: negate x,   v & 4: negate y        (v = 0 .. 7; view 0 is the state)
-// which are exactly the features of the state of the layout so transformed (test: DdqnFeatures.Views...).
+// which are exactly the features of the state of the layout so transformed (tested:
+// DdqnFeatures.AViewIsTheFeaturesOfTheRotatedOrReflectedLayout).
 // A network is not exactly invariant; averaging its Q-values over the views makes it so (DdqnPolicy).
 
 #include <cstdint>
