@@ -144,7 +144,8 @@ DecisionProblem::Config transformed(const DecisionProblem::Config& config, int v
   return out;
 }
 
-/// The states of a tour of `problem` that serves its nodes in index order.
+/// The states of a tour of `problem` that serves its nodes in index order, up to its last decision (every
+/// one has a waiting node).
 std::vector<State> states_in_order(const DecisionProblem& problem) {
   std::vector<State> states{problem.initial_state()};
   for (int node = 0; node + 1 < problem.node_count(); ++node) states.push_back(problem.next_state(states.back(), node));
@@ -173,7 +174,8 @@ TEST(DdqnFeatures, AViewIsTheFeaturesOfTheRotatedOrReflectedLayout) {
       ASSERT_EQ(nodes, other_nodes);
       ASSERT_EQ(f.size(), other_f.size());
       for (std::size_t i = 0; i < f.size(); ++i) {
-        EXPECT_NEAR(f[i], other_f[i], 2e-5) << "view " << view << ", state " << k << ", feature " << i % DdqnFeatures::kNodeFeatures;
+        EXPECT_NEAR(f[i], other_f[i], 2e-5)
+            << "view " << view << ", state " << k << ", feature " << i % DdqnFeatures::kNodeFeatures;
       }
       for (std::size_t i = 0; i < g.size(); ++i) EXPECT_NEAR(g[i], other_g[i], 2e-5) << "view " << view;
     }

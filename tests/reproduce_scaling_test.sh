@@ -2,9 +2,10 @@
 # docs/scaling.md is what uavsim gives: scripts/reproduce-scaling runs reduced (--quick: the first layout of
 # each placement at n = 10 and 20, 3 rounds) into a temporary directory with the shipped model, and
 # - the layouts it generates are the committed ones (docs/scaling/data/layouts), byte for byte;
-# - every row of its runs.csv (greedy, ddqn, ils, double-q, optimal on those layouts) is the committed row of
-#   docs/scaling/data/runs.csv for the same layout and policy: the returns, the reference and the gap within
-#   a relative 1e-9 (the runs are deterministic; the decision times are wall clock and not compared);
+# - every row of its runs.csv (greedy, ddqn on eight views and alone, ils, double-q, optimal on those
+#   layouts) is the committed row of docs/scaling/data/runs.csv for the same layout and policy: the returns,
+#   the reference and the gap within a relative 1e-9 (the runs are deterministic; the decision times are wall
+#   clock and not compared);
 # - its block renders, with the floors checked and the figures drawn;
 # and the committed docs/scaling.md block is what the committed data render to (scaling.py render --check).
 # Usage: reproduce_scaling_test.sh BUILD/uavsim SOURCE_DIR
