@@ -217,25 +217,23 @@ int train_command(const std::vector<std::string>& args) {
         "step,episodes,updates,epsilon,learning_rate,loss,margin_loss,mean_return,validation_gap,wall_s\n";
     const fs::path dir(output);
     if (!output.empty()) fs::create_directories(dir / "checkpoints");
-    long checkpoint_step = 0;
     const DdqnModel model = trainer.train(
         &monitors,
         [&](const DdqnTrainingRow& r) {
-          checkpoint_step = r.step;
           curve += std::to_string(r.step) + "," + std::to_string(r.episodes) + "," + std::to_string(r.updates) + "," +
                    csv_number(r.epsilon) + "," + csv_number(r.learning_rate) + "," + csv_number(r.loss) + "," +
                    csv_number(r.margin_loss) + "," + csv_number(r.mean_return) + "," +
                    csv_number(r.validation_gap) + "," + csv_number(r.wall_s) + "\n";
           if (!output.empty()) write_file_atomically(dir / "training.csv", curve);
         },
-        [&](const DdqnModel& best, const DdqnModel& last) {
+        [&](long step, const DdqnModel& best, const DdqnModel& last) {
           if (output.empty()) return;
           write_file_atomically(dir / "checkpoints" / "best.json", ddqn_model_text(best));
           write_file_atomically(dir / "checkpoints" / "last.json", ddqn_model_text(last));
           // Every validation's network is kept too (80 kB each at the shipped size), so that the checkpoints
           // of one training can be evaluated and compared after it (docs/scaling.md does).
           char name[32];
-          std::snprintf(name, sizeof name, "step-%07ld.json", checkpoint_step);
+          std::snprintf(name, sizeof name, "step-%07ld.json", step);
           write_file_atomically(dir / "checkpoints" / name, ddqn_model_text(last));
         });
     write_file_atomically(model_out, ddqn_model_text(model));

@@ -134,8 +134,9 @@ DdqnModel DdqnTrainer::model_of(const nn::SetQNetwork<float>& network) const {
   return model;
 }
 
-DdqnModel DdqnTrainer::train(TrainingMonitor* monitor, const std::function<void(const DdqnTrainingRow&)>& on_row,
-                             const std::function<void(const DdqnModel& best, const DdqnModel& last)>& on_checkpoint) {
+DdqnModel DdqnTrainer::train(
+    TrainingMonitor* monitor, const std::function<void(const DdqnTrainingRow&)>& on_row,
+    const std::function<void(long step, const DdqnModel& best, const DdqnModel& last)>& on_checkpoint) {
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed_s = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   Rng rng = Rng::for_stream(plan_.seed, "ddqn-train");
@@ -178,7 +179,7 @@ DdqnModel DdqnTrainer::train(TrainingMonitor* monitor, const std::function<void(
     if (on_checkpoint) {
       nn::SetQNetwork<float> best(learner.online().config());
       best.set_parameters(best_parameters);
-      on_checkpoint(model_of(best), model_of(learner.online()));
+      on_checkpoint(row.step, model_of(best), model_of(learner.online()));
     }
   };
 

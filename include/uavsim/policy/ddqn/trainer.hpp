@@ -85,10 +85,10 @@ class DdqnTrainer {
   explicit DdqnTrainer(DdqnTrainingPlan plan);
 
   /// Trains; `monitor` is told of progress in steps (done, total) and may stop it; `on_row` gets each
-  /// learning-curve row, `on_checkpoint` the best model so far and the current one at each validation.
+  /// learning-curve row, `on_checkpoint` the validation's step, the best model so far and the current one.
   /// Returns the best model (by validation gap), its `training` fields filled in.
   DdqnModel train(TrainingMonitor* monitor, const std::function<void(const DdqnTrainingRow&)>& on_row,
-                  const std::function<void(const DdqnModel& best, const DdqnModel& last)>& on_checkpoint);
+                  const std::function<void(long step, const DdqnModel& best, const DdqnModel& last)>& on_checkpoint);
 
   /// The validation set (built by the constructor).
   const DdqnValidation& validation() const { return validation_; }
