@@ -365,6 +365,20 @@ best_step = next(int(r["step"]) for r in rows if float(r["validation_gap"]) == b
 assert network(sys.argv[1] + "/checkpoints/step-%07d.json" % best_step) == model["parameters"]
 assert network(sys.argv[1] + "/checkpoints/step-%07d.json" % steps[-1]) == network(sys.argv[1] + "/checkpoints/last.json")
 PY
+# --ddqn.keep=last writes the network at the end instead: the same training (the same seed), so the same
+# network as train-a's last checkpoint, and the last row's validation gap.
+"$uavsim" train "${tiny[@]}" --seed=3 --ddqn.keep=last --model-out="$work/m-last.json" 2>/dev/null ||
+  fail "train with keep = last exited $?"
+/usr/bin/python3 - "$work/train-a" "$work/m-last.json" "$work/m-a.json" <<'PY' || fail "train's model with keep = last"
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1] + "/training.csv")))
+model = json.load(open(sys.argv[2]))
+assert model["parameters"] == json.load(open(sys.argv[1] + "/checkpoints/last.json"))["parameters"]
+assert model["training"]["kept"] == "last", model["training"]
+assert abs(float(model["training"]["validation_gap"]) - float(rows[-1]["validation_gap"])) < 1e-12, model["training"]
+assert json.load(open(sys.argv[3]))["training"]["kept"] == "best"  # the default
+PY
+train_bad "ddqn.keep = 'final': must be one of best, last" --nodes=5-8 --ddqn.keep=final --model-out="$work/bad.json"
 
 # With ils's demonstrations and a margin, the curve has the margin loss of the updates: positive, as a network
 # this young rarely puts ils's choice ahead of every other node by the margin.

@@ -44,7 +44,8 @@ constexpr const char* kUsage =
     "of the paper's density (--cells=auto: ceil(sqrt(6 n)) cells of 50 m a side), priorities LOW..HIGH, the\n"
     "UAV at (0, 0), every other setting from SCENARIO.ini (default: the paper's scenario 1) and the --key=value\n"
     "scenario keys, the [ddqn] learning keys among them (uavsim --help lists them). Writes the model with the\n"
-    "lowest gap to ils on its validation layouts to FILE; with --output, also training.csv (the learning\n"
+    "lowest gap to ils on its validation layouts to FILE (with --ddqn.keep=last, the network at the end of\n"
+    "training); with --output, also training.csv (the learning\n"
     "curve), validation.csv, summary.json, and at each validation checkpoints/best.json, last.json and\n"
     "step-NNNNNNN.json (the network at that step). The same arguments and seed give the same model, unless\n"
     "--time-limit-s cuts training short.\n\n";
@@ -175,6 +176,7 @@ int train_command(const std::vector<std::string>& args) {
     const PolicyOptions& ddqn = base.policy_options.at("ddqn");
     plan.validate_every = ddqn.integer("validate_every", 1, 1000000000);
     plan.validation_seeds = static_cast<int>(ddqn.integer("validation_seeds", 1, 100));
+    plan.keep = ddqn.choice("keep", {"best", "last"}) == "last" ? DdqnKeep::last : DdqnKeep::best;
     const std::string placement = vm.count("placement") ? vm["placement"].as<std::string>() : "mixed";
     if (placement == "mixed") {
       plan.placement = LayoutPlacement::mixed;

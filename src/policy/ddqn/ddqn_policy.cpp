@@ -174,6 +174,8 @@ std::vector<PolicyOption> ddqn_options() {
        "uavsim train: MiB for the replay's precomputed network inputs (0: none; the model does not depend on it)"},
       {"validate_every", integer(plan.validate_every), "uavsim train: environment steps between validations and checkpoints"},
       {"validation_seeds", integer(plan.validation_seeds), "uavsim train: validation layouts per size and placement"},
+      {"keep", "best",
+       "uavsim train: the model written: the network of the lowest validation gap (best) or the last (last)"},
   };
 }
 

@@ -148,6 +148,7 @@ DdqnModel DdqnTrainer::train(
   std::vector<float> best_parameters(learner.online().parameters().begin(), learner.online().parameters().end());
   double best_gap = std::numeric_limits<double>::infinity();
   long best_step = 0;
+  double last_gap = std::numeric_limits<double>::quiet_NaN();
   long episodes = 0;
   double return_sum = 0.0;
   long return_count = 0;
@@ -168,6 +169,7 @@ DdqnModel DdqnTrainer::train(
     row.mean_return = return_count == 0 ? std::numeric_limits<double>::quiet_NaN() : return_sum / return_count;
     row.validation_gap = validation_gap(learner.online());
     row.wall_s = elapsed_s();
+    last_gap = row.validation_gap;
     return_sum = 0.0;
     return_count = 0;
     if (row.validation_gap < best_gap) {
@@ -218,12 +220,14 @@ DdqnModel DdqnTrainer::train(
 
   nn::SetQNetwork<float> best(learner.online().config());
   best.set_parameters(best_parameters);
-  DdqnModel model = model_of(best);
+  const bool keep_last = plan_.keep == DdqnKeep::last;
+  DdqnModel model = model_of(keep_last ? learner.online() : best);
+  model.training["kept"] = keep_last ? "last" : "best";
   model.training["steps_done"] = std::to_string(learner.steps());
   model.training["episodes"] = std::to_string(episodes);
   model.training["updates"] = std::to_string(learner.updates());
   model.training["best_step"] = std::to_string(best_step);
-  model.training["validation_gap"] = shortest_text(best_gap);
+  model.training["validation_gap"] = shortest_text(keep_last ? last_gap : best_gap);
   model.training["stopped_early"] = stopped_early_ ? "true" : "false";
   return model;
 }

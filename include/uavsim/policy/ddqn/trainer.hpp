@@ -4,8 +4,8 @@
 // step. Every validate_every steps it decodes greedily on a fixed validation set of layouts (its own seeds,
 // never the study's) and measures the mean gap of the discounted return to a reference plan (ils, with a
 // fixed iteration budget so that it is the same on any machine); the model it returns is the one with the
-// lowest validation gap (an early-stopping checkpoint, as Stable-Baselines3's EvalCallback keeps). The
-// same seed and settings give the same model, bit for bit, unless a time limit cuts training short.
+// lowest validation gap (an early-stopping checkpoint, as Stable-Baselines3's EvalCallback keeps), or with
+// keep = last the network at the end of training. The same seed and settings give the same model, bit for bit, unless a time limit cuts training short.
 
 #include <cstdint>
 #include <functional>
@@ -23,6 +23,11 @@ namespace uavsim {
 /// Where a layout's nodes go, as the generator places them.
 enum class LayoutPlacement { cells, uniform, mixed };
 
+/// Which network training returns: the validation's best, or the last one. The validation set is small
+/// (validation_seeds layouts per size and placement), and its best can be a network that is worse on
+/// held-out layouts than the later ones (docs/scaling.md, "The recipe keeps its last network").
+enum class DdqnKeep { best, last };
+
 /// What to train on, and how.
 struct DdqnTrainingPlan {
   DdqnLearningSettings learning;  ///< the learner's hyper-parameters
@@ -34,6 +39,7 @@ struct DdqnTrainingPlan {
   std::function<DecisionProblem::Config(int nodes, std::uint64_t seed, bool on_cells)> layout;
   long validate_every = 10000;    ///< environment steps between validations (and checkpoints)
   int validation_seeds = 2;       ///< validation layouts per size and placement
+  DdqnKeep keep = DdqnKeep::best;  ///< the model returned: the lowest validation gap's network, or the last
   double time_limit_s = 0.0;      ///< wall-clock cap (0: none); cutting training short breaks determinism
   std::uint64_t seed = 1;         ///< of the networks, the layouts and the exploration
 };
