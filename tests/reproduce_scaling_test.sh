@@ -2,7 +2,7 @@
 # docs/scaling.md is what uavsim gives: scripts/reproduce-scaling runs reduced (--quick: the first layout of
 # each placement at n = 10 and 20, 3 rounds) into a temporary directory with the shipped model, and
 # - the layouts it generates are the committed ones (docs/scaling/data/layouts), byte for byte;
-# - every row of its runs.csv (greedy, ddqn on eight views and alone, ils, double-q, optimal on those
+# - every row of its runs.csv (greedy, ddqn on two views and alone, ils, double-q, optimal on those
 #   layouts) is the committed row of docs/scaling/data/runs.csv for the same layout and policy: the returns,
 #   the reference and the gap within a relative 1e-9 (the runs are deterministic; the decision times are wall
 #   clock and not compared);
@@ -47,7 +47,7 @@ EOF
   fail "the rerun differs from docs/scaling/data: $(cat "$work/compare.txt")"
 
 block=$(sed -n '/scaling:begin/,/scaling:end/p' "$work/results/scaling.md")
-grep -q "| ddqn (shipped model, 8 views) |" <<<"$block" || fail "the rerun's block has no ddqn row"
+grep -q "| ddqn (shipped model, 2 views) |" <<<"$block" || fail "the rerun's block has no ddqn row"
 grep -q "Against the floors" <<<"$block" || fail "the rerun's block checks no floor"
 for f in gap training; do
   [[ $(head -c 8 "$work/results/$f.png" | od -An -tx1 | tr -d ' \n') == 89504e470d0a1a0a ]] || fail "$f.png is not a PNG"

@@ -32,12 +32,12 @@ import uavsim_results as ur
 BEGIN = "<!-- scaling:begin (scripts/reproduce-scaling writes this block from docs/scaling/data) -->"
 END = "<!-- scaling:end -->"
 
-# ddqn is the shipped model as uavsim serves it by default (its Q-values averaged over the state's eight
-# rotations and reflections, [ddqn] symmetry = dihedral); ddqn-single is the same network alone (symmetry =
+# ddqn is the shipped model as uavsim serves it by default (its Q-values averaged over the state and its
+# mirror in x = y, [ddqn] symmetry = mirror); ddqn-single is the same network alone (symmetry =
 # none), from a sweep of its own (WORK/nN-single).
 POLICIES = ["greedy", "double-q", "ddqn", "ddqn-single", "ils", "optimal"]
 LABELS = {"greedy": "greedy", "double-q": "double-q (8000 episodes on the layout)",
-          "ddqn": "ddqn (shipped model, 8 views)", "ddqn-single": "ddqn, the network alone (1 view)", "ils": "ils",
+          "ddqn": "ddqn (shipped model, 2 views)", "ddqn-single": "ddqn, the network alone (1 view)", "ils": "ils",
           "optimal": "optimal"}
 COLOURS = {"greedy": "0.5", "double-q": "#E69F00", "ddqn": "#D55E00", "ddqn-single": "#CC79A7", "ils": "#0072B2",
            "optimal": "#009E73"}
@@ -284,9 +284,13 @@ def render(args):
 
     lines += ["", f"The shipped model: {model.get('parameter_count')} parameters ({model.get('architecture')}), trained on "
               f"{model.get('nodes')} nodes ({model.get('placement')} placement) for {model.get('steps_done')} steps "
-              f"({model.get('episodes')} episodes, {model.get('updates')} updates), seed {model.get('seed')}; its best "
-              f"validation gap to ils was {percent(float(model.get('validation_gap', 'nan')))} (greedy's "
-              f"{percent(float(model.get('validation_greedy_gap', 'nan')))}), at step {model.get('best_step')}.", "",
+              f"({model.get('episodes')} episodes, {model.get('updates')} updates), seed {model.get('seed')}; "
+              + (f"it is the network at the end of training (ddqn.keep = last), whose validation gap to ils was "
+                 if model.get("kept") == "last" else "its best validation gap to ils was ")
+              + f"{percent(float(model.get('validation_gap', 'nan')))} (greedy's "
+              f"{percent(float(model.get('validation_greedy_gap', 'nan')))})"
+              + (f"; the lowest was at step {model.get('best_step')}." if model.get("kept") == "last"
+                 else f", at step {model.get('best_step')}."), "",
               "![Gap against the number of nodes](scaling/gap.png)", "",
               "![The shipped model's learning curve](scaling/training.png)", "", END]
     block = "\n".join(lines)  # the newline after END is the document's

@@ -139,9 +139,9 @@ std::vector<PolicyOption> ddqn_options() {
        true},
       {"transfer", "false",
        "true: serve a model trained under other weights, gamma, speed or rotor (summary.json lists the differences)"},
-      {"symmetry", "dihedral",
-       "average the Q-values over the state's 8 rotations and reflections (dihedral), it and its mirror in x = y "
-       "(mirror), or serve the network alone (none)"},
+      {"symmetry", "mirror",
+       "average the Q-values over the state and its mirror in x = y, the training layouts' symmetry (mirror), "
+       "over its 8 rotations and reflections (dihedral), or serve the network alone (none)"},
       {"architecture", std::string(nn::to_string(d.network.architecture)),
        "uavsim train: pooled (mean and max of the node encodings) or attention (one self-attention layer first)"},
       {"encoder_width", integer(d.network.encoder_width), "uavsim train: width of the per-node encoder"},
