@@ -439,7 +439,7 @@ import json, os, sys
 run = json.load(open(sys.argv[1]))["runs"][0]
 assert sorted(run["evaluation"]["order"]) == list(range(1, 61)), run["evaluation"]["order"]
 assert os.path.samefile(run["policy_info"]["model"], sys.argv[2]), run["policy_info"]["model"]
-assert run["policy_info"]["trained.nodes"] == "10-100", run["policy_info"]
+assert run["policy_info"]["trained.nodes"] == "10-60", run["policy_info"]
 assert run["policy_info"]["symmetry"] == "mirror", run["policy_info"]  # the default: 2 views
 EOF2
 check_bad "the model was trained with uav.speed_mps = 5, this run has 12" --policy=ddqn --uav.speed_mps=12
