@@ -45,10 +45,9 @@ constexpr const char* kUsage =
     "UAV at (0, 0), every other setting from SCENARIO.ini (default: the paper's scenario 1) and the --key=value\n"
     "scenario keys, the [ddqn] learning keys among them (uavsim --help lists them). Writes the model with the\n"
     "lowest gap to ils on its validation layouts to FILE (with --ddqn.keep=last, the network at the end of\n"
-    "training); with --output, also training.csv (the learning\n"
-    "curve), validation.csv, summary.json, and at each validation checkpoints/best.json, last.json and\n"
-    "step-NNNNNNN.json (the network at that step). The same arguments and seed give the same model, unless\n"
-    "--time-limit-s cuts training short.\n\n";
+    "training); with --output, also training.csv (the learning curve), validation.csv, summary.json, and at\n"
+    "each validation checkpoints/best.json, last.json and step-NNNNNNN.json (the network at that step). The\n"
+    "same arguments and seed give the same model, unless --time-limit-s cuts training short.\n\n";
 
 po::options_description train_options() {
   po::options_description o("Training options");

@@ -5,7 +5,8 @@
 // never the study's) and measures the mean gap of the discounted return to a reference plan (ils, with a
 // fixed iteration budget so that it is the same on any machine); the model it returns is the one with the
 // lowest validation gap (an early-stopping checkpoint, as Stable-Baselines3's EvalCallback keeps), or with
-// keep = last the network at the end of training. The same seed and settings give the same model, bit for bit, unless a time limit cuts training short.
+// keep = last the network at the end of training. The same seed and settings give the same model, bit for
+// bit, unless a time limit cuts training short.
 
 #include <cstdint>
 #include <functional>
@@ -25,7 +26,7 @@ enum class LayoutPlacement { cells, uniform, mixed };
 
 /// Which network training returns: the validation's best, or the last one. The validation set is small
 /// (validation_seeds layouts per size and placement), and its best can be a network that is worse on
-/// held-out layouts than the later ones (docs/scaling.md, "The recipe keeps its last network").
+/// held-out layouts than the later ones (docs/scaling.md, "The recipe").
 enum class DdqnKeep { best, last };
 
 /// What to train on, and how.
