@@ -184,6 +184,10 @@ if section interrupt; then
 # simulation runs (the first leg in the verbose log): by then the handler is in place.
 interrupt_run() {  # SIGNAL DIR POLICIES: runs, signals, returns the exit status
   local signal=$1 dir=$2 policies=$3
+  # The previous run's log goes first: otherwise its lines can make the wait below end before this run's
+  # redirections have truncated it, and the signal reaches the forked shell before it becomes uavsim (which
+  # then never runs; a SIGTERM can even run the copied EXIT trap there and remove $work).
+  rm -f "$work/stdout" "$work/log"
   "$uavsim" --policy="$policies" --training.episodes=1000000 --training.epsilon_zero=900000 \
     --log=uavsim.thres:verbose ${dir:+--output="$dir"} >"$work/stdout" 2>"$work/log" &
   local pid=$! tries=0
