@@ -44,4 +44,4 @@ target_link_libraries(bench_plan_quality PRIVATE uavsim_model uavsim_warnings)
 # The Double DQN training step and the acting forward pass of uavsim_nn (scripts/bench --ddqn, against
 # PyTorch in baselines/ddqn_torch.py).
 add_executable(bench_ddqn ddqn_bench.cpp)
-target_link_libraries(bench_ddqn PRIVATE uavsim_nn benchmark::benchmark uavsim_warnings)
+target_link_libraries(bench_ddqn PRIVATE uavsim_nn benchmark::benchmark nlohmann_json::nlohmann_json uavsim_warnings)

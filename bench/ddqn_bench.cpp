@@ -1,20 +1,25 @@
 // The Double DQN training step of uavsim_nn, and the acting forward pass, against the same network in
-// PyTorch (bench/baselines/ddqn_torch.py). The network is the default set Q-network (pooled, H = C = S = 64)
-// on F = 10 item features and G = 6 global features, in float. A step is one DoubleQUpdate on a batch of
-// 64 transitions whose states have n items (n = 20, and n = 100) and whose next states have n - 1 (the
-// served node gone), every 16th transition terminal (an empty next state, d = 0).
+// PyTorch (bench/baselines/ddqn_torch.py), on two networks in float:
+//   shipped   the network of the shipped model (models/ddqn.json): attention, H = C = S = 32, on the ddqn
+//             policy's F = 12 node features and G = 6 state features (scripts/bench --ddqn checks these
+//             against the model file);
+//   pooled    the library's default set Q-network (pooled, H = C = S = 64) on F = 10 and G = 6.
+// A step is one DoubleQUpdate on a batch of 64 transitions whose states have n items (n = 20, and n = 100)
+// and whose next states have n - 1 (the served node gone), every 16th transition terminal (an empty next
+// state, d = 0).
 //
 //   bench_ddqn [Google Benchmark flags]         the benchmarks
-//   bench_ddqn --write-torch-inputs=DIR         writes DIR/ddqn_n{20,100}.{json,bin}: the initial weights,
-//                                               the 32 batches that both sides cycle through, the settings,
-//                                               and the losses of the first updates for PyTorch to match
+//   bench_ddqn --write-torch-inputs=DIR         writes DIR/ddqn_{shipped,pooled}_n{20,100}.{json,bin}: the
+//                                               initial weights, the 32 batches that both sides cycle
+//                                               through, the settings, and the losses of the first updates
+//                                               for PyTorch to match
 //
 // Both sides time the same steps: kWarmupSteps, then kRepetitions runs of steps_per_repetition(n) steps;
 // each side's median run is its figure (scripts/bench --ddqn).
 
 #include <benchmark/benchmark.h>
+#include <nlohmann/json.hpp>
 
-#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -32,8 +37,6 @@ namespace {
 
 using namespace uavsim;
 
-constexpr int kItemFeatures = 10;
-constexpr int kGlobalFeatures = 6;
 constexpr int kBatchSize = 64;
 constexpr int kBatchCount = 32;  // cycled
 constexpr int kWarmupSteps = 20;
@@ -44,12 +47,25 @@ constexpr std::uint64_t kSeed = 2024;
 
 int steps_per_repetition(int n) { return n <= 20 ? 200 : 50; }
 
-nn::SetQConfig network_config(nn::Architecture architecture = nn::Architecture::pooled) {
+struct BenchNetwork {
+  const char* name;
   nn::SetQConfig config;
-  config.item_features = kItemFeatures;
-  config.global_features = kGlobalFeatures;
-  config.architecture = architecture;
-  return config;
+};
+
+BenchNetwork shipped_network() {
+  nn::SetQConfig config;
+  config.item_features = 12;
+  config.global_features = 6;
+  config.encoder_width = config.context_width = config.scorer_width = 32;
+  config.architecture = nn::Architecture::attention;
+  return {"shipped", config};
+}
+
+BenchNetwork pooled_network() {
+  nn::SetQConfig config;
+  config.item_features = 10;
+  config.global_features = 6;
+  return {"pooled", config};
 }
 
 nn::AdamConfig adam_config() {
@@ -62,13 +78,14 @@ float uniform(Rng& rng, double low, double high) { return static_cast<float>(low
 
 // kBatchCount batches of transitions over sets of n items: s' is s without the taken item, its features moved
 // a little (time has passed), with new globals.
-std::vector<learn::TransitionBatch<float>> make_batches(int n) {
+std::vector<learn::TransitionBatch<float>> make_batches(const nn::SetQConfig& config, int n) {
+  const int item_features = config.item_features, global_features = config.global_features;
   Rng rng = Rng::for_stream(kSeed, "ddqn-bench-batches-" + std::to_string(n));
   std::vector<learn::TransitionBatch<float>> batches;
-  std::vector<float> items(static_cast<std::size_t>(n) * kItemFeatures), next, globals(kGlobalFeatures),
-      next_globals(kGlobalFeatures);
+  std::vector<float> items(static_cast<std::size_t>(n) * item_features), next, globals(global_features),
+      next_globals(global_features);
   for (int k = 0; k < kBatchCount; ++k) {
-    learn::TransitionBatch<float>& batch = batches.emplace_back(kItemFeatures, kGlobalFeatures);
+    learn::TransitionBatch<float>& batch = batches.emplace_back(item_features, global_features);
     batch.states.reserve(kBatchSize, kBatchSize * n);
     batch.next_states.reserve(kBatchSize, kBatchSize * n);
     for (int b = 0; b < kBatchSize; ++b) {
@@ -81,8 +98,8 @@ std::vector<learn::TransitionBatch<float>> make_batches(int n) {
       if (!terminal) {
         for (int i = 0; i < n; ++i) {
           if (i == action) continue;
-          for (int j = 0; j < kItemFeatures; ++j) {
-            next.push_back(items[static_cast<std::size_t>(i * kItemFeatures + j)] + uniform(rng, -0.05, 0.05));
+          for (int j = 0; j < item_features; ++j) {
+            next.push_back(items[static_cast<std::size_t>(i * item_features + j)] + uniform(rng, -0.05, 0.05));
           }
         }
       }
@@ -97,15 +114,15 @@ std::vector<learn::TransitionBatch<float>> make_batches(int n) {
   return batches;
 }
 
-nn::SetQNetwork<float> initial_network(nn::Architecture architecture = nn::Architecture::pooled) {
+nn::SetQNetwork<float> initial_network(const nn::SetQConfig& config) {
   Rng rng = Rng::for_stream(kSeed, "ddqn-bench-weights");
-  return nn::SetQNetwork<float>(network_config(architecture), rng);
+  return nn::SetQNetwork<float>(config, rng);
 }
 
 // One training run's state: online and target networks, Adam, the update on its pool.
 struct Trainer {
-  Trainer(int threads, nn::Architecture architecture = nn::Architecture::pooled)
-      : online(initial_network(architecture)), target(online), adam(online.parameter_count(), adam_config()),
+  Trainer(int threads, const nn::SetQConfig& config)
+      : online(initial_network(config)), target(online), adam(online.parameter_count(), adam_config()),
         pool(threads), update(learn::DoubleQConfig{}, pool) {}
   learn::UpdateStats step(const learn::TransitionBatch<float>& batch) { return update.update(online, target, adam, batch); }
 
@@ -117,10 +134,10 @@ struct Trainer {
 };
 
 // The training step: args n, workers (the pool's threads).
-void BM_DdqnUpdate(benchmark::State& state, nn::Architecture architecture) {
+void BM_DdqnUpdate(benchmark::State& state, const nn::SetQConfig& config) {
   const int n = static_cast<int>(state.range(0));
-  const auto batches = make_batches(n);
-  Trainer trainer(static_cast<int>(state.range(1)), architecture);
+  const auto batches = make_batches(config, n);
+  Trainer trainer(static_cast<int>(state.range(1)), config);
   int next = 0;
   // Warm-up; its second half counts the library's allocations per step (none once warm), apart from
   // the benchmark library's own.
@@ -137,10 +154,12 @@ void BM_DdqnUpdate(benchmark::State& state, nn::Architecture architecture) {
   state.counters["allocs_per_step"] = allocations;
 }
 
-// Every (architecture, n, workers) case with its own step count: a repetition times the same steps as
-// the Python side's.
-void register_update(const char* name, nn::Architecture architecture, int n, int workers) {
-  benchmark::RegisterBenchmark(name, [architecture](benchmark::State& state) { BM_DdqnUpdate(state, architecture); })
+// Every (network, n, workers) case with its own step count: a repetition times the same steps as the
+// Python side's.
+void register_update(const BenchNetwork& network, int n, int workers) {
+  const nn::SetQConfig config = network.config;
+  benchmark::RegisterBenchmark((std::string("BM_DdqnUpdate/") + network.name).c_str(),
+                               [config](benchmark::State& state) { BM_DdqnUpdate(state, config); })
       ->ArgNames({"n", "workers"})
       ->Args({n, workers})
       ->Iterations(steps_per_repetition(n))
@@ -150,12 +169,12 @@ void register_update(const char* name, nn::Architecture architecture, int n, int
 }
 
 // The acting forward pass: the Q-values of one set of n items and their argmax, one decision.
-void BM_ActingForward(benchmark::State& state) {
+void BM_ActingForward(benchmark::State& state, const nn::SetQConfig& config) {
   const int n = static_cast<int>(state.range(0));
-  nn::SetQNetwork<float> network = initial_network(static_cast<nn::Architecture>(state.range(1)));
+  nn::SetQNetwork<float> network = initial_network(config);
   Rng rng = Rng::for_stream(kSeed, "ddqn-bench-acting");
-  nn::RowMatrix<float> items(n, kItemFeatures);
-  nn::Vector<float> globals(kGlobalFeatures);
+  nn::RowMatrix<float> items(n, config.item_features);
+  nn::Vector<float> globals(config.global_features);
   for (int i = 0; i < items.size(); ++i) items.data()[i] = uniform(rng, -1, 1);
   for (int i = 0; i < globals.size(); ++i) globals[i] = uniform(rng, -1, 1);
   network.q_values(items, globals);  // warm: the scratch memory is allocated once
@@ -172,27 +191,34 @@ void BM_ActingForward(benchmark::State& state) {
       benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["allocs_per_decision"] = allocations;
 }
-BENCHMARK(BM_ActingForward)->ArgNames({"n", "attention"})->Args({100, 0})->Args({20, 0})->Args({100, 1})
-    ->Unit(benchmark::kMicrosecond);
+void register_acting(const BenchNetwork& network) {
+  const nn::SetQConfig config = network.config;
+  benchmark::RegisterBenchmark((std::string("BM_ActingForward/") + network.name).c_str(),
+                               [config](benchmark::State& state) { BM_ActingForward(state, config); })
+      ->ArgNames({"n"})
+      ->Arg(20)
+      ->Arg(100)
+      ->Unit(benchmark::kMicrosecond);
+}
 
 // ---- the files for PyTorch ----------------------------------------------------------------------------
 
 struct BinaryWriter {
-  std::string manifest;  // JSON list of {name, dtype, offset, count}
+  nlohmann::json manifest = nlohmann::json::array();  // {name, dtype, offset, count} per array
   std::vector<char> bytes;
   template <typename T>
   void add(const std::string& name, const T* data, std::size_t count) {
     const char* dtype = std::is_same_v<T, float> ? "float32" : "int32";
-    manifest += std::string(manifest.empty() ? "" : ",\n    ") + "{\"name\": \"" + name + "\", \"dtype\": \"" + dtype +
-                "\", \"offset\": " + std::to_string(bytes.size()) + ", \"count\": " + std::to_string(count) + "}";
+    manifest.push_back({{"name", name}, {"dtype", dtype}, {"offset", bytes.size()}, {"count", count}});
     const auto* begin = reinterpret_cast<const char*>(data);
     bytes.insert(bytes.end(), begin, begin + count * sizeof(T));
   }
 };
 
-void write_torch_inputs(const std::string& directory, int n) {
-  const auto batches = make_batches(n);
-  const nn::SetQNetwork<float> network = initial_network();
+void write_torch_inputs(const std::string& directory, const BenchNetwork& bench_network, int n) {
+  const nn::SetQConfig& config = bench_network.config;
+  const auto batches = make_batches(config, n);
+  const nn::SetQNetwork<float> network = initial_network(config);
   BinaryWriter binary;
   binary.add("parameters", network.parameters().data(), network.parameter_count());
   for (int k = 0; k < kBatchCount; ++k) {
@@ -202,58 +228,58 @@ void write_torch_inputs(const std::string& directory, int n) {
       const std::string which = prefix + (sets == &batch.states ? "state." : "next.");
       binary.add(which + "offsets", sets->offsets().data(), sets->offsets().size());
       binary.add(which + "items", sets->items_data(),
-                 static_cast<std::size_t>(sets->item_count()) * static_cast<std::size_t>(kItemFeatures));
-      binary.add(which + "globals", sets->globals_data(), static_cast<std::size_t>(kBatchSize) * kGlobalFeatures);
+                 static_cast<std::size_t>(sets->item_count()) * static_cast<std::size_t>(config.item_features));
+      binary.add(which + "globals", sets->globals_data(), static_cast<std::size_t>(kBatchSize * config.global_features));
     }
     binary.add(prefix + "actions", batch.actions.data(), batch.actions.size());
     binary.add(prefix + "rewards", batch.rewards.data(), batch.rewards.size());
     binary.add(prefix + "discounts", batch.discounts.data(), batch.discounts.size());
   }
   // The losses of the first updates, for the Python side to reproduce before it is timed.
-  Trainer trainer(2);
-  std::string losses;
-  for (int k = 0; k < kCheckedSteps; ++k) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%.9g", trainer.step(batches[static_cast<std::size_t>(k)]).loss);
-    losses += std::string(k == 0 ? "" : ", ") + text;
-  }
-  std::string blocks;
+  Trainer trainer(2, config);
+  nlohmann::json losses = nlohmann::json::array();
+  for (int k = 0; k < kCheckedSteps; ++k) losses.push_back(trainer.step(batches[static_cast<std::size_t>(k)]).loss);
+  nlohmann::json blocks = nlohmann::json::array();
   for (const auto& block : network.parameter_blocks()) {
-    blocks += std::string(blocks.empty() ? "" : ",\n    ") + "{\"name\": \"" + block.name + "\", \"rows\": " +
-              std::to_string(block.rows) + ", \"cols\": " + std::to_string(block.cols) + ", \"offset\": " +
-              std::to_string(block.offset) + "}";
+    blocks.push_back({{"name", block.name}, {"rows", block.rows}, {"cols", block.cols}, {"offset", block.offset}});
   }
-  const nn::SetQConfig config = network.config();
   const learn::DoubleQConfig update;
   const nn::AdamConfig adam = adam_config();
-  const std::string stem = directory + "/ddqn_n" + std::to_string(n);
+  const nlohmann::json settings = {
+      {"network", bench_network.name}, {"architecture", std::string(nn::to_string(config.architecture))}, {"n", n},
+      {"batch_size", kBatchSize}, {"batch_count", kBatchCount}, {"item_features", config.item_features},
+      {"global_features", config.global_features}, {"encoder_width", config.encoder_width},
+      {"context_width", config.context_width}, {"scorer_width", config.scorer_width},
+      {"parameter_count", network.parameter_count()}, {"learning_rate", adam.learning_rate}, {"beta1", adam.beta1},
+      {"beta2", adam.beta2}, {"epsilon", adam.epsilon}, {"huber_delta", update.huber_delta},
+      {"max_gradient_norm", update.max_gradient_norm}, {"warmup_steps", kWarmupSteps}, {"repetitions", kRepetitions},
+      {"steps_per_repetition", steps_per_repetition(n)}, {"first_losses", losses}, {"blocks", blocks},
+      {"arrays", binary.manifest}};
+  const std::string stem = directory + "/ddqn_" + bench_network.name + "_n" + std::to_string(n);
   std::ofstream(stem + ".bin", std::ios::binary).write(binary.bytes.data(), static_cast<std::streamsize>(binary.bytes.size()));
   std::ofstream json(stem + ".json");
-  json << "{\n  \"n\": " << n << ", \"batch_size\": " << kBatchSize << ", \"batch_count\": " << kBatchCount
-       << ",\n  \"item_features\": " << config.item_features << ", \"global_features\": " << config.global_features
-       << ", \"encoder_width\": " << config.encoder_width << ", \"context_width\": " << config.context_width
-       << ", \"scorer_width\": " << config.scorer_width << ",\n  \"learning_rate\": " << adam.learning_rate
-       << ", \"beta1\": " << adam.beta1 << ", \"beta2\": " << adam.beta2 << ", \"epsilon\": " << adam.epsilon
-       << ", \"huber_delta\": " << update.huber_delta << ", \"max_gradient_norm\": " << update.max_gradient_norm
-       << ",\n  \"warmup_steps\": " << kWarmupSteps << ", \"repetitions\": " << kRepetitions
-       << ", \"steps_per_repetition\": " << steps_per_repetition(n) << ",\n  \"first_losses\": [" << losses
-       << "],\n  \"blocks\": [\n    " << blocks << "],\n  \"arrays\": [\n    " << binary.manifest << "]\n}\n";
+  json << settings.dump(2) << '\n';
   if (!json) throw std::runtime_error("cannot write " + stem + ".json");
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  const BenchNetwork networks[] = {shipped_network(), pooled_network()};
   for (int i = 1; i < argc; ++i) {
     if (std::strncmp(argv[i], "--write-torch-inputs=", 21) == 0) {
-      for (int n : {20, 100}) write_torch_inputs(argv[i] + 21, n);
+      for (const BenchNetwork& network : networks) {
+        for (int n : {20, 100}) write_torch_inputs(argv[i] + 21, network, n);
+      }
       return 0;
     }
   }
-  for (int n : {20, 100}) {
-    for (int workers : {2, 1}) register_update("BM_DdqnUpdate/pooled", nn::Architecture::pooled, n, workers);
+  for (const BenchNetwork& network : networks) {
+    for (int n : {20, 100}) {
+      for (int workers : {2, 1}) register_update(network, n, workers);
+    }
+    register_acting(network);
   }
-  register_update("BM_DdqnUpdate/attention", nn::Architecture::attention, 20, 2);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

@@ -113,3 +113,9 @@ if(UAVSIM_BUILD_PYTHON)
   set_tests_properties(python PROPERTIES TIMEOUT 300 ENVIRONMENT
     "UAVSIM_PYTHON_DIR=${PROJECT_BINARY_DIR}/python;UAVSIM_BINARY=$<TARGET_FILE:uavsim>;UAVSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
+
+# The set Q-network and its update against PyTorch as an independent implementation (needs bench_ddqn).
+if(UAVSIM_BUILD_BENCHMARKS)
+  add_test(NAME nn_torch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/nn_torch_test.sh $<TARGET_FILE:bench_ddqn>
+           ${PROJECT_SOURCE_DIR})
+endif()
