@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # docs/scaling.md is what uavsim gives: scripts/reproduce-scaling runs reduced (--quick: the first layout of
-# each placement at n = 10 and 20, 3 rounds) into a temporary directory with the shipped model, and
+# each placement at n = 10 and 20, one field of each size for 3 rounds) into a temporary directory with the shipped model, and
 # - the layouts it generates are the committed ones (docs/scaling/data/layouts), byte for byte;
 # - every row of its runs.csv (greedy, ddqn on two views and alone, ils, double-q, optimal on those
 #   layouts) is the committed row of docs/scaling/data/runs.csv for the same layout and policy: the returns,
@@ -49,6 +49,9 @@ EOF
 block=$(sed -n '/scaling:begin/,/scaling:end/p' "$work/results/scaling.md")
 grep -q "| ddqn (shipped model, 2 views) |" <<<"$block" || fail "the rerun's block has no ddqn row"
 grep -q "Against the floors" <<<"$block" || fail "the rerun's block checks no floor"
+for row in "| 50 | ddqn | 1 |" "| 50 | ils | 1 | 0.00%" "| 20 | double-q | 1 |" "| 20 | ddqn-single | 1 |"; do
+  grep -qF "$row" <<<"$block" || fail "the rerun's rounds table has no row '$row'"
+done
 for f in gap training; do
   [[ $(head -c 8 "$work/results/$f.png" | od -An -tx1 | tr -d ' \n') == 89504e470d0a1a0a ]] || fail "$f.png is not a PNG"
 done

@@ -1,11 +1,14 @@
 #!/usr/bin/python3
 """The measurements of docs/scaling.md from the runs that scripts/reproduce-scaling makes.
 
-    scaling.py data --work WORK --sizes 10,20,... --model models/ddqn.json --out docs/scaling
+    scaling.py data --work WORK --sizes 10,20,... --model models/ddqn.json --rounds 30 --out docs/scaling
         OUT/data/: runs.csv (every layout and policy: its discounted return, the reference's, the gap, the
         decision times), summary.csv (per size, placement and policy: the mean gap with its Student-t 95%
-        confidence interval, the median times), rounds.csv (the rounds mode's totals), training.csv (the
-        shipped model's learning curve, copied from next to the model)
+        confidence interval, the median times), rounds.csv (the rounds mode's totals, per field and
+        policy), rounds_summary.csv (per size and policy over the fields: the mission revenue's gap to ils),
+        training.csv (the shipped model's learning curve, copied from next to the model)
+    scaling.py sample --work WORK/samples/NAME --sizes 20,50,100 --out docs/scaling/data/samples/NAME
+        runs.csv and summary.csv as above, for another sample of held-out layouts
     scaling.py figures --results docs/scaling
         OUT/gap.png and .svg (gap against n), OUT/training.png and .svg (the model's learning curve)
     scaling.py render --results docs/scaling --doc docs/scaling.md [--check]
@@ -52,15 +55,15 @@ def mean_ci(values):
     return mean, stats.t.ppf(0.975, n - 1) * statistics.stdev(values) / math.sqrt(n)
 
 
-def data(args):
-    out = os.path.join(args.out, "data")
+def gap_tables(work, sizes, out):
+    """OUT/runs.csv and OUT/summary.csv from the sweeps WORK/nN, nN-reference and nN-single."""
     os.makedirs(out, exist_ok=True)
     rows = []
-    for n in [int(s) for s in args.sizes.split(",")]:
+    for n in [int(s) for s in sizes.split(",")]:
         by_layout = {}
         for sweep_name, rename in ((f"n{n}", {}), (f"n{n}-reference", {"ils": "reference"}),
                                    (f"n{n}-single", {"ddqn": "ddqn-single"})):
-            sweep = os.path.join(args.work, sweep_name)
+            sweep = os.path.join(work, sweep_name)
             if not os.path.exists(os.path.join(sweep, "runs.csv")):
                 continue
             for r in ur.read_csv(os.path.join(sweep, "runs.csv")):
@@ -100,6 +103,14 @@ def data(args):
                  ["nodes", "placement", "policy", "layouts", "mean_gap", "ci95_half_width", "median_decision_s",
                   "median_first_decision_s", "reference"], summary)
 
+
+def data(args):
+    out = os.path.join(args.out, "data")
+    gap_tables(args.work, args.sizes, out)
+
+    # The rounds mode: one mission per field (WORK/rounds-N holds every field of N nodes, rounds-N-single
+    # the network alone), and per size and policy the mean over the fields of its mission revenue's gap to
+    # ils's on the same field, with the means of the mission's totals.
     rounds = []
     for n in (50, 20):
         for sweep_name, rename in ((f"rounds-{n}", {}), (f"rounds-{n}-single", {"ddqn": "ddqn-single"})):
@@ -109,11 +120,30 @@ def data(args):
             for r in ur.read_csv(os.path.join(sweep, "runs.csv")):
                 run = ur.policy_run(ur.read_summary(os.path.join(sweep, r["run_dir"])), r["policy"])
                 t = run["mission_totals"]
-                rounds.append([n, rename.get(r["policy"], r["policy"]), len(run["rounds"]), t["revenue"], t["energy_j"],
-                               t["served"], t["failures"], t["lost_bytes"], t["mean_age_of_information_s"]])
+                field = int(os.path.basename(r["scenario"])[:-4].split("-")[-1])  # rounds-N-SEED.ini
+                rounds.append([n, field, rename.get(r["policy"], r["policy"]), len(run["rounds"]), t["revenue"],
+                               t["energy_j"], t["served"], t["failures"], t["lost_bytes"],
+                               t["mean_age_of_information_s"]])
+    rounds.sort(key=lambda r: (-r[0], r[1], POLICIES.index(r[2])))
     ur.write_csv(os.path.join(out, "rounds.csv"),
-                 ["nodes", "policy", "rounds", "revenue", "energy_j", "served", "failures", "lost_bytes",
+                 ["nodes", "field", "policy", "rounds", "revenue", "energy_j", "served", "failures", "lost_bytes",
                   "mean_age_of_information_s"], rounds)
+    ils_revenue = {(r[0], r[1]): r[4] for r in rounds if r[2] == "ils"}
+    greedy_revenue = {(r[0], r[1]): r[4] for r in rounds if r[2] == "greedy"}
+    rounds_summary = []
+    for n in sorted({r[0] for r in rounds}, reverse=True):
+        for policy in POLICIES:
+            chosen = [r for r in rounds if r[0] == n and r[2] == policy and (n, r[1]) in ils_revenue]
+            if not chosen:
+                continue
+            gap, half = mean_ci([(ils_revenue[(n, r[1])] - r[4]) / abs(ils_revenue[(n, r[1])]) for r in chosen])
+            above_greedy = sum(1 for r in chosen if r[4] > greedy_revenue.get((n, r[1]), math.inf))
+            rounds_summary.append([n, policy, len(chosen), args.rounds, gap, half, above_greedy]
+                                  + [statistics.fmean(float(r[k]) for r in chosen) for k in range(3, 10)])
+    ur.write_csv(os.path.join(out, "rounds_summary.csv"),
+                 ["nodes", "policy", "fields", "mission_rounds", "mean_gap_to_ils", "ci95_half_width", "fields_above_greedy",
+                  "mean_rounds", "mean_revenue", "mean_energy_j", "mean_served", "mean_failures", "mean_lost_bytes",
+                  "mean_age_of_information_s"], rounds_summary)
 
     curve = os.path.splitext(args.model)[0] + "-training.csv"
     if os.path.exists(curve):
@@ -197,8 +227,8 @@ def render(args):
     sizes = sorted({int(r["nodes"]) for r in summary})
     per_size = {int(r["nodes"]): int(r["layouts"]) for r in summary if r["placement"] == "all"}
 
-    def stat(n, placement, policy):
-        for r in summary:
+    def stat(n, placement, policy, table=summary):
+        for r in table:
             if int(r["nodes"]) == n and r["placement"] == placement and r["policy"] == policy:
                 return float(r["mean_gap"]), float(r["ci95_half_width"]), r
         return None
@@ -246,13 +276,13 @@ def render(args):
         t = float(stat(100, "all", "ils")[2]["median_first_decision_s"])
         worst = max(float(r["first_decision_s"]) for r in rows if int(r["nodes"]) == 100 and r["policy"] == "ils")
         lines.append(f"- ils, a 100-node plan: median {t:.3g} s, slowest {worst:.3g} s (floor 1 s): {verdict(worst <= 1.0)}.")
-    def ddqn_floors(policy):
+    def ddqn_floors(policy, table=summary):
         """(n, mean gap, floor, greedy's gap or None where the floor is 2.5%) of the ddqn floors on `policy`'s runs."""
-        checked = [(20, stat(20, "all", policy)[0], 0.025, None)] if stat(20, "all", policy) else []
+        checked = [(20, stat(20, "all", policy, table)[0], 0.025, None)] if stat(20, "all", policy, table) else []
         for n in (50, 100):
-            if stat(n, "all", policy) and stat(n, "all", "greedy"):
-                g = stat(n, "all", "greedy")[0]
-                checked.append((n, stat(n, "all", policy)[0], g / 2, g))
+            if stat(n, "all", policy, table) and stat(n, "all", "greedy", table):
+                g = stat(n, "all", "greedy", table)[0]
+                checked.append((n, stat(n, "all", policy, table)[0], g / 2, g))
         return checked
     for n, d, floor, g in ddqn_floors("ddqn"):
         if g is None:
@@ -268,19 +298,62 @@ def render(args):
     if single:
         lines.append("- The same network alone (symmetry = none, one view per decision): " + ", ".join(single) + ".")
 
-    rounds = ur.read_csv(os.path.join(out, "data", "rounds.csv"))
+    # The other samples: the same floors on layouts from other seeds.
+    samples_dir = os.path.join(out, "data", "samples")
+    samples = sorted(os.listdir(samples_dir)) if os.path.isdir(samples_dir) else []
+    if samples:
+        tables = {name: ur.read_csv(os.path.join(samples_dir, name, "summary.csv")) for name in samples}
+        seeds = {name: ur.read_csv(os.path.join(samples_dir, name, "runs.csv")) for name in samples}
+        sample_sizes = sorted({int(r["nodes"]) for t in tables.values() for r in t})
+        described = []
+        for name in samples:
+            counts = {int(r["nodes"]): r["layouts"] for r in tables[name] if r["placement"] == "all"}
+            first, last = min(int(r["seed"]) for r in seeds[name]), max(int(r["seed"]) for r in seeds[name])
+            described.append(f"{name}: seeds {first} to {last}, " + ", ".join(f"{counts[n]} at n = {n}" for n in sample_sizes))
+        lines += ["", f"Other samples of held-out layouts, generated in the same way from other seeds, half on the "
+                  f"cell centres ({'; '.join(described)}); the same references; mean gap and 95% interval:", "",
+                  "| sample | policy | " + " | ".join(f"n = {n}" for n in sample_sizes) + " |",
+                  "|---|---|" + "---|" * len(sample_sizes)]
+        for name in samples:
+            for policy in ("greedy", "ddqn", "ddqn-single", "ils"):
+                cells = []
+                for n in sample_sizes:
+                    v = stat(n, "all", policy, tables[name])
+                    cells.append("—" if v is None else f"{percent(v[0])} ± {percent(v[1])}")
+                lines.append(f"| {name} | {LABELS[policy]} | " + " | ".join(cells) + " |")
+        lines += ["", "The ddqn floors on these samples:", ""]
+        for name in samples:
+            for policy in ("ddqn", "ddqn-single"):
+                checked = [f"{percent(d)} at n = {n} (floor {'2.5%' if g is None else percent(floor)}: {verdict(d <= floor)})"
+                           for n, d, floor, g in ddqn_floors(policy, tables[name])]
+                lines.append(f"- {name}, {LABELS[policy]}: " + ", ".join(checked) + ".")
+
+    rounds = ur.read_csv(os.path.join(out, "data", "rounds_summary.csv"))
     if rounds:
-        lines += ["", "The rounds mode (nodes drain, so each round has the priorities the nodes last reported; 20 kB to "
-                  "upload a visit, sensing at 200 bit/s): ddqn serves every round with the shipped model, no retraining "
-                  "(ddqn-single: the network alone, symmetry = none); "
-                  "ils plans each round anew; double-q, where its table fits (20 nodes), is trained on the layout and "
-                  "retrained for 2000 episodes from each round's state.", "",
-                  "| nodes | policy | rounds | total revenue | energy (kJ) | served | failed visits | lost (kB) | mean AoI (s) |",
-                  "|---|---|---|---|---|---|---|---|---|"]
+        fields = " or ".join(sorted({r["fields"] for r in rounds}))
+        missions = " or ".join(sorted({r["mission_rounds"] for r in rounds}))
+        lines += ["", f"The rounds mode, on {fields} generated field{'' if fields == '1' else 's'} per size (generator "
+                  f"seeds 100 on), a mission of {missions} rounds on each (it ends sooner when every node is dead or "
+                  "given up): nodes drain, so each round has the priorities the nodes last reported; "
+                  "20 kB to upload a visit, sensing at 200 bit/s, 2 kJ node batteries. ddqn serves every round with "
+                  "the shipped model, no retraining (ddqn-single: the network alone, symmetry = none); ils plans "
+                  "each round anew; double-q, where its table fits (20 nodes), is trained on the field and retrained "
+                  "for 2000 episodes from each round's state. The gap is that of the mission's total revenue to "
+                  "ils's on the same field (mean and 95% interval over the fields; negative: above ils), with the "
+                  "fields where the policy earned more than greedy, and the means over the fields of the mission's "
+                  "totals.", "",
+                  "| nodes | policy | fields | gap to ils | above greedy | rounds | total revenue | energy (kJ) | served "
+                  "| failed visits | lost (kB) | mean AoI (s) |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|---|"]
         for r in rounds:
-            lines.append(f"| {r['nodes']} | {r['policy']} | {r['rounds']} | {float(r['revenue']):.1f} | "
-                         f"{float(r['energy_j']) / 1000:.1f} | {r['served']} | {r['failures']} | "
-                         f"{float(r['lost_bytes']) / 1000:.1f} | {float(r['mean_age_of_information_s']):.1f} |")
+            half = float(r["ci95_half_width"])
+            gap = percent(float(r["mean_gap_to_ils"])) + ("" if math.isnan(half) else f" ± {percent(half)}")
+            above = "—" if r["policy"] in ("greedy", "ils") else f"{r['fields_above_greedy']} of {r['fields']}"
+            lines.append(f"| {r['nodes']} | {r['policy']} | {r['fields']} | {gap} | {above} | "
+                         f"{float(r['mean_rounds']):.1f} | {float(r['mean_revenue']):.4g} | "
+                         f"{float(r['mean_energy_j']) / 1000:.1f} | {float(r['mean_served']):.1f} | "
+                         f"{float(r['mean_failures']):.1f} | {float(r['mean_lost_bytes']) / 1000:.1f} | "
+                         f"{float(r['mean_age_of_information_s']):.1f} |")
 
     lines += ["", f"The shipped model: {model.get('parameter_count')} parameters ({model.get('architecture')}), trained on "
               f"{model.get('nodes')} nodes ({model.get('placement')} placement) for {model.get('steps_done')} steps "
@@ -307,7 +380,12 @@ def main():
     d.add_argument("--work", required=True)
     d.add_argument("--sizes", required=True)
     d.add_argument("--model", required=True)
+    d.add_argument("--rounds", type=int, required=True, help="the rounds mode's mission.rounds")
     d.add_argument("--out", required=True)
+    sp = sub.add_parser("sample")
+    sp.add_argument("--work", required=True)
+    sp.add_argument("--sizes", required=True)
+    sp.add_argument("--out", required=True)
     f = sub.add_parser("figures")
     f.add_argument("--results", required=True)
     r = sub.add_parser("render")
@@ -315,7 +393,8 @@ def main():
     r.add_argument("--doc", required=True)
     r.add_argument("--check", action="store_true")
     args = parser.parse_args()
-    {"data": data, "figures": figures, "render": render}[args.command](args)
+    {"data": data, "sample": lambda a: gap_tables(a.work, a.sizes, a.out), "figures": figures,
+     "render": render}[args.command](args)
 
 
 if __name__ == "__main__":
