@@ -66,7 +66,8 @@ template <typename Scalar>
 SetBatch<Scalar> random_batch(const SetQConfig& config, const std::vector<int>& sizes, Rng& rng) {
   SetBatch<Scalar> batch(config.item_features, config.global_features);
   for (int m : sizes) {
-    batch.add_set(random_items<Scalar>(m, config.item_features, rng), random_vector<Scalar>(config.global_features, rng));
+    const auto items = random_items<Scalar>(m, config.item_features, rng);  // before the globals, on any compiler
+    batch.add_set(items, random_vector<Scalar>(config.global_features, rng));
   }
   return batch;
 }
@@ -454,10 +455,15 @@ learn::TransitionBatch<Scalar> random_transitions(const SetQConfig& config, int 
   for (int b = 0; b < size; ++b) {
     const int m = 1 + static_cast<int>(rng.below(static_cast<std::uint32_t>(max_items)));
     const int next = b % 7 == 3 ? 0 : m - 1 + static_cast<int>(rng.below(2));  // some terminal, empty s'
-    batch.add(random_items<Scalar>(m, config.item_features, rng), random_vector<Scalar>(config.global_features, rng),
-              static_cast<int>(rng.below(static_cast<std::uint32_t>(m))), static_cast<Scalar>(rng.uniform01() - 0.5),
-              next == 0 ? Scalar(0) : Scalar(0.9), random_items<Scalar>(next, config.item_features, rng),
-              random_vector<Scalar>(config.global_features, rng));
+    // One draw after another: the order of a call's arguments is unspecified, and the batch should be the
+    // same whatever the compiler.
+    const auto items = random_items<Scalar>(m, config.item_features, rng);
+    const auto globals = random_vector<Scalar>(config.global_features, rng);
+    const int action = static_cast<int>(rng.below(static_cast<std::uint32_t>(m)));
+    const auto reward = static_cast<Scalar>(rng.uniform01() - 0.5);
+    const auto next_items = random_items<Scalar>(next, config.item_features, rng);
+    const auto next_globals = random_vector<Scalar>(config.global_features, rng);
+    batch.add(items, globals, action, reward, next == 0 ? Scalar(0) : Scalar(0.9), next_items, next_globals);
   }
   return batch;
 }
