@@ -39,7 +39,8 @@ def main():
     results = pathlib.Path(sys.argv[1])
     training, acting = cpp_runs(results)
     torch_runs = [json.loads(line) for line in (results / "ddqn_torch.jsonl").read_text().splitlines() if line.strip()]
-    lines = ["| network | n | C++ 2 workers (steps/s) | C++ 1 worker | PyTorch best (steps/s) | its configuration | ratio |",
+    lines = ["| network | n | C++ 2 workers (steps/s) | C++ 1 worker | PyTorch best (steps/s) | its configuration "
+             "| ratio |",
              "|---|---|---|---|---|---|---|"]
     comparisons = {}
     for network, _ in NETWORKS:

@@ -111,8 +111,8 @@ def batches(settings, arrays):
 
 
 def build(settings, arrays):
-    online = SetQNetwork(settings["architecture"], settings["item_features"], settings["global_features"], settings["encoder_width"],
-                         settings["context_width"], settings["scorer_width"])
+    online = SetQNetwork(settings["architecture"], settings["item_features"], settings["global_features"],
+                         settings["encoder_width"], settings["context_width"], settings["scorer_width"])
     parameters = arrays["parameters"]
     state = {}
     for block in settings["blocks"]:

@@ -141,7 +141,8 @@ def data(args):
             rounds_summary.append([n, policy, len(chosen), args.rounds, gap, half, above_greedy]
                                   + [statistics.fmean(float(r[k]) for r in chosen) for k in range(3, 10)])
     ur.write_csv(os.path.join(out, "rounds_summary.csv"),
-                 ["nodes", "policy", "fields", "mission_rounds", "mean_gap_to_ils", "ci95_half_width", "fields_above_greedy",
+                 ["nodes", "policy", "fields", "mission_rounds", "mean_gap_to_ils", "ci95_half_width",
+                  "fields_above_greedy",
                   "mean_rounds", "mean_revenue", "mean_energy_j", "mean_served", "mean_failures", "mean_lost_bytes",
                   "mean_age_of_information_s"], rounds_summary)
 
