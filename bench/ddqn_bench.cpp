@@ -32,6 +32,7 @@
 #include "uavsim/learn/double_q_update.hpp"
 #include "uavsim/nn/optim.hpp"
 #include "uavsim/nn/set_q_network.hpp"
+#include "uavsim/policy/ddqn/features.hpp"
 
 namespace {
 
@@ -54,8 +55,8 @@ struct BenchNetwork {
 
 BenchNetwork shipped_network() {
   nn::SetQConfig config;
-  config.item_features = 12;
-  config.global_features = 6;
+  config.item_features = DdqnFeatures::kNodeFeatures;
+  config.global_features = DdqnFeatures::kStateFeatures;
   config.encoder_width = config.context_width = config.scorer_width = 32;
   config.architecture = nn::Architecture::attention;
   return {"shipped", config};

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # docs/scaling.md is what uavsim gives: scripts/reproduce-scaling runs reduced (--quick: the first layout of
-# each placement at n = 10 and 20, one field of each size for 3 rounds) into a temporary directory with the shipped model, and
+# each placement at n = 10 and 20, one field of each size for 3 rounds) into a temporary directory with the
+# shipped model, and
 # - the layouts it generates are the committed ones (docs/scaling/data/layouts), byte for byte;
 # - every row of its runs.csv (greedy, ddqn on two views and alone, ils, double-q, optimal on those
 #   layouts) is the committed row of docs/scaling/data/runs.csv for the same layout and policy: the returns,

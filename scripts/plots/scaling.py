@@ -349,7 +349,7 @@ def render(args):
         for r in rounds:
             half = float(r["ci95_half_width"])
             gap = percent(float(r["mean_gap_to_ils"])) + ("" if math.isnan(half) else f" ± {percent(half)}")
-            above = "—" if r["policy"] in ("greedy", "ils") else f"{r['fields_above_greedy']} of {r['fields']}"
+            above = "—" if r["policy"] == "greedy" else f"{r['fields_above_greedy']} of {r['fields']}"
             lines.append(f"| {r['nodes']} | {r['policy']} | {r['fields']} | {gap} | {above} | "
                          f"{float(r['mean_rounds']):.1f} | {float(r['mean_revenue']):.4g} | "
                          f"{float(r['mean_energy_j']) / 1000:.1f} | {float(r['mean_served']):.1f} | "
