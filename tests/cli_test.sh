@@ -337,6 +337,9 @@ train_bad "ddqn.batch = '0': must be in 1..65536" --nodes=5-8 --ddqn.batch=0 --m
 train_bad "ddqn.replay_capacity = '8': must hold at least a batch" --nodes=5-8 --ddqn.replay_capacity=8 --model-out="$work/bad.json"
 train_bad "unrecognised option '--uav.wings=4'" --nodes=5-8 --uav.wings=4 --model-out="$work/bad.json"
 train_bad "--placement=grid: must be mixed, cells or uniform" --nodes=5-8 --placement=grid --model-out="$work/bad.json"
+train_bad "--same-priority-share=2: must be in 0..1" --nodes=5-8 --same-priority-share=2 --model-out="$work/bad.json"
+train_bad "--same-priority-share=x: not a number" --nodes=5-8 --same-priority-share=x --model-out="$work/bad.json"
+train_bad "--data-bytes=3-1: must be LOW-HIGH with 0 <= LOW <= HIGH" --nodes=5-8 --data-bytes=3-1 --model-out="$work/bad.json"
 
 for run in a b; do
   "$uavsim" train "${tiny[@]}" --seed=3 --model-out="$work/m-$run.json" --output="$work/train-$run" 2>/dev/null ||
@@ -368,6 +371,20 @@ def network(path):
 best_step = next(int(r["step"]) for r in rows if float(r["validation_gap"]) == best)
 assert network(sys.argv[1] + "/checkpoints/step-%07d.json" % best_step) == model["parameters"]
 assert network(sys.argv[1] + "/checkpoints/step-%07d.json" % steps[-1]) == network(sys.argv[1] + "/checkpoints/last.json")
+PY
+# Layouts like the rounds mode's (one priority for all on a share of them, each node's own upload): another
+# training, which the model file reports; a share of 0 and no data range are the default layouts.
+"$uavsim" train "${tiny[@]}" --seed=3 --same-priority-share=0.5 --data-bytes=0-2000 --radio.rate_bps=8000 \
+  --model-out="$work/m-mission.json" 2>/dev/null || fail "train with mission layouts exited $?"
+"$uavsim" train "${tiny[@]}" --seed=3 --same-priority-share=0 --model-out="$work/m-share0.json" 2>/dev/null ||
+  fail "train with a share of 0 exited $?"
+/usr/bin/python3 - "$work/m-mission.json" "$work/m-a.json" "$work/m-share0.json" <<'PY' || fail "train's mission layouts"
+import json, sys
+mission, plain, share0 = (json.load(open(p)) for p in sys.argv[1:4])
+assert mission["training"]["same_priority_share"] == "0.5" and mission["training"]["data_bytes"] == "0-2000", mission
+assert "same_priority_share" not in plain["training"] and "data_bytes" not in plain["training"], plain["training"]
+assert mission["parameters"] != plain["parameters"]  # other layouts, another network
+assert share0["parameters"] == plain["parameters"]  # the same layouts, the same network
 PY
 # --ddqn.keep=last writes the network at the end instead: the same training (the same seed), so the same
 # network as train-a's last checkpoint, and the last row's validation gap.

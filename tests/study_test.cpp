@@ -358,6 +358,81 @@ TEST(Generator, UniformPlacementAnywhereInTheField) {
   }
 }
 
+TEST(Generator, SamePriorityAndDrawnDataLeaveThePositionsAlone) {
+  GeneratorSpec plain;
+  plain.nodes = 40;
+  plain.cells_x = plain.cells_y = cells_per_side_for(40);
+  plain.seed = 7;
+  GeneratorSpec mission = plain;
+  mission.same_priority_share = 1.0;
+  mission.min_priority = 2;
+  mission.max_priority = 4;
+  set_data_bytes(mission, "1000-3000");
+  const std::vector<NodeSpec> a = generate_nodes(plain);
+  const std::vector<NodeSpec> b = generate_nodes(mission);
+  ASSERT_EQ(a.size(), b.size());
+  std::set<int> priorities;
+  std::set<double> data;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].position_m.x(), b[i].position_m.x());  // the same seed's positions
+    EXPECT_EQ(a[i].position_m.y(), b[i].position_m.y());
+    EXPECT_TRUE(a[i].overrides.empty());
+    priorities.insert(b[i].priority);
+    const double bytes = b[i].overrides.at("data_bytes");
+    EXPECT_GE(bytes, 1000.0);
+    EXPECT_LE(bytes, 3000.0);
+    EXPECT_EQ(bytes, std::floor(bytes));  // whole bytes
+    data.insert(bytes);
+  }
+  ASSERT_EQ(priorities.size(), 1u);  // one priority for all, from 2..4
+  EXPECT_GE(*priorities.begin(), 2);
+  EXPECT_GT(data.size(), 30u);  // drawn per node, not one value
+  // The scenario file carries each node's data as its own key, and the decision problem uploads it.
+  mission.keys = {"radio.rate_bps=8000"};
+  std::istringstream in(generate_scenario(mission));
+  const Scenario scenario = read_scenario(in, "generated");
+  ASSERT_EQ(scenario.nodes.size(), b.size());
+  const DecisionProblem problem(problem_config(scenario));
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const double bytes = b[i].overrides.at("data_bytes");
+    EXPECT_EQ(node_params(scenario, static_cast<int>(i)).data.initial_bytes, bytes);
+    EXPECT_EQ(scenario.nodes[i].priority, b[i].priority);
+    const NodeService& service = problem.config().nodes[i].service;
+    EXPECT_EQ(service.initial_bytes, bytes);
+    EXPECT_DOUBLE_EQ(service.upload_time_s(service.initial_bytes), bytes * 8.0 / 8000.0);  // by hand: 8 bit a byte
+  }
+  // A share of the layouts: about that many of 400 seeds have one priority, the others their own (40 draws
+  // from 1..4 are all one with chance 4^-39).
+  int same = 0;
+  for (std::uint64_t seed = 1; seed <= 400; ++seed) {
+    GeneratorSpec some = plain;
+    some.seed = seed;
+    some.same_priority_share = 0.25;
+    std::set<int> drawn;
+    for (const NodeSpec& node : generate_nodes(some)) drawn.insert(node.priority);
+    same += drawn.size() == 1;
+  }
+  EXPECT_GT(same, 70);  // binomial(400, 0.25): mean 100, sd 8.7
+  EXPECT_LT(same, 130);
+  EXPECT_EQ(error_of([] {
+              GeneratorSpec s;
+              s.same_priority_share = 1.5;
+              generate_scenario(s);
+            }),
+            "--same-priority-share=1.5: must be in 0..1");
+  EXPECT_EQ(error_of([] {
+              GeneratorSpec s;
+              set_data_bytes(s, "9-3");
+              generate_scenario(s);
+            }),
+            "--data-bytes=9-3: must be LOW-HIGH with 0 <= LOW <= HIGH <= 1e15");
+  EXPECT_EQ(error_of([] {
+              GeneratorSpec s;
+              set_data_bytes(s, "1e3-x");
+            }),
+            "--data-bytes=1e3-x: expected LOW-HIGH or one number");
+}
+
 TEST(Generator, ThePapersDensityScalesToAThousandNodes) {
   EXPECT_EQ(cells_per_side_for(6), 6);      // the paper's 6 nodes on 6 x 6
   EXPECT_EQ(cells_per_side_for(20), 11);    // 120 cells: 11^2 = 121

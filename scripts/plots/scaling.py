@@ -39,6 +39,8 @@ END = "<!-- scaling:end -->"
 # mirror in x = y, [ddqn] symmetry = mirror); ddqn-single is the same network alone (symmetry =
 # none), from a sweep of its own (WORK/nN-single).
 POLICIES = ["greedy", "double-q", "ddqn", "ddqn-single", "ils", "optimal"]
+# The rounds fields' settings that rounds_summary.csv carries from their scenario files, for the page's text.
+ROUNDS_FIELD_KEYS = ["nodes.data_bytes", "nodes.generation_bps", "nodes.battery_j", "mission.round_interval_s"]
 LABELS = {"greedy": "greedy", "double-q": "double-q (8000 episodes on the layout)",
           "ddqn": "ddqn (shipped model, 2 views)", "ddqn-single": "ddqn, the network alone (1 view)", "ils": "ils",
           "optimal": "optimal"}
@@ -53,6 +55,20 @@ def mean_ci(values):
     if n < 2:
         return mean, math.nan
     return mean, stats.t.ppf(0.975, n - 1) * statistics.stdev(values) / math.sqrt(n)
+
+
+def scenario_keys(path):
+    """A scenario file's "section.key" -> value text (top-level keys bare; node lines and comments left out)."""
+    keys, section = {}, ""
+    for line in open(path):
+        line = line.split("#", 1)[0].strip()
+        if line.startswith("[") and line.endswith("]"):
+            section = line[1:-1].strip() + "."
+        elif "=" in line:
+            key, value = (part.strip() for part in line.split("=", 1))
+            if key != "node":
+                keys[section + key] = value
+    return keys
 
 
 def gap_tables(work, sizes, out):
@@ -112,6 +128,7 @@ def data(args):
     # the network alone), and per size and policy the mean over the fields of its mission revenue's gap to
     # ils's on the same field, with the means of the mission's totals.
     rounds = []
+    settings = {}  # nodes -> the fields' settings, read from their scenario files
     for n in (50, 20):
         for sweep_name, rename in ((f"rounds-{n}", {}), (f"rounds-{n}-single", {"ddqn": "ddqn-single"})):
             sweep = os.path.join(args.work, sweep_name)
@@ -124,6 +141,10 @@ def data(args):
                 rounds.append([n, field, rename.get(r["policy"], r["policy"]), len(run["rounds"]), t["revenue"],
                                t["energy_j"], t["served"], t["failures"], t["lost_bytes"],
                                t["mean_age_of_information_s"]])
+                keys = scenario_keys(os.path.join(out, "layouts", os.path.basename(r["scenario"])))
+                field_settings = tuple(keys[k] for k in ROUNDS_FIELD_KEYS)
+                if settings.setdefault(n, field_settings) != field_settings:
+                    sys.exit(f"scaling.py: {r['scenario']}: its settings differ from the other {n}-node fields'")
     rounds.sort(key=lambda r: (-r[0], r[1], POLICIES.index(r[2])))
     ur.write_csv(os.path.join(out, "rounds.csv"),
                  ["nodes", "field", "policy", "rounds", "revenue", "energy_j", "served", "failures", "lost_bytes",
@@ -132,16 +153,24 @@ def data(args):
     greedy_revenue = {(r[0], r[1]): r[4] for r in rounds if r[2] == "greedy"}
     rounds_summary = []
     for n in sorted({r[0] for r in rounds}, reverse=True):
+        fields = sorted({r[1] for r in rounds if r[0] == n})
         for policy in POLICIES:
             chosen = [r for r in rounds if r[0] == n and r[2] == policy and (n, r[1]) in ils_revenue]
             if not chosen:
                 continue
             gap, half = mean_ci([(ils_revenue[(n, r[1])] - r[4]) / abs(ils_revenue[(n, r[1])]) for r in chosen])
+            # What the policy earned above greedy on the same field, in parts of ils's revenue: paired by field.
+            paired = [(r[4] - greedy_revenue[(n, r[1])]) / abs(ils_revenue[(n, r[1])])
+                      for r in chosen if (n, r[1]) in greedy_revenue]
+            gain, gain_half = mean_ci(paired) if paired else (math.nan, math.nan)
             above_greedy = sum(1 for r in chosen if r[4] > greedy_revenue.get((n, r[1]), math.inf))
-            rounds_summary.append([n, policy, len(chosen), args.rounds, gap, half, above_greedy]
+            rounds_summary.append([n, policy, len(chosen), args.rounds, f"{fields[0]}-{fields[-1]}", *settings[n],
+                                   gap, half, gain, gain_half, above_greedy]
                                   + [statistics.fmean(float(r[k]) for r in chosen) for k in range(3, 10)])
     ur.write_csv(os.path.join(out, "rounds_summary.csv"),
-                 ["nodes", "policy", "fields", "mission_rounds", "mean_gap_to_ils", "ci95_half_width",
+                 ["nodes", "policy", "fields", "mission_rounds", "field_seeds",
+                  *(k.replace(".", "_") for k in ROUNDS_FIELD_KEYS),
+                  "mean_gap_to_ils", "ci95_half_width", "mean_gain_over_greedy", "gain_ci95_half_width",
                   "fields_above_greedy",
                   "mean_rounds", "mean_revenue", "mean_energy_j", "mean_served", "mean_failures", "mean_lost_bytes",
                   "mean_age_of_information_s"], rounds_summary)
@@ -333,23 +362,33 @@ def render(args):
     if rounds:
         fields = " or ".join(sorted({r["fields"] for r in rounds}))
         missions = " or ".join(sorted({r["mission_rounds"] for r in rounds}))
+        seeds = " or ".join(sorted({r["field_seeds"].replace("-", " to ") for r in rounds}))
+        setting = {k: " or ".join(sorted({r[k.replace(".", "_")] for r in rounds})) for k in ROUNDS_FIELD_KEYS}
+        kilo = {k: " or ".join(sorted({f"{float(r[k.replace('.', '_')]) / 1000:g}" for r in rounds}))
+                for k in ("nodes.data_bytes", "nodes.battery_j")}
         lines += ["", f"The rounds mode, on {fields} generated field{'' if fields == '1' else 's'} per size (generator "
-                  f"seeds 100 on), a mission of {missions} rounds on each (it ends sooner when every node is dead or "
-                  "given up): nodes drain, so each round has the priorities the nodes last reported; "
-                  "20 kB to upload a visit, sensing at 200 bit/s, 2 kJ node batteries. ddqn serves every round with "
+                  f"seeds {seeds}), a mission of {missions} rounds on each, {setting['mission.round_interval_s']} s "
+                  "apart (it ends sooner when every node is dead or given up): nodes drain, so each round has the "
+                  f"priorities the nodes last reported; {kilo['nodes.data_bytes']} kB to upload at the start, sensing "
+                  f"at {setting['nodes.generation_bps']} bit/s, {kilo['nodes.battery_j']} kJ node batteries. ddqn "
+                  "serves every round with "
                   "the shipped model, no retraining (ddqn-single: the network alone, symmetry = none); ils plans "
                   "each round anew; double-q, where its table fits (20 nodes), is trained on the field and retrained "
                   "for 2000 episodes from each round's state. The gap is that of the mission's total revenue to "
-                  "ils's on the same field (mean and 95% interval over the fields; negative: above ils), with the "
-                  "fields where the policy earned more than greedy, and the means over the fields of the mission's "
-                  "totals.", "",
+                  "ils's on the same field (mean and 95% interval over the fields; negative: above ils); \"above "
+                  "greedy\" counts the fields where the policy earned more than greedy, and gives what it earned above "
+                  "greedy on the same field, in points of ils's revenue (paired by field: mean and 95% interval). "
+                  "Then the means over the fields of the mission's totals.", "",
                   "| nodes | policy | fields | gap to ils | above greedy | rounds | total revenue | energy (kJ) | served "
                   "| failed visits | lost (kB) | mean AoI (s) |",
                   "|---|---|---|---|---|---|---|---|---|---|---|---|"]
         for r in rounds:
             half = float(r["ci95_half_width"])
             gap = percent(float(r["mean_gap_to_ils"])) + ("" if math.isnan(half) else f" ± {percent(half)}")
-            above = "—" if r["policy"] == "greedy" else f"{r['fields_above_greedy']} of {r['fields']}"
+            gain_half = float(r["gain_ci95_half_width"])
+            gain = f"{100 * float(r['mean_gain_over_greedy']):+.1f}" + (
+                "" if math.isnan(gain_half) else f" ± {100 * gain_half:.1f}")
+            above = "—" if r["policy"] == "greedy" else f"{r['fields_above_greedy']} of {r['fields']}, {gain}"
             lines.append(f"| {r['nodes']} | {r['policy']} | {r['fields']} | {gap} | {above} | "
                          f"{float(r['mean_rounds']):.1f} | {float(r['mean_revenue']):.4g} | "
                          f"{float(r['mean_energy_j']) / 1000:.1f} | {float(r['mean_served']):.1f} | "

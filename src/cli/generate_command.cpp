@@ -18,9 +18,11 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: uavsim generate [--nodes=N] [--cells=C|CXxCY|auto] [--cell-size-m=M] [--placement=cells|uniform]\n"
-    "                       [--priorities=LOW-HIGH] [--seed=S] [--name=NAME] [--output=FILE] [--key=value ...]\n\n"
+    "                       [--priorities=LOW-HIGH] [--same-priority] [--data-bytes=LOW-HIGH] [--seed=S]\n"
+    "                       [--name=NAME] [--output=FILE] [--key=value ...]\n\n"
     "Writes a random scenario: N nodes on distinct cells of a grid of CX x CY cells of M metres (at the cell\n"
-    "centres; --placement=uniform: anywhere in the grid's field), priorities drawn uniformly from LOW..HIGH,\n"
+    "centres; --placement=uniform: anywhere in the grid's field), priorities drawn uniformly from LOW..HIGH\n"
+    "(--same-priority: one drawn for them all), each node's data to upload drawn uniformly from --data-bytes,\n"
     "the UAV at the grid's corner (0, 0). --cells=auto is the paper's density, 6 cells a node: a square of\n"
     "ceil(sqrt(6 N)) cells a side (78 for 1000 nodes). Any other\n"
     "--key=value is a scenario key written into the file (--revenue.w1=300, --policy=greedy,double-q). The same\n"
@@ -33,6 +35,8 @@ po::options_description generate_options() {
       "placement", po::value<std::string>(), "cells or uniform: nodes on cell centres or anywhere in the field [cells]")(
       "cell-size-m", po::value<std::string>(), "M: cell side in metres [50]")(
       "priorities", po::value<std::string>(), "LOW-HIGH or P: the priorities drawn [1-4]")(
+      "same-priority", "one priority for every node, drawn from LOW..HIGH")(
+      "data-bytes", po::value<std::string>(), "LOW-HIGH: each node's data drawn uniformly [nodes.data_bytes]")(
       "seed", po::value<std::string>(), "S: the layout's seed, also the scenario's seed [1]")(
       "name", po::value<std::string>(), "NAME: the scenario's name [random-N-seed-S]")(
       "output", po::value<std::string>(), "FILE: where to write it (atomically) [stdout]")("help", "this help");
@@ -90,12 +94,9 @@ GeneratorSpec parse(const std::vector<std::string>& args, std::string& output) {
       throw InputError("--cell-size-m=" + text + ": not a number");
     }
   }
-  if (vm.count("priorities")) {
-    const std::string text = vm["priorities"].as<std::string>();
-    const auto dash = text.find('-');
-    spec.min_priority = integer<int>("priorities", text.substr(0, dash));
-    spec.max_priority = dash == std::string::npos ? spec.min_priority : integer<int>("priorities", text.substr(dash + 1));
-  }
+  if (vm.count("priorities")) set_priorities(spec, vm["priorities"].as<std::string>());
+  if (vm.count("same-priority")) spec.same_priority_share = 1.0;
+  if (vm.count("data-bytes")) set_data_bytes(spec, vm["data-bytes"].as<std::string>());
   if (vm.count("seed")) spec.seed = integer<std::uint64_t>("seed", vm["seed"].as<std::string>());
   if (vm.count("name")) spec.name = vm["name"].as<std::string>();
   if (vm.count("output")) {

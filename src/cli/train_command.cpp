@@ -1,13 +1,14 @@
 // uavsim train: trains a ddqn model on generated layouts (policy/ddqn/trainer.hpp) and writes its file.
 //
 //   uavsim train --nodes=MIN-MAX [SCENARIO.ini] [--cells=auto|C] [--cell-size-m=M] [--placement=mixed|cells|uniform]
-//                [--priorities=LOW-HIGH] [--key=value ...] [--seed=S] [--time-limit-s=T] --model-out=FILE
-//                [--output=DIR] [--quiet]
+//                [--priorities=LOW-HIGH] [--same-priority-share=F] [--data-bytes=LOW-HIGH] [--key=value ...]
+//                [--seed=S] [--time-limit-s=T] --model-out=FILE [--output=DIR] [--quiet]
 //
 // Every layout is drawn as `uavsim generate` draws one, over the base scenario (SCENARIO.ini, or the
 // embedded paper scenario 1) with its keys and the command line's (--revenue.w1=300, --uav.speed_mps=8,
 // the [ddqn] learning keys such as --ddqn.steps=50000): only the nodes change.
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
@@ -37,12 +38,14 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: uavsim train --nodes=MIN-MAX [SCENARIO.ini] [--cells=auto|C] [--cell-size-m=M]\n"
-    "                    [--placement=mixed|cells|uniform] [--priorities=LOW-HIGH] [--key=value ...] [--seed=S]\n"
-    "                    [--time-limit-s=T] --model-out=FILE [--output=DIR] [--quiet]\n\n"
+    "                    [--placement=mixed|cells|uniform] [--priorities=LOW-HIGH] [--same-priority-share=F]\n"
+    "                    [--data-bytes=LOW-HIGH] [--key=value ...] [--seed=S] [--time-limit-s=T] --model-out=FILE\n"
+    "                    [--output=DIR] [--quiet]\n\n"
     "Trains a ddqn (Deep Double Q-learning over a set Q-network) in the engine-free model on layouts drawn\n"
     "afresh for each episode: MIN..MAX nodes (log-uniformly), on the cell centres or anywhere in a square field\n"
-    "of the paper's density (--cells=auto: ceil(sqrt(6 n)) cells of 50 m a side), priorities LOW..HIGH, the\n"
-    "UAV at (0, 0), every other setting from SCENARIO.ini (default: the paper's scenario 1) and the --key=value\n"
+    "of the paper's density (--cells=auto: ceil(sqrt(6 n)) cells of 50 m a side), priorities LOW..HIGH (on a\n"
+    "share F of the layouts one priority for all nodes, as in the rounds mode after equal drain), each node's\n"
+    "data drawn from --data-bytes (the rounds mode's unequal uploads), the UAV at (0, 0), every other setting from SCENARIO.ini (default: the paper's scenario 1) and the --key=value\n"
     "scenario keys, the [ddqn] learning keys among them (uavsim --help lists them). Writes the model with the\n"
     "lowest gap to ils on its validation layouts to FILE (with --ddqn.keep=last, the network at the end of\n"
     "training); with --output, also training.csv (the learning curve), validation.csv, summary.json, and at\n"
@@ -56,6 +59,9 @@ po::options_description train_options() {
       "cell-size-m", po::value<std::string>(), "M: cell side in metres [50]")(
       "placement", po::value<std::string>(), "mixed, cells or uniform: where nodes go [mixed: half each]")(
       "priorities", po::value<std::string>(), "LOW-HIGH or P: the priorities drawn [1-4]")(
+      "same-priority-share", po::value<std::string>(),
+      "F: the share of layouts whose nodes all have one priority, drawn from LOW..HIGH [0]")(
+      "data-bytes", po::value<std::string>(), "LOW-HIGH: each node's data drawn uniformly [nodes.data_bytes]")(
       "seed", po::value<std::string>(), "S: seed of the networks, layouts and exploration [1]")(
       "time-limit-s", po::value<std::string>(), "T: stop training after T s of wall-clock time [none]")(
       "model-out", po::value<std::string>(), "FILE: where to write the model (required)")(
@@ -190,7 +196,18 @@ int train_command(const std::vector<std::string>& args) {
     const std::string cells = vm.count("cells") ? vm["cells"].as<std::string>() : "auto";
     const int fixed_cells = cells == "auto" ? 0 : number<int>("cells", cells);
     if (vm.count("cell-size-m")) spec.cell_size_m = number<double>("cell-size-m", vm["cell-size-m"].as<std::string>());
-    if (vm.count("priorities")) std::tie(spec.min_priority, spec.max_priority) = range("priorities", vm["priorities"].as<std::string>());
+    // The layouts' options of the rounds mode are reported in the model file when given (their defaults, a
+    // share of 0 and the scenario's data, are not, so that the models trained before them read the same).
+    for (const char* option : {"same-priority-share", "data-bytes"}) {
+      std::string key = option;
+      std::replace(key.begin(), key.end(), '-', '_');  // the model file's keys are snake_case
+      if (vm.count(option)) plan.layout_settings[key] = vm[option].as<std::string>();
+    }
+    if (vm.count("priorities")) set_priorities(spec, vm["priorities"].as<std::string>());
+    if (vm.count("data-bytes")) set_data_bytes(spec, vm["data-bytes"].as<std::string>());
+    if (vm.count("same-priority-share")) {
+      spec.same_priority_share = number<double>("same-priority-share", vm["same-priority-share"].as<std::string>());
+    }
     plan.layout = [base, spec, fixed_cells](int nodes, std::uint64_t seed, bool on_cells) {
       GeneratorSpec s = spec;
       s.nodes = nodes;

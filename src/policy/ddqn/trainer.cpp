@@ -131,6 +131,7 @@ DdqnModel DdqnTrainer::model_of(const nn::SetQNetwork<float>& network) const {
       {"target", l.target_tau > 0.0 ? "polyak " + shortest_text(l.target_tau) : "hard every " + std::to_string(l.target_period)},
       {"validation_reference", "ils, 2 restarts of 10 iterations, no time limit"},
       {"validation_greedy_gap", shortest_text(validation_.greedy_gap)}};
+  model.training.insert(plan_.layout_settings.begin(), plan_.layout_settings.end());
   return model;
 }
 

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,9 @@ struct DdqnTrainingPlan {
   /// The problem of a layout of `nodes` nodes drawn from `seed`, placed on cell centres (`on_cells`) or
   /// anywhere in the field: the generator's, with every other setting from the scenario.
   std::function<DecisionProblem::Config(int nodes, std::uint64_t seed, bool on_cells)> layout;
+  /// How `layout` draws beyond the nodes and placement ("priorities" -> "1-2", ...), copied into the model
+  /// file's training block as it is: uavsim train puts there the generator options given to it.
+  std::map<std::string, std::string> layout_settings;
   long validate_every = 10000;    ///< environment steps between validations (and checkpoints)
   int validation_seeds = 2;       ///< validation layouts per size and placement
   DdqnKeep keep = DdqnKeep::best;  ///< the model returned: the lowest validation gap's network, or the last
