@@ -71,8 +71,9 @@ def scenario_keys(path):
     return keys
 
 
-def gap_tables(work, sizes, out):
-    """OUT/runs.csv and OUT/summary.csv from the sweeps WORK/nN, nN-reference and nN-single."""
+def gap_tables(work, sizes, out, reference_name="ils-long"):
+    """OUT/runs.csv and OUT/summary.csv from the sweeps WORK/nN, nN-reference and nN-single. Where the optimum
+    did not run, the reference is the best return of the layout's runs, named `reference_name`."""
     os.makedirs(out, exist_ok=True)
     rows = []
     for n in [int(s) for s in sizes.split(",")]:
@@ -97,7 +98,7 @@ def gap_tables(work, sizes, out):
                 if policy not in runs:
                     continue
                 value, decisions_s, first_s, steps = runs[policy]
-                rows.append([n, placement, int(seed), policy, value, reference, "optimal" if exact else "ils-long",
+                rows.append([n, placement, int(seed), policy, value, reference, "optimal" if exact else reference_name,
                              (reference - value) / abs(reference), decisions_s / steps, first_s])
     rows.sort(key=lambda r: (r[0], r[1], r[2], POLICIES.index(r[3])))
     ur.write_csv(os.path.join(out, "runs.csv"),
@@ -358,6 +359,39 @@ def render(args):
                            for n, d, floor, g in ddqn_floors(policy, tables[name])]
                 lines.append(f"- {name}, {LABELS[policy]}: " + ", ".join(checked) + ".")
 
+    # Beyond the study's sizes, against a weaker reference.
+    large_dir = os.path.join(out, "data", "large")
+    if os.path.exists(os.path.join(large_dir, "summary.csv")):
+        large = ur.read_csv(os.path.join(large_dir, "summary.csv"))
+        large_runs = ur.read_csv(os.path.join(large_dir, "runs.csv"))
+        large_sizes = sorted({int(r["nodes"]) for r in large})
+        counts = {int(r["nodes"]): r["layouts"] for r in large if r["placement"] == "all"}
+        reference = sorted({r["reference"] for r in large})
+        seeds = sorted({int(r["seed"]) for r in large_runs})
+        ils_won = {n: sum(1 for r in large_runs if int(r["nodes"]) == n and r["policy"] == "ils" and float(r["gap"]) == 0)
+                   for n in large_sizes}
+        lines += ["", "Beyond the study's sizes: " + ", ".join(f"{counts[n]} layouts at n = {n}" for n in large_sizes)
+                  + f" (seeds {seeds[0]} to {seeds[-1]}, half on the cell centres), the same shipped model, against "
+                  f"{' or '.join(reference)} (no time limit), or whichever policy did better on the layout (ils had the best "
+                  "return on " + ", ".join(f"{ils_won[n]} of {counts[n]} at n = {n}" for n in large_sizes)
+                  + "). That reference is "
+                  "not near-exact: these gaps are to a weaker reference than the study's. Mean gap and 95% interval; "
+                  "median time per decision, and ils's per plan:", "",
+                  "| policy | " + " | ".join(f"n = {n}" for n in large_sizes) + " |", "|---|" + "---|" * len(large_sizes)]
+        for policy in ("greedy", "ddqn", "ddqn-single", "ils"):
+            cells = []
+            for n in large_sizes:
+                v = stat(n, "all", policy, large)
+                cells.append("—" if v is None else f"{percent(v[0])} ± {percent(v[1])}")
+            lines.append(f"| {LABELS[policy]} | " + " | ".join(cells) + " |")
+        for policy, column, what in (("greedy", "median_decision_s", "per decision"),
+                                     ("ddqn", "median_decision_s", "per decision"),
+                                     ("ddqn-single", "median_decision_s", "per decision"),
+                                     ("ils", "median_first_decision_s", "per plan")):
+            cells = ["—" if stat(n, "all", policy, large) is None else duration(float(stat(n, "all", policy, large)[2][column]))
+                     for n in large_sizes]
+            lines.append(f"| {LABELS[policy]}, {what} | " + " | ".join(cells) + " |")
+
     rounds = ur.read_csv(os.path.join(out, "data", "rounds_summary.csv"))
     if rounds:
         fields = " or ".join(sorted({r["fields"] for r in rounds}))
@@ -426,6 +460,8 @@ def main():
     sp.add_argument("--work", required=True)
     sp.add_argument("--sizes", required=True)
     sp.add_argument("--out", required=True)
+    sp.add_argument("--reference", default="ils-long",
+                    help="the name of the reference where the optimum did not run (the best return of the layout)")
     f = sub.add_parser("figures")
     f.add_argument("--results", required=True)
     r = sub.add_parser("render")
@@ -433,7 +469,7 @@ def main():
     r.add_argument("--doc", required=True)
     r.add_argument("--check", action="store_true")
     args = parser.parse_args()
-    {"data": data, "sample": lambda a: gap_tables(a.work, a.sizes, a.out), "figures": figures,
+    {"data": data, "sample": lambda a: gap_tables(a.work, a.sizes, a.out, a.reference), "figures": figures,
      "render": render}[args.command](args)
 
 
