@@ -386,6 +386,38 @@ assert "same_priority_share" not in plain["training"] and "data_bytes" not in pl
 assert mission["parameters"] != plain["parameters"]  # other layouts, another network
 assert share0["parameters"] == plain["parameters"]  # the same layouts, the same network
 PY
+# --init-model fine-tunes a model: the networks start from its parameters. With a learning rate of 1e-9 they
+# barely move, so the first validation is the starting model's own (m-a's best validation gap, on the same
+# validation layouts), and the parameters end within 1e-3 of its; the model file names the start and its
+# FNV-1a hash (computed here by hand). Started at random, the same training ends far from m-a.
+still=(--ddqn.learning_rate=1e-9 --ddqn.final_learning_rate=1e-9)
+"$uavsim" train "${tiny[@]}" "${still[@]}" --seed=5 --init-model="$work/m-a.json" --ddqn.keep=last \
+  --model-out="$work/m-tuned.json" --output="$work/train-tuned" 2>/dev/null || fail "train --init-model exited $?"
+"$uavsim" train "${tiny[@]}" "${still[@]}" --seed=5 --ddqn.keep=last --model-out="$work/m-still.json" 2>/dev/null ||
+  fail "train with a learning rate of 1e-9 exited $?"
+/usr/bin/python3 - "$work/m-a.json" "$work/m-tuned.json" "$work/m-still.json" "$work/train-tuned/training.csv" <<'PY' || fail "train --init-model"
+import csv, json, sys
+start, tuned, still = (json.load(open(p)) for p in sys.argv[1:4])
+rows = list(csv.DictReader(open(sys.argv[4])))
+assert float(rows[0]["validation_gap"]) == float(start["training"]["validation_gap"]), (rows[0], start["training"])
+def distance(a, b):
+    return max(abs(float(x) - float(y)) for x, y in zip(a["parameters"].split(), b["parameters"].split()))
+assert distance(start, tuned) < 1e-3, distance(start, tuned)
+assert distance(start, still) > 0.1, distance(start, still)
+h = 0xcbf29ce484222325
+for byte in open(sys.argv[1], "rb").read():
+    h = ((h ^ byte) * 0x100000001b3) % 2**64
+assert tuned["training"]["init_model"] == sys.argv[1], tuned["training"]
+assert tuned["training"]["init_model_fnv1a64"] == "%016x" % h, (tuned["training"], "%016x" % h)
+assert "init_model" not in start["training"]
+PY
+train_bad "ddqn.encoder_width = '32': --init-model=$work/m-a.json has 16 (leave the key out" --nodes=5-8 \
+  --init-model="$work/m-a.json" --ddqn.encoder_width=32 --model-out="$work/bad.json"
+train_bad "--init-model=$work/none.json: cannot read the model file" --nodes=5-8 --init-model="$work/none.json" \
+  --model-out="$work/bad.json"
+train_bad "--init-model=$work/train-a/summary.json: not a uavsim ddqn model file" --nodes=5-8 \
+  --init-model="$work/train-a/summary.json" --model-out="$work/bad.json"
+
 # --ddqn.keep=last writes the network at the end instead: the same training (the same seed), so the same
 # network as train-a's last checkpoint, and the last row's validation gap.
 "$uavsim" train "${tiny[@]}" --seed=3 --ddqn.keep=last --model-out="$work/m-last.json" 2>/dev/null ||

@@ -2,7 +2,7 @@
 //
 //   uavsim train --nodes=MIN-MAX [SCENARIO.ini] [--cells=auto|C] [--cell-size-m=M] [--placement=mixed|cells|uniform]
 //                [--priorities=LOW-HIGH] [--same-priority-share=F] [--data-bytes=LOW-HIGH] [--key=value ...]
-//                [--seed=S] [--time-limit-s=T] --model-out=FILE [--output=DIR] [--quiet]
+//                [--seed=S] [--init-model=FILE] [--time-limit-s=T] --model-out=FILE [--output=DIR] [--quiet]
 //
 // Every layout is drawn as `uavsim generate` draws one, over the base scenario (SCENARIO.ini, or the
 // embedded paper scenario 1) with its keys and the command line's (--revenue.w1=300, --uav.speed_mps=8,
@@ -21,6 +21,7 @@
 #include "interrupt.hpp"
 #include "progress.hpp"
 #include "study/generator.hpp"
+#include "uavsim/common/content_hash.hpp"
 #include "uavsim/common/errors.hpp"
 #include "uavsim/common/text.hpp"
 #include "uavsim/output/atomic_file.hpp"
@@ -39,8 +40,8 @@ namespace {
 constexpr const char* kUsage =
     "usage: uavsim train --nodes=MIN-MAX [SCENARIO.ini] [--cells=auto|C] [--cell-size-m=M]\n"
     "                    [--placement=mixed|cells|uniform] [--priorities=LOW-HIGH] [--same-priority-share=F]\n"
-    "                    [--data-bytes=LOW-HIGH] [--key=value ...] [--seed=S] [--time-limit-s=T] --model-out=FILE\n"
-    "                    [--output=DIR] [--quiet]\n\n"
+    "                    [--data-bytes=LOW-HIGH] [--key=value ...] [--seed=S] [--init-model=FILE]\n"
+    "                    [--time-limit-s=T] --model-out=FILE [--output=DIR] [--quiet]\n\n"
     "Trains a ddqn (Deep Double Q-learning over a set Q-network) in the engine-free model on layouts drawn\n"
     "afresh for each episode: MIN..MAX nodes (log-uniformly), on the cell centres or anywhere in a square field\n"
     "of the paper's density (--cells=auto: ceil(sqrt(6 n)) cells of 50 m a side), priorities LOW..HIGH (on a\n"
@@ -50,7 +51,8 @@ constexpr const char* kUsage =
     "lowest gap to ils on its validation layouts to FILE (with --ddqn.keep=last, the network at the end of\n"
     "training); with --output, also training.csv (the learning curve), validation.csv, summary.json, and at\n"
     "each validation checkpoints/best.json, last.json and step-NNNNNNN.json (the network at that step). The\n"
-    "same arguments and seed give the same model, unless --time-limit-s cuts training short.\n\n";
+    "same arguments and seed give the same model, unless --time-limit-s cuts training short. --init-model=FILE\n"
+    "starts from FILE's network (and its shape) instead of a random one, to fine-tune it.\n\n";
 
 po::options_description train_options() {
   po::options_description o("Training options");
@@ -63,6 +65,7 @@ po::options_description train_options() {
       "F: the share of layouts whose nodes all have one priority, drawn from LOW..HIGH [0]")(
       "data-bytes", po::value<std::string>(), "LOW-HIGH: each node's data drawn uniformly [nodes.data_bytes]")(
       "seed", po::value<std::string>(), "S: seed of the networks, layouts and exploration [1]")(
+      "init-model", po::value<std::string>(), "FILE: start from this model's network (fine-tune it) [random]")(
       "time-limit-s", po::value<std::string>(), "T: stop training after T s of wall-clock time [none]")(
       "model-out", po::value<std::string>(), "FILE: where to write the model (required)")(
       "output", po::value<std::string>(), "DIR: the learning curve, validation, summary and checkpoints")(
@@ -126,6 +129,33 @@ DdqnLearningSettings learning_settings(const Scenario& scenario) {
   return s;
 }
 
+/// --init-model=PATH: the training starts from PATH's network (fine-tuning it) instead of a random one. The
+/// network's shape is the model's; a [ddqn] network key set, in the file or on the command line, to another
+/// value is refused, naming it.
+void start_from_model(const std::string& path, const SettingSources& sources, DdqnTrainingPlan& plan) {
+  std::ifstream in(path);
+  if (!in) throw InputError("--init-model=" + path + ": cannot read the model file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  const DdqnModel model = parse_ddqn_model(text.str(), "--init-model=" + path);
+  const nn::SetQConfig& saved = model.network;
+  const nn::SetQConfig& given = plan.learning.network;
+  const std::tuple<const char*, std::string, std::string> shape[] = {
+      {"ddqn.architecture", std::string(nn::to_string(given.architecture)), std::string(nn::to_string(saved.architecture))},
+      {"ddqn.encoder_width", std::to_string(given.encoder_width), std::to_string(saved.encoder_width)},
+      {"ddqn.context_width", std::to_string(given.context_width), std::to_string(saved.context_width)},
+      {"ddqn.scorer_width", std::to_string(given.scorer_width), std::to_string(saved.scorer_width)}};
+  for (const auto& [key, value, model_value] : shape) {
+    if (sources.was_set(key) && value != model_value) {
+      throw SettingError(key, value, "--init-model=" + path + " has " + model_value + " (leave the key out, or set it to that)");
+    }
+  }
+  plan.learning.network = saved;
+  plan.initial_parameters = model.parameters;
+  plan.training_notes["init_model"] = path;
+  plan.training_notes["init_model_fnv1a64"] = fnv1a64_hex(text.str());
+}
+
 std::string csv_number(double v) { return std::isnan(v) ? "nan" : shortest_text(v); }
 
 }  // namespace
@@ -173,6 +203,7 @@ int train_command(const std::vector<std::string>& args) {
     if (plan.min_nodes < 2 || plan.max_nodes < plan.min_nodes) {
       throw InputError("--nodes=" + vm["nodes"].as<std::string>() + ": must be MIN-MAX with 2 <= MIN <= MAX");
     }
+    if (vm.count("init-model")) start_from_model(vm["init-model"].as<std::string>(), sources, plan);
     if (vm.count("seed")) plan.seed = number<std::uint64_t>("seed", vm["seed"].as<std::string>());
     if (vm.count("time-limit-s")) {
       plan.time_limit_s = number<double>("time-limit-s", vm["time-limit-s"].as<std::string>());
@@ -201,7 +232,7 @@ int train_command(const std::vector<std::string>& args) {
     for (const char* option : {"same-priority-share", "data-bytes"}) {
       std::string key = option;
       std::replace(key.begin(), key.end(), '-', '_');  // the model file's keys are snake_case
-      if (vm.count(option)) plan.layout_settings[key] = vm[option].as<std::string>();
+      if (vm.count(option)) plan.training_notes[key] = vm[option].as<std::string>();
     }
     if (vm.count("priorities")) set_priorities(spec, vm["priorities"].as<std::string>());
     if (vm.count("data-bytes")) set_data_bytes(spec, vm["data-bytes"].as<std::string>());

@@ -26,6 +26,8 @@ class SettingSources {
   void set(const std::string& key, std::string where) { where_[key] = std::move(where); }
   /// "scenarios/a.ini:12" or "command line"; for a key set nowhere, the scenario's source.
   std::string where(const std::string& key) const;
+  /// Whether `key` was set in the file or on the command line (not left to its default).
+  bool was_set(const std::string& key) const { return where_.count(key) > 0; }
   /// Where keys set nowhere are said to come from: the scenario's source.
   void set_default(std::string where) { default_ = std::move(where); }
   /// "where: key = 'value': problem"

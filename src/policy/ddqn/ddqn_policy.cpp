@@ -95,10 +95,16 @@ namespace {
 std::unique_ptr<Policy> make_ddqn(const PolicyContext& c) {
   const std::string& model_option = c.options.text("model");
   const bool transfer = c.options.choice("transfer", {"false", "true"}) == "true";
-  const std::string symmetry_name = c.options.choice("symmetry", {"dihedral", "mirror", "none"});
-  const DdqnSymmetry symmetry = symmetry_name == "dihedral" ? DdqnSymmetry::dihedral
-                                : symmetry_name == "mirror" ? DdqnSymmetry::mirror
-                                                            : DdqnSymmetry::none;
+  // The names of [ddqn] symmetry, once: the choice's allowed values and their meaning come from this table.
+  static const std::vector<std::pair<std::string, DdqnSymmetry>> kSymmetries{
+      {"dihedral", DdqnSymmetry::dihedral}, {"mirror", DdqnSymmetry::mirror}, {"none", DdqnSymmetry::none}};
+  std::vector<std::string> names;
+  for (const auto& [name, value] : kSymmetries) names.push_back(name);
+  const std::string symmetry_name = c.options.choice("symmetry", names);
+  DdqnSymmetry symmetry = DdqnSymmetry::none;
+  for (const auto& [name, value] : kSymmetries) {
+    if (name == symmetry_name) symmetry = value;
+  }
   std::string path;
   try {
     path = model_option == "shipped" ? shipped_ddqn_model_path() : model_option;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "uavsim/common/errors.hpp"
 
@@ -55,6 +56,16 @@ DdqnLearner::DdqnLearner(const DdqnLearningSettings& settings, Rng& rng)
                        "must be in 0.." + std::to_string(kMaxFeatureCacheMb) + " (0: no cache)");
   }
   replay_.reserve(static_cast<std::size_t>(std::min(settings_.replay_capacity, 1 << 20)));
+}
+
+void DdqnLearner::start_from(std::span<const float> parameters) {
+  if (steps_ != 0) throw std::logic_error("DdqnLearner::start_from after the first step");
+  if (parameters.size() != online_.parameter_count()) {
+    throw InputError("the initial network has " + std::to_string(parameters.size()) + " parameters; this one has " +
+                     std::to_string(online_.parameter_count()));
+  }
+  online_.set_parameters(parameters);
+  target_.set_parameters(parameters);
 }
 
 double DdqnLearner::epsilon() const {

@@ -131,7 +131,7 @@ DdqnModel DdqnTrainer::model_of(const nn::SetQNetwork<float>& network) const {
       {"target", l.target_tau > 0.0 ? "polyak " + shortest_text(l.target_tau) : "hard every " + std::to_string(l.target_period)},
       {"validation_reference", "ils, 2 restarts of 10 iterations, no time limit"},
       {"validation_greedy_gap", shortest_text(validation_.greedy_gap)}};
-  model.training.insert(plan_.layout_settings.begin(), plan_.layout_settings.end());
+  model.training.insert(plan_.training_notes.begin(), plan_.training_notes.end());
   return model;
 }
 
@@ -144,6 +144,7 @@ DdqnModel DdqnTrainer::train(
   Rng layouts = Rng::for_stream(plan_.seed, "ddqn-layouts");
   Rng demonstrations = Rng::for_stream(plan_.seed, "ddqn-demonstrations");
   DdqnLearner learner(plan_.learning, rng);
+  if (!plan_.initial_parameters.empty()) learner.start_from(plan_.initial_parameters);
   const long total = plan_.learning.steps;
 
   std::vector<float> best_parameters(learner.online().parameters().begin(), learner.online().parameters().end());

@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <deque>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "uavsim/common/rng.hpp"
@@ -120,6 +121,9 @@ class DdqnLearner {
   nn::SetQNetwork<float>& online() { return online_; }                 ///< the network being learned
   const nn::SetQNetwork<float>& online() const { return online_; }     ///< read-only
   Rng& rng() { return rng_; }                                          ///< the learner's generator
+  /// Starts the online and target networks from `parameters` (a trained model's, to fine-tune it) instead of
+  /// their random initialisation; Adam's moments and the replay start empty. Call before the first step.
+  void start_from(std::span<const float> parameters);
 
   /// The exploration rate at the current step.
   double epsilon() const;

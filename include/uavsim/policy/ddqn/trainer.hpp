@@ -39,9 +39,12 @@ struct DdqnTrainingPlan {
   /// The problem of a layout of `nodes` nodes drawn from `seed`, placed on cell centres (`on_cells`) or
   /// anywhere in the field: the generator's, with every other setting from the scenario.
   std::function<DecisionProblem::Config(int nodes, std::uint64_t seed, bool on_cells)> layout;
-  /// How `layout` draws beyond the nodes and placement ("priorities" -> "1-2", ...), copied into the model
-  /// file's training block as it is: uavsim train puts there the generator options given to it.
-  std::map<std::string, std::string> layout_settings;
+  /// More of how the model was trained, copied into the model file's training block as it is: uavsim train
+  /// puts there the layouts' options of the rounds mode and the model it started from, when given.
+  std::map<std::string, std::string> training_notes;
+  /// The networks' starting parameters (a trained model's, to fine-tune it; learning.network must be its
+  /// network); empty: initialised at random from the seed.
+  std::vector<float> initial_parameters;
   long validate_every = 10000;    ///< environment steps between validations (and checkpoints)
   int validation_seeds = 2;       ///< validation layouts per size and placement
   DdqnKeep keep = DdqnKeep::best;  ///< the model returned: the lowest validation gap's network, or the last
