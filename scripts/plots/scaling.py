@@ -207,7 +207,7 @@ def figures(args):
             inside = [(x, y, e) for x, y, e in points if y <= top]
             for x, y, _ in points:
                 if y > top:
-                    ax.annotate(f"{y:.0f}%", (x, top), xytext=(9, -3), textcoords="offset points", ha="center",
+                    ax.annotate(f"{y:.0f}%", (x, top), xytext=(5, -3), textcoords="offset points", ha="left",
                                 fontsize=7, color=COLOURS[policy])
                     ax.plot([x], [top], marker="^", ms=4, color=COLOURS[policy], clip_on=False)
             if not inside:
