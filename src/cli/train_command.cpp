@@ -46,8 +46,9 @@ constexpr const char* kUsage =
     "afresh for each episode: MIN..MAX nodes (log-uniformly), on the cell centres or anywhere in a square field\n"
     "of the paper's density (--cells=auto: ceil(sqrt(6 n)) cells of 50 m a side), priorities LOW..HIGH (on a\n"
     "share F of the layouts one priority for all nodes, as in the rounds mode after equal drain), each node's\n"
-    "data drawn from --data-bytes (the rounds mode's unequal uploads), the UAV at (0, 0), every other setting from SCENARIO.ini (default: the paper's scenario 1) and the --key=value\n"
-    "scenario keys, the [ddqn] learning keys among them (uavsim --help lists them). Writes the model with the\n"
+    "data drawn from --data-bytes (the rounds mode's unequal uploads), the UAV at (0, 0), every other setting\n"
+    "from SCENARIO.ini (default: the paper's scenario 1) and the --key=value scenario keys, the [ddqn]\n"
+    "learning keys among them (uavsim --help lists them). Writes the model with the\n"
     "lowest gap to ils on its validation layouts to FILE (with --ddqn.keep=last, the network at the end of\n"
     "training); with --output, also training.csv (the learning curve), validation.csv, summary.json, and at\n"
     "each validation checkpoints/best.json, last.json and step-NNNNNNN.json (the network at that step). The\n"
@@ -141,13 +142,15 @@ void start_from_model(const std::string& path, const SettingSources& sources, Dd
   const nn::SetQConfig& saved = model.network;
   const nn::SetQConfig& given = plan.learning.network;
   const std::tuple<const char*, std::string, std::string> shape[] = {
-      {"ddqn.architecture", std::string(nn::to_string(given.architecture)), std::string(nn::to_string(saved.architecture))},
+      {"ddqn.architecture", std::string(nn::to_string(given.architecture)),
+       std::string(nn::to_string(saved.architecture))},
       {"ddqn.encoder_width", std::to_string(given.encoder_width), std::to_string(saved.encoder_width)},
       {"ddqn.context_width", std::to_string(given.context_width), std::to_string(saved.context_width)},
       {"ddqn.scorer_width", std::to_string(given.scorer_width), std::to_string(saved.scorer_width)}};
   for (const auto& [key, value, model_value] : shape) {
     if (sources.was_set(key) && value != model_value) {
-      throw SettingError(key, value, "--init-model=" + path + " has " + model_value + " (leave the key out, or set it to that)");
+      throw SettingError(key, value,
+                         "--init-model=" + path + " has " + model_value + " (leave the key out, or set it to that)");
     }
   }
   plan.learning.network = saved;
