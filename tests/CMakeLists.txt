@@ -119,3 +119,11 @@ if(UAVSIM_BUILD_BENCHMARKS)
   add_test(NAME nn_torch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/nn_torch_test.sh $<TARGET_FILE:bench_ddqn>
            ${PROJECT_SOURCE_DIR})
 endif()
+
+# The longest tests start first in a parallel ctest (COST orders a run without timings of its own, as on a
+# clean clone): under the sanitizers fleet takes about 220 s and cli.learned about 80, and started last they
+# ran alone at the end of the stage. The order changes no result.
+set_tests_properties(fleet PROPERTIES COST 220)
+set_tests_properties(cli.learned PROPERTIES COST 80)
+set_tests_properties(training_engine PROPERTIES COST 65)
+set_tests_properties(reproduce_paper cli.determinism reproduce_dynamics samples reproduce_scaling PROPERTIES COST 25)
