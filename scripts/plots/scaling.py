@@ -264,6 +264,20 @@ def render(args):
                 return float(r["mean_gap"]), float(r["ci95_half_width"]), r
         return None
 
+    def interval_cells(policy, sizes, table):
+        """Mean gap and 95% interval of `policy` at each size of `table`, or a dash."""
+        found = [stat(n, "all", policy, table) for n in sizes]
+        return ["—" if f is None else f"{percent(f[0])} ± {percent(f[1])}" for f in found]
+
+    # The timed rows: (policy, summary column, what is timed); a planner's first decision makes its plan.
+    timed = (("greedy", "median_decision_s", "per decision"), ("ddqn", "median_decision_s", "per decision"),
+             ("ddqn-single", "median_decision_s", "per decision"), ("ils", "median_first_decision_s", "per plan"),
+             ("optimal", "median_first_decision_s", "per plan"))
+
+    def time_cells(policy, column, sizes, table):
+        found = [stat(n, "all", policy, table) for n in sizes]
+        return ["—" if f is None else duration(float(f[2][column])) for f in found]
+
     lines = [BEGIN, ""]
     lines.append(f"Held-out layouts: {', '.join(f'{per_size[n]} at n = {n}' for n in sizes)}, half on the cell centres "
                  "and half anywhere in the field. The gap is to the exact optimum up to 20 nodes and to ils with a "
@@ -287,14 +301,8 @@ def render(args):
     lines += ["", "Time per decision (median over the layouts, wall clock, this machine) and, for the planners, of "
               "the first decision, which makes the plan:", "",
               "| policy | " + " | ".join(f"n = {n}" for n in sizes) + " |", "|---|" + "---|" * len(sizes)]
-    for policy, column, what in (("greedy", "median_decision_s", "per decision"), ("ddqn", "median_decision_s", "per decision"),
-                                 ("ddqn-single", "median_decision_s", "per decision"),
-                                 ("ils", "median_first_decision_s", "per plan"), ("optimal", "median_first_decision_s", "per plan")):
-        cells = []
-        for n in sizes:
-            s = stat(n, "all", policy)
-            cells.append("—" if s is None else duration(float(s[2][column])))
-        lines.append(f"| {policy}, {what} | " + " | ".join(cells) + " |")
+    for policy, column, what in timed:
+        lines.append(f"| {policy}, {what} | " + " | ".join(time_cells(policy, column, sizes, summary)) + " |")
 
     # The floors of the issue, checked on these runs.
     lines += ["", "Against the floors:", ""]
@@ -347,10 +355,7 @@ def render(args):
                   "|---|---|" + "---|" * len(sample_sizes)]
         for name in samples:
             for policy in ("greedy", "ddqn", "ddqn-single", "ils"):
-                cells = []
-                for n in sample_sizes:
-                    v = stat(n, "all", policy, tables[name])
-                    cells.append("—" if v is None else f"{percent(v[0])} ± {percent(v[1])}")
+                cells = interval_cells(policy, sample_sizes, tables[name])
                 lines.append(f"| {name} | {LABELS[policy]} | " + " | ".join(cells) + " |")
         lines += ["", "The ddqn floors on these samples:", ""]
         for name in samples:
@@ -379,18 +384,11 @@ def render(args):
                   "median time per decision, and ils's per plan:", "",
                   "| policy | " + " | ".join(f"n = {n}" for n in large_sizes) + " |", "|---|" + "---|" * len(large_sizes)]
         for policy in ("greedy", "ddqn", "ddqn-single", "ils"):
-            cells = []
-            for n in large_sizes:
-                v = stat(n, "all", policy, large)
-                cells.append("—" if v is None else f"{percent(v[0])} ± {percent(v[1])}")
-            lines.append(f"| {LABELS[policy]} | " + " | ".join(cells) + " |")
-        for policy, column, what in (("greedy", "median_decision_s", "per decision"),
-                                     ("ddqn", "median_decision_s", "per decision"),
-                                     ("ddqn-single", "median_decision_s", "per decision"),
-                                     ("ils", "median_first_decision_s", "per plan")):
-            cells = ["—" if stat(n, "all", policy, large) is None else duration(float(stat(n, "all", policy, large)[2][column]))
-                     for n in large_sizes]
-            lines.append(f"| {LABELS[policy]}, {what} | " + " | ".join(cells) + " |")
+            lines.append(f"| {LABELS[policy]} | " + " | ".join(interval_cells(policy, large_sizes, large)) + " |")
+        for policy, column, what in timed:
+            if policy != "optimal":  # out of reach at these sizes
+                cells = time_cells(policy, column, large_sizes, large)
+                lines.append(f"| {LABELS[policy]}, {what} | " + " | ".join(cells) + " |")
 
     rounds = ur.read_csv(os.path.join(out, "data", "rounds_summary.csv"))
     if rounds:

@@ -56,11 +56,13 @@ void check_spec(const GeneratorSpec& spec) {
 
 /// The draws that leave positions and priorities alone: each on a stream of its own, after them.
 void draw_extras(const GeneratorSpec& spec, std::vector<NodeSpec>& nodes) {
-  Rng same = Rng::for_stream(spec.seed, "generate-same-priority");
-  if (spec.same_priority_share > 0.0 && same.uniform01() < spec.same_priority_share) {
-    const auto levels = static_cast<std::uint32_t>(spec.max_priority - spec.min_priority + 1);
-    const int priority = spec.min_priority + static_cast<int>(same.below(levels));
-    for (NodeSpec& node : nodes) node.priority = priority;
+  if (spec.same_priority_share > 0.0) {  // no stream is seeded for the default (uavsim train draws a layout an episode)
+    Rng same = Rng::for_stream(spec.seed, "generate-same-priority");
+    if (same.uniform01() < spec.same_priority_share) {
+      const auto levels = static_cast<std::uint32_t>(spec.max_priority - spec.min_priority + 1);
+      const int priority = spec.min_priority + static_cast<int>(same.below(levels));
+      for (NodeSpec& node : nodes) node.priority = priority;
+    }
   }
   if (spec.min_data_bytes >= 0.0) {
     Rng rng = Rng::for_stream(spec.seed, "generate-data");  // rounded to whole bytes, the scenario's unit
@@ -92,10 +94,6 @@ std::pair<std::string, std::string> split_key(const std::string& text) {
   }
   return {std::move(key), std::move(value)};
 }
-
-}  // namespace
-
-namespace {
 
 /// "LOW-HIGH" or "V" of --option, each bound parsed whole by from_chars.
 template <class Number>
