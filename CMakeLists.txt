@@ -69,6 +69,7 @@ set_target_properties(uavsim_nn PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILI
 # ddqn's model files, privately).
 add_library(uavsim_model SHARED
   src/model/propulsion.cpp src/model/decision_problem.cpp src/model/faults.cpp src/model/shared_medium.cpp
+  src/model/random_channel.cpp src/model/in_flight.cpp
   src/model/partition.cpp
   src/policy/registry.cpp src/policy/q_table.cpp src/policy/greedy.cpp src/policy/random_policy.cpp
   src/policy/q_learning.cpp src/policy/double_q.cpp src/policy/optimal.cpp src/policy/plugin.cpp
@@ -104,7 +105,7 @@ endif()
 
 # The SimGrid layer: platform, sensor-node actors, the UAV's simulated world.
 add_library(uavsim_sim SHARED src/sim/platform.cpp src/sim/sensor_node.cpp src/sim/fault_injector.cpp
-  src/sim/simulated_world.cpp src/sim/uav.cpp src/sim/fleet.cpp src/sim/simulation.cpp)
+  src/sim/simulated_world.cpp src/sim/uav.cpp src/sim/fleet.cpp src/sim/simulation.cpp src/sim/co_channel_medium.cpp)
 target_link_libraries(uavsim_sim PUBLIC uavsim_model PkgConfig::SimGrid PRIVATE uavsim_warnings)
 target_precompile_headers(uavsim_sim PRIVATE <simgrid/s4u.hpp>)
 

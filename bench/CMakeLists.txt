@@ -45,3 +45,9 @@ target_link_libraries(bench_plan_quality PRIVATE uavsim_model uavsim_warnings)
 # PyTorch in baselines/ddqn_torch.py).
 add_executable(bench_ddqn ddqn_bench.cpp)
 target_link_libraries(bench_ddqn PRIVATE uavsim_nn benchmark::benchmark nlohmann_json::nlohmann_json uavsim_warnings)
+
+# The random channel's cost in the simulation against a bare SimGrid program making the same bandwidth
+# changes (scripts/bench --radio; one process per mode).
+add_executable(bench_radio radio_bench.cpp)
+target_link_libraries(bench_radio PRIVATE uavsim_sim uavsim_io uavsim_warnings)
+target_compile_definitions(bench_radio PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -2,7 +2,7 @@ find_package(GTest 1.12 REQUIRED)
 include(GoogleTest)
 
 # Unit tests of the model and the policies: no SimGrid engine.
-add_executable(model_tests model_test.cpp policy_test.cpp fault_test.cpp dynamics_model_test.cpp ils_policy_test.cpp
+add_executable(model_tests model_test.cpp policy_test.cpp fault_test.cpp dynamics_model_test.cpp ils_policy_test.cpp radio_test.cpp
   ddqn_test.cpp fleet_model_test.cpp)
 target_link_libraries(model_tests PRIVATE uavsim_model GTest::gtest_main uavsim_warnings)
 gtest_discover_tests(model_tests DISCOVERY_TIMEOUT 30)
@@ -99,6 +99,8 @@ gtest_discover_tests(fleet_sim_tests DISCOVERY_TIMEOUT 30)
 add_test(NAME fleet COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fleet_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})
 # scripts/reproduce-fleet --quick: its rows are docs/fleet/data's for the same runs (a few seconds).
 add_test(NAME reproduce_fleet COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_fleet_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})
+# scripts/reproduce-radio, reduced: its rows against docs/radio/data, and the trade-off the page reports.
+add_test(NAME reproduce_radio COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_radio_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})
 
 # The tour planner (uavsim_model) alone: its evaluator, its neighbourhoods and ils against exact optima.
 add_executable(plan_tests plan_test.cpp)

@@ -345,3 +345,79 @@ TEST(Conservation, HoldsWithAFleetAndTheSharedMedium) {
     EXPECT_GT(in_range, 0) << record.policy;
   }
 }
+
+// Co-channel interference ([radio] channels) by hand: two UAVs from (0, 0) and (0, 60) fly 100 m to nodes at
+// (100, 0) and (100, 60) and upload 1 MB each at the same time. On one channel each upload's SINR is
+// S / (N + I), with S through the path loss right below (100 m) and I from the other node, 60 m off (the UAV
+// at 100 m: d = sqrt(60^2 + 100^2)); on two channels each has S / N. The path loss is written out here.
+double path_loss_db(double horizontal_m) {
+  const double a = 9.61, b = 0.16, eta_los = 1.0, eta_nlos = 20.0;  // urban, Al-Hourani et al. Table I
+  const double theta = std::atan2(100.0, horizontal_m) * 180.0 / M_PI;
+  const double p_los = 1.0 / (1.0 + a * std::exp(-b * (theta - a)));
+  const double d = std::hypot(horizontal_m, 100.0);
+  return 20.0 * std::log10(4.0 * M_PI * 2e9 * d / 299792458.0) + p_los * eta_los + (1.0 - p_los) * eta_nlos;
+}
+
+void expect_two_uploads_at(int channels, double expected_hover_s) {
+  const Scenario scenario = from_text(
+      "policy = greedy\n[fleet]\nuavs = 2\nbase = 0 0\nbase = 0 60\n[nodes]\nnode = 100 0 2\nnode = 100 60 2\n",
+      {"radio.model=a2g", "uav.altitude_m=100", "nodes.data_bytes=1000000", "radio.channels=" + std::to_string(channels)});
+  Simulation simulation(scenario, {});
+  const Recorder& recorder = simulation.run();
+  const auto& legs = recorder.policies()[0].evaluation.legs;
+  ASSERT_EQ(legs.size(), 2u);
+  for (const LegRecord& leg : legs) {
+    EXPECT_NEAR(leg.arrive_s, 20.0, 1e-9);
+    EXPECT_NEAR(leg.service_end_s - leg.arrive_s, expected_hover_s, 1e-6 * expected_hover_s) << "uav " << leg.uav + 1;
+  }
+  EXPECT_NE(legs[0].uav, legs[1].uav);
+}
+
+double hover_by_hand_s(bool interfered) {
+  const double noise_mw = std::pow(10.0, (-174.0 + 60.0) / 10.0);
+  const double signal_mw = std::pow(10.0, (20.0 - path_loss_db(0.0)) / 10.0);
+  const double interference_mw = interfered ? std::pow(10.0, (20.0 - path_loss_db(60.0)) / 10.0) : 0.0;
+  return 8e6 / (1e6 * std::log2(1.0 + signal_mw / (noise_mw + interference_mw)));
+}
+
+TEST(Interference, TwoUavsOnOneChannelUploadAtTheSinrRate) { expect_two_uploads_at(1, hover_by_hand_s(true)); }
+
+TEST(Interference, TwoUavsOnTwoChannelsUploadAtTheSnrRate) {
+  EXPECT_GT(hover_by_hand_s(true), 1.2 * hover_by_hand_s(false));  // the interference matters here
+  expect_two_uploads_at(2, hover_by_hand_s(false));
+}
+
+// Data is conserved under each of issue 25's features, with faults where the feature takes them: sensing
+// nodes, two UAVs in one pool.
+void expect_conserved_with(const std::vector<std::string>& feature, bool with_faults) {
+  std::vector<std::string> overrides{"policy=greedy,random", "fleet.uavs=2", "radio.model=a2g", "uav.altitude_m=100",
+                                     "nodes.data_bytes=200000", "nodes.buffer_bytes=300000", "nodes.generation_bps=800"};
+  overrides.insert(overrides.end(), feature.begin(), feature.end());
+  Simulation simulation(from_text(random_layout(30, 400, 5), overrides), {});
+  for (const PolicyRecord& record : simulation.run().policies()) {
+    expect_conserved(record);
+    int failures = 0;
+    for (const LegRecord& leg : record.evaluation.legs) failures += leg.failure != ServiceFailure::none;
+    if (with_faults) EXPECT_GT(failures, 0) << record.policy << ": the faults should bite";
+  }
+}
+
+const std::vector<std::string> kFaults{"uav.hover_timeout_s=20", "faults.silent=2", "faults.node_off=4 30 90",
+                                       "faults.link_down=6 0 120"};
+
+TEST(Conservation, HoldsUnderTheRandomChannelWithFaults) {
+  std::vector<std::string> f{"radio.environment=high-rise", "radio.los=random", "radio.shadowing_db=6",
+                             "radio.fading=rayleigh", "radio.coherence_s=0.02"};
+  f.insert(f.end(), kFaults.begin(), kFaults.end());
+  expect_conserved_with(f, true);
+}
+
+TEST(Conservation, HoldsWithInterferenceAndFaults) {
+  std::vector<std::string> f{"radio.channels=1"};
+  f.insert(f.end(), kFaults.begin(), kFaults.end());
+  expect_conserved_with(f, true);
+}
+
+TEST(Conservation, HoldsCollectingInFlight) {
+  expect_conserved_with({"radio.in_flight_range_m=80", "radio.rate_step_s=0.3"}, false);
+}

@@ -27,7 +27,9 @@ faulty=(--policy=greedy,double-q,optimal,ils,q-learning,random --training.episod
 declare -A args=([paper1]="$s1" [paper2]="$s2")
 # The same outputs whether the new keys are left out or given their defaults (one UAV, any mode).
 defaults=(--fleet.uavs=1 --fleet.mode=partition --fleet.partition=sectors --radio.model=fixed --radio.range_m=0
-          --radio.environment=high-rise)
+          --radio.environment=high-rise --radio.los=mean --radio.shadowing_db=0 --radio.fading=none
+          --radio.rician_k_db=3 --radio.coherence_s=0.2 --radio.in_flight_range_m=0 --radio.rate_step_s=2
+          --radio.channels=0)
 expected=$(grep -v '^#' "$source_dir/tests/data/k1-outputs.sha256")
 for variant in plain defaults; do
   extra=()
@@ -132,6 +134,22 @@ check_bad "radio.range_m = '50': optimal's dynamic programme does not model the 
 check_bad "radio.model = 'a2g': the a2g channel sets the links of the platform built in code" --radio.model=a2g \
   --platform="$source_dir/platforms/paper-field.xml"
 check_bad "--policy-out holds one UAV's tables" --fleet.uavs=2 --policy=double-q --policy-out="$work/bad.json"
+# The random channel, collection in flight and interference (issue 25): bad values, and what they do not cover.
+check_bad "radio.los = 'sometimes': must be one of mean, random" --radio.los=sometimes
+check_bad "radio.fading = 'nakagami': must be one of none, rayleigh, rician" --radio.fading=nakagami
+check_bad "radio.shadowing_db = '-3': must be in [0, 40]" --radio.shadowing_db=-3
+check_bad "radio.coherence_s = '0': must be in [0.001, 3600]" --radio.coherence_s=0
+check_bad "radio.rate_step_s = 'nan'" --radio.rate_step_s=nan
+check_bad "radio.channels = '65': must be in 0..64" --radio.channels=65
+check_bad "radio.fading = 'rayleigh': needs radio.model = a2g" --radio.fading=rayleigh
+check_bad "radio.shadowing_db = '4': needs radio.model = a2g" --radio.shadowing_db=4
+check_bad "radio.los = 'random': the random channel does not combine with the shared medium" --radio.model=a2g \
+  --radio.los=random --radio.range_m=30
+check_bad "radio.in_flight_range_m = '50': collection in flight does not combine with [faults]" --radio.in_flight_range_m=50 \
+  --faults.silent=2
+check_bad "radio.in_flight_range_m = '50': collection in flight does not combine with the random channel" --radio.model=a2g \
+  --radio.fading=rician --radio.in_flight_range_m=50
+check_bad "radio.channels = '1': needs radio.model = a2g" --radio.channels=1 --fleet.uavs=2
 # In a file, the error names the file and the line.
 printf 'policy = greedy\n[nodes]\nnode = 1 1 1\n[fleet]\nuavs = 2\nbase = 0 0\n' >"$work/bases.ini"
 expect_bad "bases.ini:6: fleet.base = '0 0': given 1 times for fleet.uavs = 2" "$work/bad" "$uavsim" "$work/bases.ini" \

@@ -35,11 +35,22 @@ Recorder run_in_model(const Scenario& scenario, const DecisionProblem& problem) 
   return recorder;
 }
 
+double close_tolerance = 1e-9;  // relative: expect_same_records_within() sets it for its comparisons
+
 void expect_close(double simulated, double model, const std::string& what) {
-  EXPECT_NEAR(simulated, model, 1e-9 * std::max(1.0, std::abs(model))) << what;
+  EXPECT_NEAR(simulated, model, close_tolerance * std::max(1.0, std::abs(model))) << what;
 }
 
-void expect_same_records(const Recorder& simulated, const Recorder& model) {
+void expect_same_records_within(const Recorder& simulated, const Recorder& model, double tolerance);
+
+void expect_same_records(const Recorder& simulated, const Recorder& model) { expect_same_records_within(simulated, model, 1e-9); }
+
+void expect_same_records_within(const Recorder& simulated, const Recorder& model, double tolerance) {
+  struct Scope {  // the comparisons below at `tolerance`, back to the default however this returns
+    double saved = close_tolerance;
+    ~Scope() { close_tolerance = saved; }
+  } scope;
+  close_tolerance = tolerance;
   ASSERT_EQ(simulated.policies().size(), model.policies().size());
   for (std::size_t p = 0; p < model.policies().size(); ++p) {
     const PolicyRecord& s = simulated.policies()[p];
@@ -339,3 +350,135 @@ TEST(Faults, TheModelEngineTrainsWithTheSameFaults) {
   for (const LegRecord& leg : legs) failed += leg.failure != ServiceFailure::none;
   EXPECT_GE(failed, 1);
 }
+
+// The random channel (model/random_channel.hpp) in SimGrid: the node's link changes bandwidth block by block
+// and SimGrid carries the flow across the changes; the model world draws the same channel for the same
+// uploads and walks the same blocks. Both must give the same episodes (to SimGrid's rounding), with faults.
+Scenario random_channel_scenario(const std::vector<std::string>& extra) {
+  std::vector<std::string> overrides{"policy=greedy,double-q", "training.episodes=60", "training.epsilon_hold=10",
+                                     "training.epsilon_zero=50", "nodes.data_bytes=300000", "radio.model=a2g",
+                                     "radio.environment=high-rise", "radio.los=random", "radio.shadowing_db=6",
+                                     "radio.fading=rician", "radio.coherence_s=0.01", "radio.bandwidth_hz=200000",
+                                     "radio.latency_s=0.003"};
+  for (const std::string& e : extra) {  // an extra key replaces the base one
+    const std::string key = e.substr(0, e.find('='));
+    std::erase_if(overrides, [&](const std::string& o) { return o.substr(0, o.find('=')) == key; });
+    overrides.push_back(e);
+  }
+  return paper_scenario(overrides);
+}
+
+void expect_agreeing_records(const Recorder& simulated, const Recorder& model) {
+  ASSERT_EQ(simulated.policies().size(), model.policies().size());
+  for (std::size_t p = 0; p < model.policies().size(); ++p) {
+    const PolicyRecord& s = simulated.policies()[p];
+    const PolicyRecord& m = model.policies()[p];
+    ASSERT_EQ(s.episodes.size(), m.episodes.size());
+    EXPECT_EQ(s.orders, m.orders) << m.policy;
+    ASSERT_EQ(s.evaluation.legs.size(), m.evaluation.legs.size()) << m.policy;
+    for (std::size_t l = 0; l < m.evaluation.legs.size(); ++l) {
+      const LegRecord& sl = s.evaluation.legs[l];
+      const LegRecord& ml = m.evaluation.legs[l];
+      EXPECT_NEAR(sl.service_end_s, ml.service_end_s, 1e-6 * std::max(1.0, ml.service_end_s)) << m.policy << " leg " << l;
+      EXPECT_EQ(sl.failure, ml.failure) << m.policy << " leg " << l;
+      EXPECT_EQ(sl.upload_los, ml.upload_los) << m.policy << " leg " << l;
+      EXPECT_EQ(sl.uploaded_bytes, ml.uploaded_bytes) << m.policy << " leg " << l;
+    }
+    EXPECT_NEAR(s.evaluation.totals.revenue, m.evaluation.totals.revenue, 1e-6 * std::abs(m.evaluation.totals.revenue));
+  }
+}
+
+TEST(RandomChannel, SimulationAndModelWorldDrawAndWalkTheSameChannel) {
+  const Scenario scenario = random_channel_scenario({});
+  Simulation simulation(scenario, {});
+  const Recorder simulated = simulation.run();
+  const Recorder model = run_in_model(scenario, simulation.problem());
+  expect_agreeing_records(simulated, model);
+  // The channel is random: hovers differ from the prediction, and both LoS states occur (P_LoS = 0.85 above).
+  int los = 0, nlos = 0, off_prediction = 0;
+  const DecisionProblem& problem = simulation.problem();
+  for (const PolicyRecord& record : simulated.policies()) {
+    for (const LegRecord& leg : record.evaluation.legs) {
+      los += leg.upload_los == 1;
+      nlos += leg.upload_los == 0;
+      const double predicted_s = problem.node(leg.node).service.upload_time_s(leg.uploaded_bytes);
+      off_prediction += std::abs(leg.service_end_s - leg.arrive_s - predicted_s) > 1e-3 * predicted_s;
+    }
+  }
+  EXPECT_GT(los, 0);
+  EXPECT_GT(off_prediction, 10);
+  EXPECT_EQ(los + nlos, 2 * problem.node_count());
+}
+
+TEST(RandomChannel, WithFaultsBothWorldsStillAgree) {
+  const Scenario scenario = random_channel_scenario(
+      {"uav.hover_timeout_s=20", "faults.silent=2", "faults.node_off=4 30 90", "faults.link_down=6 0 120"});
+  Simulation simulation(scenario, {});
+  expect_agreeing_records(simulation.run(), run_in_model(scenario, simulation.problem()));
+}
+
+TEST(RandomChannel, AnUploadThatOutlastsTheTimeoutIsGivenUp) {
+  // 16 Mbit over 200 kHz: with line of sight (53 dB, about 17.6 bit/s/Hz) some 4.5 s, without (21.5 dB,
+  // about 7 bit/s/Hz) some 11 s; the expected time (about 5.5 s) fits an 8 s timeout, NLoS uploads do not.
+  Scenario scenario =
+      random_channel_scenario({"nodes.data_bytes=2000000", "nodes.buffer_bytes=2000000", "uav.hover_timeout_s=8"});
+  scenario.policies = {"greedy"};
+  Simulation simulation(scenario, {});
+  const Recorder simulated = simulation.run();
+  expect_agreeing_records(simulated, run_in_model(scenario, simulation.problem()));
+  int timeouts = 0, served = 0;
+  for (const LegRecord& leg : simulated.policies()[0].evaluation.legs) {
+    if (leg.failure == ServiceFailure::timeout) {
+      ++timeouts;
+      EXPECT_EQ(leg.upload_los, 0);
+      EXPECT_NEAR(leg.service_end_s - leg.arrive_s, 8.0, 1e-9);
+      EXPECT_EQ(leg.uploaded_bytes, 0.0);
+    } else {
+      ++served;
+      EXPECT_EQ(leg.uploaded_bytes, 2000000.0);
+    }
+  }
+  EXPECT_GT(served, 0);
+  EXPECT_GT(timeouts, 0);
+  EXPECT_EQ(timeouts + served, simulation.problem().node_count());
+}
+
+// Collection in flight in SimGrid: the UAV sets the node's link to each step's rate as it flies; SimGrid's
+// flow progress must give the step rule's bytes and hover (the model world's, held to hand values in
+// tests/radio_test.cpp), for every policy's legs, whether the upload ends in flight or not: at 200 kHz (some
+// 3.5 Mbit/s) the 6 s within 30 m carry 30 kB whole, and 4 MB not.
+void expect_in_flight_step_rule(const std::string& data) {
+  {
+    const Scenario scenario = paper_scenario({"policy=greedy,double-q", "training.episodes=40", "training.epsilon_hold=10",
+                                              "training.epsilon_zero=30", data, "nodes.buffer_bytes=4000000",
+                                              "radio.model=a2g", "radio.bandwidth_hz=200000", "radio.in_flight_range_m=30",
+                                              "radio.rate_step_s=0.25", "radio.latency_s=0.01"});
+    Simulation simulation(scenario, {});
+    const Recorder simulated = simulation.run();
+    const Recorder model = run_in_model(scenario, simulation.problem());
+    expect_same_records_within(simulated, model, 1e-6);
+    int ended_in_flight = 0, hovered = 0;
+    for (std::size_t p = 0; p < model.policies().size(); ++p) {
+      const auto& sl = simulated.policies()[p].evaluation.legs;
+      const auto& ml = model.policies()[p].evaluation.legs;
+      for (std::size_t l = 0; l < ml.size(); ++l) {
+        EXPECT_NEAR(sl[l].in_flight_bytes, ml[l].in_flight_bytes, 1e-6 * std::max(1.0, ml[l].in_flight_bytes));
+        EXPECT_NEAR(sl[l].upload_start_s, ml[l].upload_start_s, 1e-6);
+        EXPECT_NEAR(sl[l].upload_end_s, ml[l].upload_end_s, 1e-6);
+        EXPECT_GT(ml[l].in_flight_bytes, 0.0);
+        ended_in_flight += ml[l].upload_end_s < ml[l].arrive_s;
+        hovered += ml[l].service_end_s > ml[l].arrive_s;
+      }
+    }
+    EXPECT_GT(ended_in_flight + hovered, 0) << data;
+    if (data == "nodes.data_bytes=30000") {
+      EXPECT_GT(ended_in_flight, 0);
+    } else {
+      EXPECT_GT(hovered, 0);
+    }
+  }
+}
+
+TEST(InFlight, SimulationFollowsTheStepRuleWhenTheUavHoversForTheRest) { expect_in_flight_step_rule("nodes.data_bytes=4000000"); }
+
+TEST(InFlight, SimulationFollowsTheStepRuleWhenUploadsEndInFlight) { expect_in_flight_step_rule("nodes.data_bytes=30000"); }

@@ -1,5 +1,7 @@
 #include "uavsim/output/outputs.hpp"
 
+#include "uavsim/model/random_channel.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -210,6 +212,11 @@ nlohmann::json evaluation_json(const Scenario& scenario, const PolicyRecord& rec
           {"first_decision_wall_s", e.legs.empty() ? 0.0 : e.legs.front().decision_wall_s}};
   // What only a fleet or the shared medium has (one UAV's outputs stay as they were, byte for byte).
   if (shares_medium(scenario)) out["collected_in_range"] = nodes_json(collected_in_range(e.legs));
+  if (!std::isnan(e.predicted_revenue)) {
+    // The random channel: the model's expectation of the tour flown, beside what the world gave.
+    out["predicted_revenue"] = e.predicted_revenue;
+    out["predicted_discounted_return"] = e.predicted_discounted_return;
+  }
   if (is_fleet(scenario)) {
     out["makespan_s"] = record.makespan_s;
     out["uavs"] = uavs_json(record);
@@ -233,6 +240,21 @@ nlohmann::json radio_json(const Scenario& scenario) {
     radio["bandwidth_hz"] = a.bandwidth_hz;
     radio["tx_power_dbm"] = a.tx_power_dbm;
     radio["noise_dbm_per_hz"] = a.noise_dbm_per_hz;
+  }
+  if (scenario.radio.in_flight.enabled()) {
+    radio["in_flight_range_m"] = scenario.radio.in_flight.range_m;
+    radio["rate_step_s"] = scenario.radio.in_flight.rate_step_s;
+  }
+  if (channel.random()) {
+    // The random channel: what each upload draws, and the time-equivalent rate planners expect right below.
+    const ChannelRandomness& r = channel.randomness;
+    const char* fading = r.fading == Fading::rayleigh ? "rayleigh" : r.fading == Fading::rician ? "rician" : "none";
+    radio["los"] = r.los == LosDraw::random ? "random" : "mean";
+    radio["shadowing_db"] = r.shadowing_db;
+    radio["fading"] = fading;
+    radio["rician_k_db"] = r.rician_k_db;
+    radio["coherence_s"] = r.coherence_s;
+    radio["expected_rate_below_bps"] = expected_rate_bps(channel, 0.0);
   }
   return radio;
 }
@@ -327,7 +349,9 @@ std::string summary_json(const Scenario& scenario, const Recorder& recorder, con
                             {"runs", runs}};
   if (policy_in != nullptr) summary["policy_in"] = policy_in_json(*policy_in);
   if (is_fleet(scenario)) summary["fleet"] = fleet_json(scenario);
-  if (scenario.radio.model != RadioModel::fixed || shares_medium(scenario)) summary["radio"] = radio_json(scenario);
+  if (scenario.radio.model != RadioModel::fixed || shares_medium(scenario) || scenario.radio.in_flight.enabled()) {
+    summary["radio"] = radio_json(scenario);
+  }
   return summary.dump(2) + "\n";
 }
 
@@ -379,6 +403,33 @@ std::string trajectory_csv(const Scenario& scenario, const Recorder& recorder) {
     for (const LegRecord& leg : record.evaluation.legs) write(record.policy, 0, leg);  // round 0: the evaluation
     for (const RoundRecord& r : record.rounds) {
       for (const LegRecord& leg : r.legs) write(record.policy, r.round, leg);
+    }
+  }
+  return out;
+}
+
+std::string uploads_csv(const Recorder& recorder) {
+  // A row per node-to-UAV flow of the legs trajectory.csv has: the node's own upload, then those in range.
+  std::string out = "policy,uav,leg,node,start_s,end_s,bytes,in_flight_bytes,los,rate_bps\n";
+  auto row = [&out](const std::string& policy, const LegRecord& leg, int node, double start_s, double end_s,
+                    double bytes, double in_flight_bytes, int los) {
+    out += policy + "," + std::to_string(leg.uav + 1) + "," + std::to_string(leg.leg) + "," + std::to_string(node + 1) +
+           "," + shortest_text(start_s) + "," + shortest_text(end_s) + "," + shortest_text(bytes) + "," +
+           shortest_text(in_flight_bytes) + "," + (los < 0 ? std::string() : std::to_string(los)) + "," +
+           (end_s > start_s ? shortest_text(bytes * 8.0 / (end_s - start_s)) : std::string()) + "\n";
+  };
+  auto write = [&row](const std::string& policy, const LegRecord& leg) {
+    row(policy, leg, leg.node, leg.upload_start_s, leg.upload_end_s, leg.uploaded_bytes, leg.in_flight_bytes,
+        leg.upload_los);
+    // The shared medium's uploads start as the UAV arrives over the node it serves.
+    for (const RangeCollection& c : leg.range) {
+      row(policy, leg, c.node, leg.arrive_s, leg.arrive_s + c.end_s, c.uploaded_bytes, 0.0, -1);
+    }
+  };
+  for (const PolicyRecord& record : recorder.policies()) {
+    for (const LegRecord& leg : record.evaluation.legs) write(record.policy, leg);
+    for (const RoundRecord& r : record.rounds) {
+      for (const LegRecord& leg : r.legs) write(record.policy, leg);
     }
   }
   return out;
@@ -523,11 +574,13 @@ void write_outputs(const std::filesystem::path& dir, const Scenario& scenario, c
   const std::string summary = summary_json(scenario, recorder, policy_in);
   const std::string episodes = episodes_csv(scenario, recorder);
   const std::string trajectory = trajectory_csv(scenario, recorder);
+  const std::string uploads = uploads_csv(recorder);
   const std::string rounds = rounds_mode(scenario) ? rounds_csv(recorder) : std::string();
   std::filesystem::create_directories(dir);
   if (rounds_mode(scenario)) write_file_atomically(dir / "rounds.csv", rounds);
   write_file_atomically(dir / "episodes.csv", episodes);
   write_file_atomically(dir / "trajectory.csv", trajectory);
+  write_file_atomically(dir / "uploads.csv", uploads);
   write_file_atomically(dir / "summary.json", summary);
 }
 

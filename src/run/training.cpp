@@ -3,6 +3,7 @@
 #include <chrono>
 #include <limits>
 
+#include "uavsim/run/episode.hpp"
 #include "uavsim/run/model_world.hpp"
 
 namespace uavsim {
@@ -71,6 +72,24 @@ void train_and_evaluate(const DecisionProblem& problem, double gamma, const Trai
   evaluation.legs = result.legs;
   evaluation.service_delay_s.assign(problem.node_count(), std::numeric_limits<double>::quiet_NaN());
   record_service_delays(result.legs, evaluation.service_delay_s);
+  if (problem.config().channel.random()) {
+    // What the model expected of the tour flown, for the predicted-against-realised gap (summary.json).
+    ModelWorld expected(problem);
+    expected.use_expected_channel();
+    expected.reset();
+    State state = problem.initial_state(), next;
+    double revenue = 0.0, discounted = 0.0, discount = 1.0;
+    for (int node : result.order) {
+      if (!DecisionProblem::is_waiting(state, node)) continue;  // collected in range on the way (not with this channel)
+      const StepResult step = take_step(problem, expected, state, node, next);
+      revenue += step.revenue;
+      discounted += discount * step.revenue;
+      discount *= gamma;
+      std::swap(state, next);
+    }
+    evaluation.predicted_revenue = revenue;
+    evaluation.predicted_discounted_return = discounted;
+  }
 }
 
 void record_service_delays(const std::vector<LegRecord>& legs, std::vector<double>& delay_s) {

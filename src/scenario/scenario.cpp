@@ -1,6 +1,7 @@
 #include "uavsim/scenario/scenario.hpp"
 
 #include "uavsim/model/radio.hpp"
+#include "uavsim/model/random_channel.hpp"
 
 namespace uavsim {
 
@@ -14,6 +15,7 @@ DecisionProblem::Config problem_config(const Scenario& scenario, std::span<const
   config.hover_timeout_s = scenario.uav.hover_timeout_s;
   config.channel = scenario_channel(scenario);
   config.range_m = scenario.radio.range_m;
+  config.in_flight = scenario.radio.in_flight;
   config.nodes.reserve(scenario.nodes.size());
   for (std::size_t i = 0; i < scenario.nodes.size(); ++i) {
     const NodeParams params = node_params(scenario, static_cast<int>(i));
@@ -38,12 +40,15 @@ Channel scenario_channel(const Scenario& scenario) {
   channel.fixed_rate_bps = scenario.radio.rate_bps;
   channel.a2g = scenario.radio.a2g;
   channel.altitude_m = scenario.altitude_m();
+  channel.randomness = scenario.radio.randomness;
+  channel.seed = scenario.seed;
   return channel;
 }
 
 std::vector<Uplink> radio_uplinks(const Scenario& scenario) {
+  // The random channel's uploads take, on average, the time of this rate (the mean channel's otherwise).
   return std::vector<Uplink>(scenario.nodes.size(),
-                             Uplink{scenario.radio.latency_s, scenario_channel(scenario).rate_below_bps()});
+                             Uplink{scenario.radio.latency_s, expected_rate_bps(scenario_channel(scenario), 0.0)});
 }
 
 namespace {

@@ -32,6 +32,31 @@ std::string relative_to(const std::string& base_dir, const std::string& path) {
   return (std::filesystem::path(base_dir) / path).string();
 }
 
+/// The random channel's keys need the a2g channel's SNR, and the model does not yet cover them with the
+/// shared medium: the first key set names itself.
+void check_random_channel(const Scenario& s) {
+  const ChannelRandomness& r = s.radio.randomness;
+  if (!r.any()) return;
+  std::string key = "radio.los", value = "random";
+  if (r.los != LosDraw::random) {
+    if (r.shadowing_db > 0.0) {
+      key = "radio.shadowing_db";
+      value = shortest_text(r.shadowing_db);
+    } else {
+      key = "radio.fading";
+      value = r.fading == Fading::rayleigh ? "rayleigh" : "rician";
+    }
+  }
+  if (s.radio.model != RadioModel::a2g) {
+    throw SettingError(key, value, "needs radio.model = a2g (the fixed model has no path loss or SNR to draw)");
+  }
+  if (s.radio.range_m > 0.0) {
+    throw SettingError(key, value,
+                       "the random channel does not combine with the shared medium (radio.range_m > 0) yet: its "
+                       "hovers are predicted for the mean channel");
+  }
+}
+
 /// The settings of [fleet], [radio] and [uav] altitude_m that are fine alone but not together: each refusal
 /// names the key to change.
 void check_fleet_and_radio(const Scenario& s) {
@@ -73,6 +98,38 @@ void check_fleet_and_radio(const Scenario& s) {
       throw SettingError("radio.model", "a2g",
                          "the channel gives the node below a rate of " + shortest_text(rate_bps) +
                              " bit/s: it must be finite and > 0 (check radio.bandwidth_hz and radio.tx_power_dbm)");
+    }
+  }
+  check_random_channel(s);
+  if (s.radio.channels > 0) {
+    const std::string channels = std::to_string(s.radio.channels);
+    const std::string key = "radio.channels";
+    if (s.radio.model != RadioModel::a2g) {
+      throw SettingError(key, channels, "needs radio.model = a2g (interference is received power over path loss)");
+    }
+    if (s.radio.range_m > 0.0 || s.radio.in_flight.enabled() || s.radio.randomness.any()) {
+      throw SettingError(key, channels,
+                         "interference does not combine with the shared medium, collection in flight or the random "
+                         "channel yet (it sets the rates of uploads hovering over their nodes)");
+    }
+  }
+  if (s.radio.in_flight.enabled()) {
+    const std::string range = shortest_text(s.radio.in_flight.range_m);
+    const std::string key = "radio.in_flight_range_m";
+    if (!s.platform_file.empty()) throw SettingError(key, range, "collection in flight needs the platform built in code: drop platform");
+    if (s.radio.range_m > 0.0) {
+      throw SettingError(key, range, "collection in flight does not combine with the shared medium (radio.range_m > 0) yet");
+    }
+    if (s.radio.randomness.any()) {
+      throw SettingError(key, range,
+                         "collection in flight does not combine with the random channel (radio.los, shadowing_db, "
+                         "fading) yet: its steps follow the mean channel");
+    }
+    if (!s.faults.empty()) {
+      throw SettingError(key, range, "collection in flight does not combine with [faults] (their model predicts hovers)");
+    }
+    if (s.mission.mode == Scenario::Mission::Mode::rounds) {
+      throw SettingError(key, range, "the rounds mode (mission.mode = rounds) collects while hovering only");
     }
   }
   if (s.radio.range_m > 0.0) {

@@ -319,6 +319,34 @@ const std::vector<Setting>& settings() {
                      "the shared medium: hovering over a node, also collect from the waiting nodes within this many "
                      "metres (horizontal); 0: only the node below",
                      [](auto& s) -> auto& { return s.radio.range_m; }, kNonNegative));
+    t.push_back(choice("radio.los",
+                       "a2g: mean: every upload at the P_LoS-weighted excess loss; random: each upload draws line of "
+                       "sight with probability P_LoS(theta) and takes eta_LoS or eta_NLoS",
+                       [](auto& s) -> auto& { return s.radio.randomness.los; },
+                       std::vector<std::pair<std::string, LosDraw>>{{"mean", LosDraw::mean}, {"random", LosDraw::random}}));
+    t.push_back(real("radio.shadowing_db", "a2g: sigma of the log-normal shadowing drawn once per upload, dB (0: none)",
+                     [](auto& s) -> auto& { return s.radio.randomness.shadowing_db; }, Bounds{0.0, 40.0}));
+    t.push_back(choice("radio.fading",
+                       "a2g: block fading of each upload: none, rayleigh, or rician (a new power gain per coherence_s)",
+                       [](auto& s) -> auto& { return s.radio.randomness.fading; },
+                       std::vector<std::pair<std::string, Fading>>{
+                           {"none", Fading::none}, {"rayleigh", Fading::rayleigh}, {"rician", Fading::rician}}));
+    t.push_back(real("radio.rician_k_db", "a2g, fading = rician: the K factor, dB (with los = random, NLoS uploads are Rayleigh)",
+                     [](auto& s) -> auto& { return s.radio.randomness.rician_k_db; }, Bounds{-30.0, 40.0}));
+    t.push_back(real("radio.in_flight_range_m",
+                     "collection in flight: the upload of the node flown to starts when the UAV is within this "
+                     "horizontal distance of it, and goes on through the flight; 0: on arrival (hover only)",
+                     [](auto& s) -> auto& { return s.radio.in_flight.range_m; }, kNonNegative));
+    t.push_back(real("radio.rate_step_s",
+                     "collection in flight: the rate is held for steps of this length from the upload's start, each "
+                     "at the UAV's position at the step's middle, s",
+                     [](auto& s) -> auto& { return s.radio.in_flight.rate_step_s; }, Bounds{1e-3, 3600.0}));
+    t.push_back(integer("radio.channels",
+                        "a2g, a fleet: 0: each UAV on a channel of its own; C >= 1: UAV k on channel (k - 1) mod C, and "
+                        "concurrent uploads to UAVs on one channel interfere (SINR)",
+                        [](auto& s) -> auto& { return s.radio.channels; }, 0, kMaxFleetUavs));
+    t.push_back(real("radio.coherence_s", "a2g, fading: the block over which the fading gain holds, s",
+                     [](auto& s) -> auto& { return s.radio.randomness.coherence_s; }, Bounds{1e-3, 3600.0}));
 
     t.push_back(real("revenue.w1", "w1, reward per priority level served", [](auto& s) -> auto& { return s.revenue.w1; }, kAny));
     t.push_back(real("revenue.w2", "w2, delay penalty per waiting priority level and second, 1/s",

@@ -49,9 +49,18 @@ Fleet::Fleet(const Scenario& scenario, std::vector<const DecisionProblem*> probl
   if (hosts_.size() != k || runs_.size() != k) throw std::logic_error("a fleet needs a host and policies per UAV");
   for (std::size_t u = 0; u < k; ++u) {
     // The first UAV's world resets the nodes and the faults; the others only their own battery.
-    worlds_.push_back(std::make_unique<SimulatedWorld>(*problems_[u], nodes_, u == 0 ? faults_ : nullptr));
+    worlds_.push_back(std::make_unique<SimulatedWorld>(*problems_[u], nodes_, u == 0 ? faults_ : nullptr, static_cast<int>(u)));
     SimulatedWorld& world = *worlds_.back();
     world.share_visit_counter(&visits_);
+    if (problems_[u]->config().channel.random() || problems_[u]->collects_in_flight()) world.set_radio_links(radios);
+    if (scenario.radio.channels > 0) {
+      if (!co_channel_) {
+        std::vector<Position> nodes_m;
+        for (const NodeSpec& n : scenario.nodes) nodes_m.push_back(n.position_m);
+        co_channel_ = std::make_unique<CoChannelMedium>(problems_[u]->config().channel, radios, std::move(nodes_m));
+      }
+      world.set_co_channel(co_channel_.get(), static_cast<int>(u) % scenario.radio.channels);
+    }
     if (problems_[u]->shares_medium()) {
       world.set_radio_links(radios);
       const int uav = static_cast<int>(u);

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "uavsim/common/errors.hpp"
+#include "uavsim/model/random_channel.hpp"
 
 namespace sg4 = simgrid::s4u;
 
@@ -14,7 +15,9 @@ namespace uavsim {
 FieldHosts build_field_platform(const Scenario& scenario) {
   auto* zone = sg4::create_star_zone("field");
   FieldHosts hosts;
-  const double rate_below_bps = scenario_channel(scenario).rate_below_bps();
+  // The random channel sets each upload's bandwidth as it goes (SimulatedWorld); the links start at the rate
+  // whose time planners expect, which route_uplinks() reads back into the decision problem.
+  const double rate_below_bps = expected_rate_bps(scenario_channel(scenario), 0.0);
   // Host speed is irrelevant (nothing computes), but SimGrid needs one.
   const int uavs = scenario.fleet.uavs;
   for (int k = 0; k < uavs; ++k) {

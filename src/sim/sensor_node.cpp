@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <utility>
+#include <vector>
 
 namespace sg4 = simgrid::s4u;
 
@@ -83,11 +84,37 @@ void SensorNode::run() {
   for (;;) {
     // Extra releases (requests the node ignored, wake-ups with nothing pending) only cost a loop.
     while (requested_visit_ == 0 || !answering_) wake_->acquire();
-    upload(std::exchange(requested_visit_, 0));
+    const UploadLinkPlan link = requested_link_;
+    upload(std::exchange(requested_visit_, 0), link);
   }
 }
 
-void SensorNode::upload(std::uint64_t visit) {
+void SensorNode::send(std::uint64_t bytes, const UploadLinkPlan& link, double start_s, double death_s) {
+  if (link.link != nullptr) link.link->set_bandwidth(link.draws->block_rate_bps(link.channel, link.upload, 0) / 8.0);
+  if (link.link == nullptr || !link.channel.fading) {
+    if (std::isinf(death_s)) {
+      uplink_->put(&report_, bytes);
+    } else {
+      uplink_->put(&report_, bytes, death_s - start_s);  // fails when the battery empties
+    }
+    return;
+  }
+  // Block fading: a new bandwidth at each block's start; SimGrid carries the flow's progress across them.
+  const sg4::CommPtr comm = uplink_->put_async(&report_, bytes);
+  const std::vector<sg4::CommPtr> comms{comm};
+  const double block_s = link.draws->coherence_s();
+  for (std::uint64_t block = 1;; ++block) {
+    const double block_start_s = start_s + static_cast<double>(block) * block_s;
+    if (death_s <= block_start_s) {
+      comm->wait_for(death_s - sg4::Engine::get_clock());  // as put's timeout: fails when the battery empties
+      return;
+    }
+    if (sg4::Comm::wait_any_for(comms, block_start_s - sg4::Engine::get_clock()) == 0) return;
+    link.link->set_bandwidth(link.draws->block_rate_bps(link.channel, link.upload, block) / 8.0);
+  }
+}
+
+void SensorNode::upload(std::uint64_t visit, const UploadLinkPlan& link) {
   const double start_s = sg4::Engine::get_clock();
   settle(start_s);
   if (!battery_.alive(start_s)) return;  // dead: it never answers, and the UAV gives up after its timeout
@@ -97,11 +124,7 @@ void SensorNode::upload(std::uint64_t visit) {
   battery_.set_power(start_s, energy_.tx_power_w);
   const double death_s = battery_.death_time_s();  // at the transmit power
   try {
-    if (std::isinf(death_s)) {
-      uplink_->put(&report_, static_cast<std::uint64_t>(bytes));
-    } else {
-      uplink_->put(&report_, static_cast<std::uint64_t>(bytes), death_s - start_s);  // fails when the battery empties
-    }
+    send(static_cast<std::uint64_t>(bytes), link, start_s, death_s);
     delivered_bytes_ += bytes;
   } catch (const simgrid::Exception&) {
     // The link went down, the UAV gave up, or the battery emptied during the upload: the data stays

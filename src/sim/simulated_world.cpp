@@ -57,6 +57,12 @@ Visit SimulatedWorld::visit(const State& state, int node) {
   const double leg_distance_m = problem_.distance_m(from_location, node);
   v.distance_m += leg_distance_m;
   const double leg_depart_s = sg4::Engine::get_clock();
+  if (problem_.collects_in_flight()) {
+    const double home_flight_s = v.flight_s;  // the detour home for a swap, if any (drawn on the old battery)
+    fly_collecting(node, leg_distance_m, v);
+    battery_.spend(problem_.energy_j(v.flight_s - home_flight_s, v.hover_s));
+    return v;
+  }
   sg4::this_actor::sleep_for(leg_distance_m / problem_.speed_mps());
   const double arrive_s = sg4::Engine::get_clock();
   const double leg_flight_s = arrive_s - leg_depart_s;
@@ -88,7 +94,14 @@ Visit SimulatedWorld::visit(const State& state, int node) {
 
   SensorNode& sensor = *nodes_[node];
   const std::uint64_t visit = ++*visit_counter_;
-  sensor.request_upload(visit);
+  UploadLinkPlan link;
+  if (problem_.config().channel.random()) {
+    link = {radio_links_.at(node), &draws_, draws_.draw(upload_, 0.0), upload_};
+    ++upload_;
+    v.upload_los = link.channel.los;
+  }
+  if (co_channel_ != nullptr) co_channel_->start(node, channel_index_);
+  sensor.request_upload(visit, link);
   try {
     const double timeout_s = problem_.hover_timeout_s();
     const auto* report = std::isinf(timeout_s) ? sensor.uplink()->get<UploadReport>()
@@ -104,6 +117,7 @@ Visit SimulatedWorld::visit(const State& state, int node) {
   } catch (const simgrid::NetworkFailureException&) {
     v.failure = sensor.powered() ? ServiceFailure::link_down : ServiceFailure::node_off;
   }
+  if (co_channel_ != nullptr) co_channel_->end(node);
   // The UAV cannot tell a dead node from a silent one; the record says which it was.
   if (v.failure != ServiceFailure::none && !sensor.alive(sg4::Engine::get_clock())) v.failure = ServiceFailure::node_dead;
   sensor.withdraw_request();
@@ -121,6 +135,64 @@ Visit SimulatedWorld::visit(const State& state, int node) {
              v.hover_s, failure_name(v.failure));
   }
   return v;
+}
+
+void SimulatedWorld::fly_collecting(int node, double distance_m, Visit& v) {
+  // Flight to the upload's start, then the steps of model/in_flight.hpp: the UAV, which knows where it is,
+  // sets the node's link to each step's rate as it flies, and to the rate right above the node on arrival.
+  const InFlightSettings& settings = problem_.config().in_flight;
+  const Channel& channel = problem_.config().channel;
+  const double depart_s = sg4::Engine::get_clock();
+  sg4::this_actor::sleep_for(in_flight_start_s(settings, distance_m, problem_.speed_mps()));
+  const double upload_start_s = sg4::Engine::get_clock();
+  SensorNode& sensor = *nodes_[node];
+  sg4::Link* link = radio_links_.at(node);
+  const std::uint64_t visit = ++*visit_counter_;
+  sensor.request_upload(visit);
+  UploadReport* report = nullptr;
+  const sg4::CommPtr comm = sensor.uplink()->get_async<UploadReport>(&report);
+  for_each_in_flight_step(channel, settings, distance_m, problem_.speed_mps(), [&](double, double end_s, double rate_bps) {
+    link->set_bandwidth(rate_bps / 8.0);
+    sg4::this_actor::sleep_until(upload_start_s + end_s);
+  });
+  const double arrive_s = sg4::Engine::get_clock();
+  v.flight_s += arrive_s - depart_s;
+  v.upload_lead_s = arrive_s - upload_start_s;
+  auto failed = [&] { return sensor.powered() ? ServiceFailure::link_down : ServiceFailure::node_off; };
+  bool done = false;
+  try {
+    done = comm->test();
+    if (done) {
+      v.in_flight_bytes = report->bytes;
+      v.in_flight_end_s = comm->get_finish_time() - arrive_s;
+    } else {
+      v.in_flight_bytes = sensor.read(arrive_s).in_flight_bytes - comm->get_remaining();
+      link->set_bandwidth(channel.rate_below_bps() / 8.0);
+      const double timeout_s = problem_.hover_timeout_s();
+      const std::vector<sg4::CommPtr> comms{comm};
+      if (sg4::Comm::wait_any_for(comms, std::isinf(timeout_s) ? -1.0 : timeout_s) < 0) {
+        comm->cancel();
+        v.failure = ServiceFailure::timeout;
+      }
+    }
+  } catch (const simgrid::Exception&) {
+    v.failure = failed();
+  }
+  if (v.failure != ServiceFailure::none && !sensor.alive(sg4::Engine::get_clock())) v.failure = ServiceFailure::node_dead;
+  sensor.withdraw_request();
+  if (v.failure == ServiceFailure::none) {
+    if (report->visit != visit) {
+      throw std::logic_error("node-" + std::to_string(node + 1) + " answered visit " + std::to_string(report->visit) +
+                             " during visit " + std::to_string(visit));
+    }
+    v.reported_residual_j = report->residual_j;
+    v.uploaded_bytes = report->bytes;
+  } else {
+    v.in_flight_bytes = 0.0;
+    v.in_flight_end_s = std::numeric_limits<double>::quiet_NaN();
+  }
+  v.hover_s = sg4::Engine::get_clock() - arrive_s;
+  v.energy_j = problem_.energy_j(v.flight_s, v.hover_s);
 }
 
 void SimulatedWorld::hover_sharing(int node, double arrive_s, Visit& v) {

@@ -108,7 +108,9 @@ const Recorder& Simulation::run(TrainingMonitor* monitor) {
     return recorder_;
   }
   Uav uav(hosts_.uav, *problem_, nodes, faults.get());
-  if (problem_->shares_medium()) uav.world().set_radio_links(hosts_.radios);
+  if (problem_->shares_medium() || problem_->config().channel.random() || problem_->collects_in_flight()) {
+    uav.world().set_radio_links(hosts_.radios);
+  }
   // [training] engine = model: learners train here, off the engine, meeting the same faults.
   ModelWorld model(*problem_, &scenario_.faults);
   uav.start([&](World& world) {

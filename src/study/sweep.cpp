@@ -284,7 +284,8 @@ bool run_complete(const SweepRun& run) {
 
 void prepare_run(const SweepRun& run) {
   fs::create_directories(run.dir);
-  for (const char* stale : {"summary.json", "episodes.csv", "trajectory.csv", "rounds.csv", "log.txt", "exit_status"}) {
+  for (const char* stale : {"summary.json", "episodes.csv", "trajectory.csv", "uploads.csv", "rounds.csv", "log.txt",
+                            "exit_status"}) {
     fs::remove(run.dir / stale);
   }
   write_file_atomically(run.dir / "command.txt", run.spec);

@@ -23,6 +23,7 @@
 // both come from them, so planners and the simulation see the same rates.
 
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <string>
 
@@ -98,10 +99,20 @@ inline double a2g_path_loss_db(const A2gParams& p, double horizontal_m, double a
          (1.0 - los) * env.eta_nlos_db;
 }
 
+/// The path loss in dB of a link whose line-of-sight state is known: free space plus eta_LoS (`los`) or
+/// eta_NLoS (the random channel's draw; model/random_channel.hpp).
+inline double a2g_path_loss_db(const A2gParams& p, double horizontal_m, double altitude_m, bool los) {
+  const A2gEnvironmentParams env = a2g_environment_params(p.environment);
+  return free_space_loss_db(p.frequency_hz, std::hypot(horizontal_m, altitude_m)) +
+         (los ? env.eta_los_db : env.eta_nlos_db);
+}
+
+/// The noise power over the band, dBm: N0 + 10 log10 B.
+inline double a2g_noise_dbm(const A2gParams& p) { return p.noise_dbm_per_hz + 10.0 * std::log10(p.bandwidth_hz); }
+
 /// SNR_dB = P_tx - PL - (N0 + 10 log10 B).
 inline double a2g_snr_db(const A2gParams& p, double horizontal_m, double altitude_m) {
-  return p.tx_power_dbm - a2g_path_loss_db(p, horizontal_m, altitude_m) -
-         (p.noise_dbm_per_hz + 10.0 * std::log10(p.bandwidth_hz));
+  return p.tx_power_dbm - a2g_path_loss_db(p, horizontal_m, altitude_m) - a2g_noise_dbm(p);
 }
 
 /// Shannon's rate B log2(1 + 10^(SNR_dB / 10)), bit/s.
@@ -112,12 +123,35 @@ inline double a2g_rate_bps(const A2gParams& p, double horizontal_m, double altit
 /// Which radio model a scenario uses.
 enum class RadioModel { fixed, a2g };
 
+/// How an upload's line-of-sight state is set ([radio] los): the mean excess loss, or a draw per upload.
+enum class LosDraw { mean, random };
+/// Small-scale fading over blocks of an upload ([radio] fading).
+enum class Fading { none, rayleigh, rician };
+
+/// What of the a2g channel is drawn per upload rather than taken as its mean (model/random_channel.hpp has
+/// the formulas). The defaults draw nothing: the mean channel.
+struct ChannelRandomness {
+  LosDraw los = LosDraw::mean;  ///< random: LoS with probability P_LoS(theta) per upload
+  double shadowing_db = 0.0;    ///< sigma of the log-normal shadowing, dB, drawn once per upload
+  Fading fading = Fading::none; ///< block fading of the power gain
+  double rician_k_db = 10.0;    ///< the Rician K factor, dB
+  double coherence_s = 0.05;    ///< the fading block, s
+
+  /// Whether anything is drawn: otherwise every upload sees the mean channel.
+  bool any() const { return los == LosDraw::random || shadowing_db > 0.0 || fading != Fading::none; }
+};
+
 /// A node's uplink rate as a function of where the UAV hovers: fixed, or the a2g channel at an altitude.
 struct Channel {
   RadioModel model = RadioModel::fixed;  ///< fixed: `fixed_rate_bps` everywhere
   double fixed_rate_bps = 250000.0;      ///< the fixed model's rate
   A2gParams a2g;                         ///< the a2g model's link
   double altitude_m = 0.0;               ///< the UAV's (level flight)
+  ChannelRandomness randomness;          ///< a2g only: what each upload draws (nothing by default)
+  std::uint64_t seed = 1;                ///< the scenario's: the random channel's draws come from it
+
+  /// Whether uploads draw their channel (model/random_channel.hpp) instead of the mean rate.
+  bool random() const { return model == RadioModel::a2g && randomness.any(); }
 
   /// The rate of a node `horizontal_m` away from the point below the UAV.
   double rate_bps(double horizontal_m) const {

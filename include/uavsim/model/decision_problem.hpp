@@ -58,6 +58,7 @@
 
 #include "uavsim/model/channel.hpp"
 #include "uavsim/model/geometry.hpp"
+#include "uavsim/model/in_flight.hpp"
 #include "uavsim/model/propulsion.hpp"
 #include "uavsim/model/radio.hpp"
 #include "uavsim/model/revenue.hpp"
@@ -186,6 +187,8 @@ class DecisionProblem {
     Channel channel;
     /// The shared medium's range, m (horizontal): 0, only the node below uploads.
     double range_m = 0.0;
+    /// Collection in flight (model/in_flight.hpp): the upload of the node flown to starts within this range.
+    InFlightSettings in_flight;
   };
 
   /// Checks the configuration (at least one node, priorities 1..4, speed > 0, hover timeout > 0 and
@@ -275,10 +278,28 @@ class DecisionProblem {
   double upload_bytes_at(const State& state, int node, double arrive_s) const {
     return NodeService::upload_bytes(bytes_at(state, node, arrive_s));
   }
-  /// The service time of `node` for a UAV arriving over it `arrive_s` after the start of `state`'s episode.
+  /// The service time of `node` for a UAV arriving over it `arrive_s` after the start of `state`'s episode
+  /// (with collection in flight, after a flight from the state's location).
   double service_time_s(const State& state, int node, double arrive_s) const {
+    if (collects_in_flight()) return in_flight_upload_of(state, state.location, node, arrive_s).hover_s;
     if (!time_dependent_ && !state.start_bytes) return fixed_hover_s_[node];
     return config_.nodes[node].service.upload_time_s(upload_bytes_at(state, node, arrive_s));
+  }
+
+  /// Whether the upload of the node flown to starts in flight (radio.in_flight_range_m > 0).
+  bool collects_in_flight() const { return config_.in_flight.enabled(); }
+  /// Collection in flight: the upload of `node` to a UAV flying to it from `from_location`, arriving
+  /// `arrive_s` after the start of `state`'s episode: it carries what the node holds when it starts.
+  InFlightUpload in_flight_upload_of(const State& state, int from_location, int node, double arrive_s) const {
+    const double distance_m = this->distance_m(from_location, node);
+    const double lead_s = in_flight_lead_s(distance_m);
+    const NodeService& service = config_.nodes[node].service;
+    return in_flight_upload(config_.channel, config_.in_flight, distance_m, config_.speed_mps,
+                            upload_bytes_at(state, node, arrive_s - lead_s), service.latency_s);
+  }
+  /// Collection in flight: how long before the arrival the upload starts on a flight of `distance_m`.
+  double in_flight_lead_s(double distance_m) const {
+    return distance_m / config_.speed_mps - in_flight_start_s(config_.in_flight, distance_m, config_.speed_mps);
   }
 
   /// The leg from `state`'s location to `node`, with the service time at the arrival: the exact step (with
@@ -291,6 +312,13 @@ class DecisionProblem {
   /// The leg from `from_location` to `node` with the node's service time as it would be at the start of
   /// `plan_start` (a planner's fixed-service approximation; exact when fixed_service()).
   Leg leg_at_plan_start(const State& plan_start, int from_location, int node) const {
+    if (collects_in_flight()) {
+      const double distance_m = this->distance_m(from_location, node);
+      const InFlightUpload upload =
+          in_flight_upload(config_.channel, config_.in_flight, distance_m, config_.speed_mps,
+                           upload_bytes_at(plan_start, node, plan_start.time_s), config_.nodes[node].service.latency_s);
+      return make_leg(from_location, node, upload.hover_s);
+    }
     return make_leg(from_location, node, service_time_s(plan_start, node, plan_start.time_s));
   }
   /// Whether no node senses: then no service time depends on the time (only on the data at the start).

@@ -24,6 +24,9 @@ std::string episodes_csv(const Recorder& recorder);
 std::string trajectory_csv(const Scenario& scenario, const Recorder& recorder);
 /// rounds.csv (the rounds mode): one row per round per policy.
 std::string rounds_csv(const Recorder& recorder);
+/// uploads.csv: a row per upload (node-to-UAV flow) of the legs trajectory.csv records: the node's own, then
+/// those collected in range (policy, uav, leg, node, start_s, end_s, bytes, in_flight_bytes, los, rate_bps).
+std::string uploads_csv(const Recorder& recorder);
 /// The stdout table: one line per policy.
 std::string comparison_table(const Scenario& scenario, const Recorder& recorder);
 

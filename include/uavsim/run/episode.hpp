@@ -101,6 +101,10 @@ inline LegRecord leg_record(int leg_number, const State& from, int node, Positio
   leg.uploaded_bytes = visit.uploaded_bytes;
   leg.decision_wall_s = decision_wall_s;
   leg.range = visit.range;
+  leg.upload_los = visit.upload_los;
+  leg.upload_start_s = leg.arrive_s - visit.upload_lead_s;
+  leg.upload_end_s = std::isnan(visit.in_flight_end_s) ? leg.target_end_s : leg.arrive_s + visit.in_flight_end_s;
+  leg.in_flight_bytes = visit.in_flight_bytes;
   return leg;
 }
 

@@ -5,12 +5,17 @@
 // The UAV's battery is accounted as in the simulation: a step that could strand the UAV starts with a
 // flight home and a battery swap. Nodes are not modelled beyond their service time (read_node() knows
 // nothing of their batteries or buffers). With the shared medium, a visit also collects the nodes in range
-// that the decision problem's shared hover takes.
+// that the decision problem's shared hover takes. With the random channel ([radio] los, shadowing_db,
+// fading), each upload draws its link as the simulation's does (model/random_channel.hpp): the n-th upload
+// of this world gets the n-th draw.
 
+#include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "uavsim/model/decision_problem.hpp"
 #include "uavsim/model/faults.hpp"
+#include "uavsim/model/random_channel.hpp"
 #include "uavsim/model/uav_battery.hpp"
 #include "uavsim/run/world.hpp"
 
@@ -22,7 +27,8 @@ class ModelWorld final : public World {
   /// The world of `problem`, its clock at 0. Given `faults` (not empty), visits meet them (not owned).
   explicit ModelWorld(const DecisionProblem& problem, const FaultPlan* faults = nullptr)
       : problem_(problem), faults_(faults != nullptr && !faults->empty() ? faults : nullptr),
-        battery_(problem.uav_battery()) {}
+        battery_(problem.uav_battery()), random_channel_(problem.config().channel.random()),
+        draws_(problem.config().channel, 0) {}
 
   void reset() override {
     episode_start_s_ = clock_s_;
@@ -48,6 +54,7 @@ class ModelWorld final : public World {
     v.flight_s += leg_flight_s;
     // What the node holds when the UAV arrives: the decision problem's service time at that instant.
     const double arrive_s = state.time_s + v.flight_s + v.ground_s;
+    double upload_start_s = arrive_s;  // when the node's upload takes its buffer
     if (problem_.shares_medium()) {
       // The nodes in range upload with it, as the decision problem's shared hover says (no faults: the
       // scenario reader refuses [faults] with the shared medium).
@@ -55,10 +62,29 @@ class ModelWorld final : public World {
       const DecisionProblem::SharedHover hover = problem_.shared_hover(state, node, arrive_s, candidates_, v.range);
       v.hover_s = hover.hover_s;
       v.target_upload_s = hover.target_s;
+    } else if (problem_.collects_in_flight()) {
+      // The upload starts in range, on the way (model/in_flight.hpp), with what the node holds then.
+      const InFlightUpload upload = problem_.in_flight_upload_of(state, from_location, node, arrive_s);
+      v.hover_s = upload.hover_s;
+      v.upload_lead_s = upload.lead_s;
+      v.in_flight_bytes = upload.in_flight_bytes;
+      if (upload.end_s <= 0.0) v.in_flight_end_s = upload.end_s;
+      upload_start_s -= upload.lead_s;
+    } else if (random_channel_) {
+      // The upload's own channel, drawn as the simulation draws it (the world's uploads counted alike); one
+      // that would outlast the hover timeout is given up there.
+      const UploadChannel link = draws_.draw(upload_, 0.0);
+      v.upload_los = link.los;
+      v.hover_s = draws_.delivery_time_s(link, upload_++, problem_.upload_bytes_at(state, node, arrive_s),
+                                         problem_.node(node).service.latency_s, problem_.hover_timeout_s());
+      if (faults_ == nullptr && std::isinf(v.hover_s)) {
+        v.hover_s = problem_.hover_timeout_s();
+        v.failure = ServiceFailure::timeout;
+      }
     } else {
       v.hover_s = problem_.service_time_s(state, node, arrive_s);
     }
-    v.uploaded_bytes = problem_.upload_bytes_at(state, node, arrive_s);
+    v.uploaded_bytes = v.failure == ServiceFailure::none ? problem_.upload_bytes_at(state, node, upload_start_s) : 0.0;
     if (faults_ != nullptr) {
       const UploadOutcome upload =
           faults_->upload(node, clock_s_ - episode_start_s_ + v.flight_s + v.ground_s, v.hover_s, problem_.hover_timeout_s());
@@ -88,6 +114,9 @@ class ModelWorld final : public World {
 
   /// What is left in the UAV's battery.
   double battery_remaining_j() const { return battery_.remaining_j(); }
+  /// Every upload at its expected time instead of drawing the random channel: the decision problem's own
+  /// prediction (what planners expect).
+  void use_expected_channel() { random_channel_ = false; }
 
  private:
   const DecisionProblem& problem_;
@@ -96,6 +125,9 @@ class ModelWorld final : public World {
   double clock_s_ = 0.0;
   double episode_start_s_ = 0.0;
   std::vector<int> candidates_;  // the shared medium's, reused from visit to visit
+  bool random_channel_;          // uploads draw their channel ([radio] los, shadowing_db, fading)
+  ChannelDraws draws_;
+  std::uint64_t upload_ = 0;     // the uploads this world has started: each draw's number
 };
 
 }  // namespace uavsim

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <limits>
 #include <span>
 #include <string>
 #include <utility>
@@ -36,6 +37,10 @@ struct LegRecord {
   int uav = 0;                   ///< which UAV of a fleet flew it (0-based; always 0 for one UAV)
   double target_end_s = 0.0;     ///< end of the node's own upload (service_end_s unless the UAV stayed for uploads in range)
   std::vector<RangeCollection> range;  ///< the shared medium: the nodes collected in range during the hover
+  int upload_los = -1;  ///< the random channel: 1 if the node's upload had line of sight, 0 if not; -1: the mean
+  double upload_start_s = 0.0;   ///< when the node's own upload started (arrive_s, or before it in flight)
+  double upload_end_s = 0.0;     ///< when it ended (target_end_s, or before arrive_s if it ended in flight)
+  double in_flight_bytes = 0.0;  ///< collection in flight: what it carried before the arrival
 };
 
 /// Totals of one episode.
@@ -66,6 +71,10 @@ struct Evaluation {
   std::vector<int> order;             ///< 0-based node indices in service order
   std::vector<LegRecord> legs;  ///< one per node visited, in order
   std::vector<double> service_delay_s;  ///< per node: departure to end of its upload (NaN: not served, or failed)
+  /// The random channel: what the decision problem predicts for the order flown (every upload at its
+  /// expected time, no faults), beside the realised totals; NaN otherwise.
+  double predicted_revenue = std::numeric_limits<double>::quiet_NaN();
+  double predicted_discounted_return = std::numeric_limits<double>::quiet_NaN();  ///< its sum of gamma^k R_k
 };
 
 /// One round of the rounds mode: from the base, every node the UAV still counts on, then home.

@@ -26,6 +26,12 @@ struct Visit {
   /// The shared medium (radio.range_m): the other nodes whose uploads the UAV took during the hover.
   std::vector<RangeCollection> range;
   double target_upload_s = 0.0;  ///< with `range`: from the arrival to the end of the node's own upload
+  int upload_los = -1;  ///< the random channel (radio.los = random): 1 if the upload had line of sight, 0 if not; -1: the mean
+  /// Collection in flight (radio.in_flight_range_m): how long before the arrival the node's upload started,
+  /// what it carried before the arrival, and, if it ended in flight, when (from the arrival, <= 0).
+  double upload_lead_s = 0.0;
+  double in_flight_bytes = 0.0;  ///< see upload_lead_s
+  double in_flight_end_s = std::numeric_limits<double>::quiet_NaN();  ///< see upload_lead_s (NaN: not in flight)
 
   /// Everything the step took: flight (with any detour home), time landed, hover.
   double elapsed_s() const { return flight_s + ground_s + hover_s; }

@@ -97,6 +97,15 @@ struct Scenario {
     /// The shared medium: hovering over a node, the UAV also collects from the nodes waiting within range_m
     /// metres (horizontal) of it. 0: only the node below.
     double range_m = 0.0;
+    /// The random channel (a2g only): what each upload draws instead of the mean (los, shadowing_db, fading,
+    /// rician_k_db, coherence_s; model/random_channel.hpp). Nothing by default.
+    ChannelRandomness randomness;
+    /// Collection in flight (in_flight_range_m, rate_step_s; model/in_flight.hpp): the upload of the node
+    /// flown to starts within this range. Off by default.
+    InFlightSettings in_flight;
+    /// Co-channel interference in a fleet (model/interference.hpp): C >= 1 channels, UAV k on (k - 1) mod C;
+    /// 0: every UAV on a channel of its own (no interference).
+    int channels = 0;
   } radio;  ///< [radio]
 
   /// [fleet]: how many UAVs, where they start, and how they share the nodes.

@@ -24,6 +24,7 @@
 #include "uavsim/run/mission.hpp"
 #include "uavsim/run/training.hpp"
 #include "uavsim/scenario/scenario.hpp"
+#include "uavsim/sim/co_channel_medium.hpp"
 #include "uavsim/sim/fault_injector.hpp"
 #include "uavsim/sim/sensor_node.hpp"
 #include "uavsim/sim/simulated_world.hpp"
@@ -64,6 +65,7 @@ class Fleet {
   std::vector<simgrid::s4u::Host*> hosts_;
   std::vector<SensorNode*> nodes_;
   std::vector<std::unique_ptr<SimulatedWorld>> worlds_;
+  std::unique_ptr<CoChannelMedium> co_channel_;  // [radio] channels >= 1: the uploads' interference
   FaultInjector* faults_;
   std::vector<std::vector<PolicyRun>*> runs_;
   TrainingMonitor* monitor_;

@@ -16,6 +16,7 @@
 // gives up, so a late upload can never reach a later visit's receive (and each report carries its visit
 // number, which the UAV checks).
 
+#include <simgrid/forward.h>
 #include <simgrid/s4u/Mailbox.hpp>
 #include <simgrid/s4u/Semaphore.hpp>
 
@@ -23,6 +24,7 @@
 
 #include "uavsim/model/battery.hpp"
 #include "uavsim/model/data_buffer.hpp"
+#include "uavsim/model/random_channel.hpp"
 #include "uavsim/run/world.hpp"
 
 namespace uavsim {
@@ -33,6 +35,16 @@ struct UploadReport {
   std::uint64_t visit = 0;    ///< the UAV's visit this upload answers
   double residual_j = 0.0;    ///< battery at the start of the upload
   double bytes = 0.0;         ///< data in the upload
+};
+
+/// How the node's link changes during one upload under the random channel (model/random_channel.hpp): the
+/// node's transmitter sets its link's bandwidth to each block's rate, from the upload's start. Without a
+/// link, the link keeps the bandwidth it has (the mean channel).
+struct UploadLinkPlan {
+  simgrid::s4u::Link* link = nullptr;  ///< the node's own link
+  const ChannelDraws* draws = nullptr;  ///< the UAV's draws (not owned)
+  UploadChannel channel;                ///< this upload's, drawn by the UAV when it asked
+  std::uint64_t upload = 0;             ///< its number among the UAV's uploads
 };
 
 /// A sensor node's actor: its buffer and battery, and an upload each time the UAV polls it.
@@ -56,8 +68,9 @@ class SensorNode {
 
   /// The UAV is overhead and waits for visit `visit` (> 0): the node starts its upload now if it answers
   /// (no simulated time passes), or as soon as it answers again.
-  void request_upload(std::uint64_t visit) {
+  void request_upload(std::uint64_t visit, const UploadLinkPlan& link = {}) {
     requested_visit_ = visit;
+    requested_link_ = link;
     wake_->release();
   }
   /// The UAV gave up waiting: an upload not started yet must not start later.
@@ -83,7 +96,9 @@ class SensorNode {
 
  private:
   void run();
-  void upload(std::uint64_t visit);
+  void upload(std::uint64_t visit, const UploadLinkPlan& link);
+  /// Sends `bytes` over the uplink, the link's bandwidth following `link`'s blocks; bounded by `death_s`.
+  void send(std::uint64_t bytes, const UploadLinkPlan& link, double start_s, double death_s);
   /// Once the battery has emptied (before `now_s`): the buffer is lost at that instant, once.
   void settle(double now_s);
 
@@ -98,6 +113,7 @@ class SensorNode {
   double in_flight_bytes_ = 0.0;   // taken from the buffer by the upload under way, not delivered yet
   double delivered_bytes_ = 0.0;   // delivered by completed uploads since the last reset
   std::uint64_t requested_visit_ = 0;  // 0: no request pending
+  UploadLinkPlan requested_link_;      // the pending request's link
   simgrid::s4u::SemaphorePtr wake_;    // released on a request, and when the node answers again
   simgrid::s4u::Mailbox* uplink_;
   UploadReport report_;
