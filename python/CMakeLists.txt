@@ -19,7 +19,7 @@ target_link_libraries(uavsim_python PRIVATE uavsim_sim uavsim_io uavsim_warnings
 set_target_properties(uavsim_python PROPERTIES OUTPUT_NAME _uavsim LIBRARY_OUTPUT_DIRECTORY ${UAVSIM_PYTHON_PACKAGE_DIR}
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
-set(UAVSIM_PYTHON_SOURCES uavsim/__init__.py uavsim/_env.py uavsim/_policies.py uavsim/_process.py)
+set(UAVSIM_PYTHON_SOURCES uavsim/__init__.py uavsim/_env.py uavsim/_policies.py uavsim/_process.py uavsim/spaces.py)
 foreach(file ${UAVSIM_PYTHON_SOURCES})
   configure_file(${file} ${PROJECT_BINARY_DIR}/python/${file} COPYONLY)
 endforeach()

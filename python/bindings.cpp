@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <unordered_map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -44,6 +45,62 @@ namespace {
 /// The scenario of a command line, as the uavsim command reads it; a SettingError raised later (a policy's
 /// option, checked when the policy is built) is reported with where the setting came from, as the command does.
 Invocation read_invocation(const std::vector<std::string>& args) { return parse_command_line(args); }
+
+// ---- actions -----------------------------------------------------------------------------------------
+
+/// What an action must be: an integral number, nothing that would be truncated into one.
+constexpr const char* kActionKinds = "an int, a numpy integer or a 0-d integral array or tensor";
+
+/// The type's name of `value`, for messages.
+std::string type_name(py::handle value) { return py::str(py::type::handle_of(value).attr("__name__")); }
+
+/// `value` as a node index, if it is an integral number: a Python int (not a bool), a numpy integer, or a
+/// 0-d array or tensor of an integral dtype (anything with __index__ and no dimension: a float, a float
+/// array or tensor, a bool or a one-element vector is refused, never truncated). nullopt otherwise, or if
+/// it does not fit a long.
+std::optional<long> integral_index(py::handle value) {
+  if (PyLong_CheckExact(value.ptr()) == 0) {  // the common case first: a Python int
+    if (PyBool_Check(value.ptr()) != 0 || PyIndex_Check(value.ptr()) == 0) return std::nullopt;
+    if (py::hasattr(value, "ndim") && py::cast<long>(value.attr("ndim")) != 0) return std::nullopt;
+    if (py::hasattr(value, "dtype")) {
+      const std::string dtype = py::str(value.attr("dtype"));
+      if (dtype == "bool" || dtype == "torch.bool") return std::nullopt;
+    }
+  }
+  const py::object index = py::reinterpret_steal<py::object>(PyNumber_Index(value.ptr()));
+  if (!index) {
+    PyErr_Clear();
+    return std::nullopt;
+  }
+  int overflow = 0;
+  const long node = PyLong_AsLongAndOverflow(index.ptr(), &overflow);
+  if (overflow != 0 || (node == -1 && PyErr_Occurred() != nullptr)) {
+    PyErr_Clear();
+    return std::nullopt;
+  }
+  return node;
+}
+
+/// `action` as a node index; InputError (ValueError) naming it otherwise.
+long action_index(py::handle action) {
+  const std::optional<long> node = integral_index(action);
+  if (!node) {
+    throw InputError("action " + std::string(py::repr(action)) + " (" + type_name(action) +
+                     ") is not a node index: " + kActionKinds);
+  }
+  return *node;
+}
+
+/// The message of an action that is not a waiting node of `problem` in `state`.
+std::string not_waiting(long node) {
+  return "action " + std::to_string(node) +
+         " is not a waiting node (nodes are 0-based; info['action_mask'] marks the waiting ones)";
+}
+
+bool is_waiting_node(const State& state, long node) {
+  return node >= 0 && node < static_cast<long>(state.priority.size()) &&
+         DecisionProblem::is_waiting(state, static_cast<int>(node));
+}
 
 // ---- observations ------------------------------------------------------------------------------------
 
@@ -114,58 +171,147 @@ void check_one_uav(const Scenario& scenario) {
   }
 }
 
+/// Where a DecisionProblem came from (the command line it was read from) and the scenario's gamma: what
+/// problem.gamma and pickling a problem need, which the problem itself does not hold. Kept for the problems
+/// of the model environments and of the policy contexts, for as long as each lives.
+struct ProblemSource {
+  std::vector<std::string> args;  ///< empty: not known (a PolicyContext's problem): it does not pickle
+  double gamma = 0.0;
+};
+
+std::unordered_map<const DecisionProblem*, ProblemSource>& problem_sources() {
+  static std::unordered_map<const DecisionProblem*, ProblemSource> sources;
+  return sources;
+}
+
+const ProblemSource& source_of(const DecisionProblem& problem) {
+  const auto it = problem_sources().find(&problem);
+  if (it == problem_sources().end()) throw InputError("this DecisionProblem's scenario is not known here");
+  return it->second;
+}
+
+/// A DecisionProblem read from a command line, with its source registered while it lives (the holder of the
+/// problems that unpickling makes, and the model environments').
+struct OwnedProblem {
+  Scenario scenario;  // a world refers to its fault plan
+  DecisionProblem problem;
+  explicit OwnedProblem(Invocation invocation, const std::vector<std::string>& args)
+      : scenario(std::move(invocation.scenario)), problem(problem_config(scenario)) {
+    problem_sources()[&problem] = {args, scenario.training.learning.gamma};
+  }
+  OwnedProblem(const OwnedProblem&) = delete;
+  OwnedProblem& operator=(const OwnedProblem&) = delete;
+  ~OwnedProblem() { problem_sources().erase(&problem); }
+};
+
+/// The model engine's scenario checks: one UAV, no SimGrid platform.
+Invocation model_invocation(const std::vector<std::string>& args) {
+  Invocation invocation = read_invocation(args);
+  check_one_uav(invocation.scenario);
+  if (!invocation.scenario.platform_file.empty()) {
+    // A platform's routes give the simulation its service times; without SimGrid there are none to read.
+    throw InputError("platform = '" + invocation.scenario.platform_file +
+                     "': the model engine takes service times from [radio] and reads no SimGrid platform "
+                     "(engine='simulation' does)");
+  }
+  return invocation;
+}
+
+/// Where a model environment is, as few numbers as say it exactly: the model world is deterministic, so
+/// its state is the clock at the episode's start and the actions taken since (replayed to restore it:
+/// the same steps, bit for bit). `started` is false before the first reset().
+struct ModelSnapshot {
+  bool started = false;
+  double episode_start_s = 0.0;
+  std::vector<int> actions;
+};
+
 /// One layout stepped in the engine-free ModelWorld: every step is the episode loop's own (take_step).
 class ModelCore {
  public:
-  explicit ModelCore(const std::vector<std::string>& args) {
-    Invocation invocation = read_invocation(args);
-    scenario_ = std::move(invocation.scenario);
-    check_one_uav(scenario_);
-    if (!scenario_.platform_file.empty()) {
-      // A platform's routes give the simulation its service times; without SimGrid there are none to read.
-      throw InputError("platform = '" + scenario_.platform_file +
-                       "': the model engine takes service times from [radio] and reads no SimGrid platform "
-                       "(engine='simulation' does)");
-    }
-    problem_ = std::make_unique<DecisionProblem>(problem_config(scenario_));
-    world_ = std::make_unique<ModelWorld>(*problem_, &scenario_.faults);
-    initial_ = problem_->initial_state();
+  explicit ModelCore(const std::vector<std::string>& args)
+      : owned_(std::make_unique<OwnedProblem>(model_invocation(args), args)) {
+    world_ = make_world();
+    initial_ = problem().initial_state();
     state_ = initial_;
-    done_ = true;
   }
   ModelCore(const ModelCore&) = delete;
   ModelCore& operator=(const ModelCore&) = delete;
 
   void reset() {
     world_->reset();
+    snapshot_.started = true;
+    snapshot_.episode_start_s = world_->now_s();
+    snapshot_.actions.clear();
     state_ = initial_;  // keeps the priority vector's storage
     done_ = DecisionProblem::is_terminal(state_);
   }
 
+  /// Why `node` cannot be the next step (an empty string if it can).
+  std::string refusal(long node) const {
+    if (done_) return "the episode is over: call reset() before step()";
+    if (!is_waiting_node(state_, node)) return not_waiting(node);
+    return {};
+  }
+
   /// The step to `node`; throws InputError if it is not waiting or the episode is over.
   const StepResult& step(long node) {
-    if (done_) throw InputError("the episode is over: call reset() before step()");
-    if (node < 0 || node >= problem_->node_count() || !DecisionProblem::is_waiting(state_, static_cast<int>(node))) {
-      throw InputError("action " + std::to_string(node) + " is not a waiting node (nodes are 0-based; info['action_mask'] marks the waiting ones)");
-    }
-    last_ = take_step(*problem_, *world_, state_, static_cast<int>(node), next_);
+    if (done_ || !is_waiting_node(state_, node)) throw InputError(refusal(node));
+    last_ = take_step(problem(), *world_, state_, static_cast<int>(node), next_);
+    snapshot_.actions.push_back(static_cast<int>(node));
     std::swap(state_, next_);
     done_ = DecisionProblem::is_terminal(state_);
     return last_;
   }
 
+  const ModelSnapshot& snapshot() const { return snapshot_; }
+
+  /// Back to `snapshot` (of this environment or of one of the same scenario): a new world, its clock at
+  /// the episode's start, the episode's actions replayed. InputError if they are not steps of this
+  /// scenario; then nothing changes.
+  void restore(const ModelSnapshot& snapshot) {
+    std::unique_ptr<ModelWorld> world = make_world();
+    State state = initial_, next;
+    bool done = true;
+    if (snapshot.started) {
+      world->wait_s(snapshot.episode_start_s);  // 0 + t: the clock is exactly t
+      world->reset();
+      done = DecisionProblem::is_terminal(state);
+      for (const int node : snapshot.actions) {
+        if (done || !is_waiting_node(state, node)) {
+          throw InputError("set_state(): the state's step to node " + std::to_string(node) +
+                           " is not a step of this environment's scenario");
+        }
+        take_step(problem(), *world, state, node, next);
+        std::swap(state, next);
+        done = DecisionProblem::is_terminal(state);
+      }
+    } else if (!snapshot.actions.empty()) {
+      throw InputError("set_state(): a state before the first reset() has no actions");
+    }
+    world_ = std::move(world);
+    state_ = std::move(state);
+    done_ = done;
+    snapshot_ = snapshot;
+  }
+
   const State& state() const { return state_; }
   bool done() const { return done_; }
-  const DecisionProblem& problem() const { return *problem_; }
-  const Scenario& scenario() const { return scenario_; }
+  const DecisionProblem& problem() const { return owned_->problem; }
+  const Scenario& scenario() const { return owned_->scenario; }
+  const std::vector<std::string>& args() const { return source_of(problem()).args; }
 
  private:
-  Scenario scenario_;  // the world refers to its fault plan
-  std::unique_ptr<DecisionProblem> problem_;
+  std::unique_ptr<ModelWorld> make_world() const {
+    return std::make_unique<ModelWorld>(owned_->problem, &owned_->scenario.faults);
+  }
+
+  std::unique_ptr<OwnedProblem> owned_;
   std::unique_ptr<ModelWorld> world_;
   State initial_, state_, next_;
   StepResult last_;
   bool done_ = true;
+  ModelSnapshot snapshot_;
 };
 
 /// The native half of uavsim.Env(engine="model").
@@ -179,13 +325,14 @@ class ModelEnv {
     return py::make_tuple(std::move(obs), std::move(info));
   }
 
-  py::tuple step(long action) {
-    const StepResult& step = core_.step(action);
+  py::tuple step(py::handle action) {
+    const StepResult& step = core_.step(action_index(action));
     auto [obs, info] = observer_.observe(core_.state());
     info[observer_.served_key()] = step.end == ServiceEnd::served;
     return py::make_tuple(std::move(obs), step.revenue, core_.done(), false, std::move(info));
   }
 
+  ModelCore& core() { return core_; }
   const ModelCore& core() const { return core_; }
 
  private:
@@ -194,7 +341,9 @@ class ModelEnv {
 };
 
 /// The native half of uavsim.VectorEnv(engine="model"): several layouts, stepped in one call, each reset
-/// in the same call as its episode ends (its row then shows its next episode's first observation).
+/// in the same call as its episode ends (Gymnasium's same-step autoreset: its row then shows its next
+/// episode's first observation, and info's final_obs and final_info the last one's). Every action is
+/// checked before any environment steps.
 class VectorModelEnv {
  public:
   explicit VectorModelEnv(const std::vector<std::vector<std::string>>& args_per_env) {
@@ -204,6 +353,8 @@ class VectorModelEnv {
       observers_.push_back(std::make_unique<Observer>(cores_.back()->problem()));
       rows_ = std::max(rows_, cores_.back()->problem().node_count());
     }
+    returns_.assign(cores_.size(), 0.0);
+    lengths_.assign(cores_.size(), 0);
   }
 
   int size() const { return static_cast<int>(cores_.size()); }
@@ -212,42 +363,110 @@ class VectorModelEnv {
 
   py::tuple reset() {
     for (auto& core : cores_) core->reset();
+    returns_.assign(cores_.size(), 0.0);
+    lengths_.assign(cores_.size(), 0);
     Batch b = batch();
     for (int e = 0; e < size(); ++e) write(b, e);
     return py::make_tuple(b.obs(), b.info());
   }
 
-  py::tuple step(const py::array_t<long, py::array::c_style | py::array::forcecast>& actions) {
-    if (actions.ndim() != 1 || actions.shape(0) != size()) {
-      throw InputError("step(): " + std::to_string(size()) + " actions expected, one per environment");
+  py::tuple step(py::handle given) {
+    const py::array_t<long> actions = checked_actions(given);
+    const long* a = actions.data();
+    for (int e = 0; e < size(); ++e) {  // all checked before any steps: a refused step changes nothing
+      const std::string refusal = cores_[e]->refusal(a[e]);
+      if (!refusal.empty()) throw InputError("environment " + std::to_string(e) + ": " + refusal);
     }
     Batch b = batch();
     py::array_t<double> rewards(size());
     py::array_t<bool> terminated(size());
     py::array_t<bool> truncated(size());
     py::array_t<bool> served(size());
-    const long* a = actions.data();
+    py::dict info;
     for (int e = 0; e < size(); ++e) {
       ModelCore& core = *cores_[e];
-      if (core.done()) core.reset();
-      try {
-        const StepResult& step = core.step(a[e]);
-        rewards.mutable_data()[e] = step.revenue;
-        served.mutable_data()[e] = step.end == ServiceEnd::served;
-      } catch (const InputError& error) {
-        throw InputError("environment " + std::to_string(e) + ": " + error.what());
-      }
+      const StepResult& step = core.step(a[e]);
+      rewards.mutable_data()[e] = step.revenue;
+      served.mutable_data()[e] = step.end == ServiceEnd::served;
+      returns_[e] += step.revenue;  // as the episode loop sums an episode's revenue, step by step from 0
+      ++lengths_[e];
       terminated.mutable_data()[e] = core.done();
       truncated.mutable_data()[e] = false;
-      if (core.done()) core.reset();  // same-step autoreset: the row shows the next episode's start
+      if (core.done()) {
+        end_episode(info, e, step.end == ServiceEnd::served);
+        core.reset();  // same-step autoreset: the row shows the next episode's start
+      }
       write(b, e);
     }
-    py::dict info = b.info();
+    b.add_to(info);
     info["served"] = std::move(served);
     return py::make_tuple(b.obs(), std::move(rewards), std::move(terminated), std::move(truncated), std::move(info));
   }
 
  private:
+  /// The actions as m longs: an array (or a sequence, or a tensor) of an integral dtype alone; a float,
+  /// a bool or anything else is refused, never truncated.
+  py::array_t<long> checked_actions(py::handle given) const {
+    const std::string expected = "step(): " + std::to_string(size()) + " actions expected, one per environment";
+    py::array array = py::array::ensure(given);
+    if (!array) throw InputError(expected + ": got " + type_name(given));
+    const char kind = array.dtype().kind();
+    if (kind != 'i' && kind != 'u') {
+      throw InputError("step(): actions " + std::string(py::str(array)) + " (" + std::string(py::str(array.dtype())) +
+                       ") are not node indices: give integers, an int array or a list of int");
+    }
+    if (array.ndim() != 1 || array.shape(0) != size()) throw InputError(expected);
+    return py::array_t<long, py::array::c_style | py::array::forcecast>::ensure(array);
+  }
+
+  /// Gymnasium's same-step info of environment `e`'s episode, which ended: final_obs (an object array of
+  /// the last observations), final_info (its info, batched), episode (its return r and length l), each
+  /// with its mask (_final_obs, ...), as gymnasium's vector environments and RecordEpisodeStatistics add them.
+  void end_episode(py::dict& info, int e, bool served) {
+    auto [obs, last] = observers_[e]->observe(cores_[e]->state());
+    last["served"] = served;
+    if (!info.contains("final_obs")) {
+      py::array_t<double> r(size()), time(size());
+      py::array_t<long> l(size());
+      py::array_t<bool> ended(size()), ended_served(size());
+      std::fill_n(r.mutable_data(), size(), 0.0);
+      std::fill_n(time.mutable_data(), size(), 0.0);
+      std::fill_n(l.mutable_data(), size(), 0L);
+      std::fill_n(ended.mutable_data(), size(), false);
+      std::fill_n(ended_served.mutable_data(), size(), false);
+      const py::object objects = py::module_::import("numpy").attr("full");  // arrays of None
+      info["final_obs"] = objects(size(), py::none(), py::arg("dtype") = "object");
+      const py::object final_masks = objects(size(), py::none(), py::arg("dtype") = "object");
+      info["_final_obs"] = ended;
+      py::dict final_info;
+      final_info["action_mask"] = final_masks;
+      final_info["_action_mask"] = ended.attr("copy")();
+      final_info["time_s"] = time;
+      final_info["_time_s"] = ended.attr("copy")();
+      final_info["served"] = ended_served;
+      final_info["_served"] = ended.attr("copy")();
+      info["final_info"] = final_info;
+      info["_final_info"] = ended.attr("copy")();
+      py::dict episode;
+      episode["r"] = r;
+      episode["l"] = l;
+      info["episode"] = episode;
+      info["_episode"] = ended.attr("copy")();
+    }
+    info["final_obs"].attr("__setitem__")(e, obs);
+    py::dict final_info = info["final_info"];
+    final_info["action_mask"].attr("__setitem__")(e, last["action_mask"]);
+    final_info["time_s"].attr("__setitem__")(e, last["time_s"]);
+    final_info["served"].attr("__setitem__")(e, served);
+    for (const char* mask : {"_action_mask", "_time_s", "_served"}) final_info[mask].attr("__setitem__")(e, true);
+    for (const char* mask : {"_final_obs", "_final_info", "_episode"}) info[mask].attr("__setitem__")(e, true);
+    py::dict episode = info["episode"];
+    episode["r"].attr("__setitem__")(e, returns_[e]);
+    episode["l"].attr("__setitem__")(e, lengths_[e]);
+    returns_[e] = 0.0;
+    lengths_[e] = 0;
+  }
+
   struct Batch {
     py::array_t<double> nodes, uav, time;
     py::array_t<bool> mask;
@@ -259,9 +478,12 @@ class VectorModelEnv {
     }
     py::dict info() const {
       py::dict d;
+      add_to(d);
+      return d;
+    }
+    void add_to(py::dict& d) const {
       d["action_mask"] = mask;
       d["time_s"] = time;
-      return d;
     }
   };
   Batch batch() const {
@@ -277,6 +499,8 @@ class VectorModelEnv {
 
   std::vector<std::unique_ptr<ModelCore>> cores_;
   std::vector<std::unique_ptr<Observer>> observers_;
+  std::vector<double> returns_;  // the running episodes' revenue so far
+  std::vector<long> lengths_;    // and their steps
   int rows_ = 0;
 };
 
@@ -335,12 +559,17 @@ class PythonPolicy final : public Policy {
   int choose(const State& state) override {
     py::gil_scoped_acquire gil;
     const py::object node = choose_(state);  // the state is copied: the loop reuses its storage
-    if (PyIndex_Check(node.ptr()) == 0) {
-      throw py::type_error("policy '" + name_ + "': choose() returned " +
-                           std::string(py::str(py::type::handle_of(node).attr("__name__"))) +
-                           ", not a node index (an int, 0-based)");
+    const std::optional<long> index = integral_index(node);
+    if (!index) {
+      throw py::type_error("policy '" + name_ + "': choose() returned " + std::string(py::repr(node)) + " (" +
+                           type_name(node) + "), not a node index (" + kActionKinds + ", 0-based)");
     }
-    return py::cast<int>(py::reinterpret_steal<py::object>(PyNumber_Index(node.ptr())));
+    if (!is_waiting_node(state, *index)) {
+      // Here, not in the episode loop, whose message is the command's (1-based, no name): Python is 0-based.
+      throw InputError("policy '" + name_ + "' chose node " + std::to_string(*index) +
+                       ", which is not waiting to be served (nodes are 0-based; state.waiting() lists the waiting ones)");
+    }
+    return static_cast<int>(*index);
   }
 
   void learn(const Transition& t) override { call(learn_, t); }
@@ -402,6 +631,7 @@ void register_python_policies(const py::list& policies) {
         {name, summary, options, [name, keys, factory](const PolicyContext& c) -> std::unique_ptr<Policy> {
            py::gil_scoped_acquire gil;
            PyPolicyContext context{name, &c.problem, c.learning.alpha, c.learning.gamma, py::dict(), &c.rng};
+           problem_sources()[&c.problem] = ProblemSource{{}, c.learning.gamma};  // for problem.gamma
            for (const std::string& key : keys) context.options[py::str(key)] = c.options.text(key);
            return std::make_unique<PythonPolicy>((*factory)(context), name);
          }});
@@ -441,6 +671,64 @@ py::dict run_simulation(const std::vector<std::string>& args, const py::list& po
   } catch (const SettingError& e) {
     throw InputError(invocation.sources.describe(e));
   }
+}
+
+// ---- pickling -----------------------------------------------------------------------------------------
+
+/// A State as plain values (pickle's state, and what two equal states share).
+py::tuple state_tuple(const State& s) {
+  const py::object start = s.start_bytes ? py::cast(*s.start_bytes) : py::none();
+  return py::make_tuple(s.location, s.waiting_count, s.priority_sum, s.time_s, s.key,
+                        py::bytes(reinterpret_cast<const char*>(s.priority.data()), s.priority.size()), start);
+}
+
+State state_from_tuple(const py::tuple& t) {
+  if (t.size() != 7) throw InputError("State: not a pickled State");
+  State s;
+  s.location = t[0].cast<int>();
+  s.waiting_count = t[1].cast<int>();
+  s.priority_sum = t[2].cast<int>();
+  s.time_s = t[3].cast<double>();
+  s.key = t[4].cast<std::uint64_t>();
+  const std::string priority = t[5].cast<std::string>();
+  s.priority.assign(priority.begin(), priority.end());
+  if (!t[6].is_none()) s.start_bytes = std::make_shared<const std::vector<double>>(t[6].cast<std::vector<double>>());
+  return s;
+}
+
+/// What a problem read from a scenario must still show when its scenario is read again: its layout and
+/// the numbers of eq. 5.
+py::tuple problem_fingerprint(const DecisionProblem& p) {
+  py::list nodes;
+  for (int i = 0; i < p.node_count(); ++i) {
+    const Position& at = p.node(i).position_m;
+    nodes.append(py::make_tuple(at.x(), at.y(), p.node(i).priority));
+  }
+  const Position& start = p.position_of(0);
+  return py::make_tuple(nodes, start.x(), start.y(), p.weights().w1, p.weights().w2, p.weights().w3, p.speed_mps(),
+                        p.flight_power_w(), p.hover_power_w());
+}
+
+/// A problem pickles as the command line its scenario was read from (read again where it is loaded) and
+/// its fingerprint, which must match then.
+py::tuple problem_tuple(const DecisionProblem& p) {
+  const auto it = problem_sources().find(&p);
+  if (it == problem_sources().end() || it->second.args.empty()) {
+    throw py::type_error("this DecisionProblem does not pickle: its scenario is not known here (a policy "
+                         "context's, in the simulation's process); pickle the model environment's (Env.problem)");
+  }
+  return py::make_tuple(it->second.args, problem_fingerprint(p));
+}
+
+std::shared_ptr<DecisionProblem> problem_from_tuple(const py::tuple& t) {
+  if (t.size() != 2) throw InputError("DecisionProblem: not a pickled DecisionProblem");
+  const auto args = t[0].cast<std::vector<std::string>>();
+  auto owned = std::make_shared<OwnedProblem>(model_invocation(args), args);
+  if (!problem_fingerprint(owned->problem).equal(t[1])) {
+    throw InputError("DecisionProblem: the scenario (" + (args.empty() ? std::string("the default") : args[0]) +
+                     ") no longer gives the pickled problem: its layout or weights changed");
+  }
+  return {owned, &owned->problem};  // shares the owner: the scenario, and the source's registration
 }
 
 /// For scripts/bench --python: the cheapest call a bound method can be, to measure Env.step against.
@@ -486,6 +774,8 @@ PYBIND11_MODULE(_uavsim, m) {
           "the waiting nodes, 0-based, lowest first")
       .def("is_waiting", [](const State& s, int node) { return node >= 0 && node < static_cast<int>(s.priority.size()) && s.priority[node] != 0; })
       .def_property_readonly("terminal", [](const State& s) { return DecisionProblem::is_terminal(s); }, "no node waits")
+      .def(py::pickle(&state_tuple, &state_from_tuple))  // and so copy.copy and copy.deepcopy
+      .def("__eq__", [](const State& a, const State& b) { return state_tuple(a).equal(state_tuple(b)); })
       .def("__repr__", [](const State& s) {
         std::string p;
         for (const auto v : s.priority) {
@@ -506,8 +796,12 @@ PYBIND11_MODULE(_uavsim, m) {
       .def_readonly("leg", &StepOutcome::leg)
       .def_readonly("revenue", &StepOutcome::revenue);
 
-  py::class_<DecisionProblem>(m, "DecisionProblem", "The decision problem of a scenario (include/uavsim/model/decision_problem.hpp).")
+  py::class_<DecisionProblem, std::shared_ptr<DecisionProblem>>(
+      m, "DecisionProblem", "The decision problem of a scenario (include/uavsim/model/decision_problem.hpp).")
       .def_property_readonly("node_count", &DecisionProblem::node_count)
+      .def_property_readonly("gamma", [](const DecisionProblem& p) { return source_of(p).gamma; },
+                             "the scenario's discount factor ([training] gamma)")
+      .def(py::pickle(&problem_tuple, &problem_from_tuple))
       .def("position_of", [](const DecisionProblem& p, int location) {
         if (location < 0 || location > p.node_count()) throw py::index_error("location out of range");
         const Position& pos = p.position_of(location);
@@ -577,10 +871,33 @@ PYBIND11_MODULE(_uavsim, m) {
       .def_readonly("options", &PyPolicyContext::options)
       .def_property_readonly("rng", [](const PyPolicyContext& c) { return c.rng; }, py::return_value_policy::reference);
 
+  py::class_<ModelSnapshot>(m, "EnvState",
+                            "Where a model environment is (Env.get_state()): the clock at its episode's start and "
+                            "the actions since, replayed by Env.set_state(). Pickles.")
+      .def_readonly("started", &ModelSnapshot::started, "false before the first reset()")
+      .def_readonly("episode_start_s", &ModelSnapshot::episode_start_s, "the model world's clock at the episode's start")
+      .def_readonly("actions", &ModelSnapshot::actions, "the episode's actions so far, 0-based")
+      .def("__eq__", [](const ModelSnapshot& a, const ModelSnapshot& b) {
+        return a.started == b.started && a.episode_start_s == b.episode_start_s && a.actions == b.actions;
+      })
+      .def(py::pickle([](const ModelSnapshot& s) { return py::make_tuple(s.started, s.episode_start_s, s.actions); },
+                      [](const py::tuple& t) {
+                        if (t.size() != 3) throw InputError("EnvState: not a pickled EnvState");
+                        return ModelSnapshot{t[0].cast<bool>(), t[1].cast<double>(), t[2].cast<std::vector<int>>()};
+                      }))
+      .def("__repr__", [](const ModelSnapshot& s) {
+        return "EnvState(started=" + std::string(s.started ? "True" : "False") + ", " +
+               std::to_string(s.actions.size()) + " actions)";
+      });
+
   py::class_<ModelEnv>(m, "ModelEnv", "uavsim.Env's native half, engine='model'.")
       .def(py::init<const std::vector<std::string>&>())
       .def("reset", &ModelEnv::reset)
       .def("step", &ModelEnv::step)
+      .def("snapshot", [](const ModelEnv& e) { return e.core().snapshot(); })
+      .def("restore", [](ModelEnv& e, const ModelSnapshot& s) { e.core().restore(s); })
+      .def_property_readonly("args", [](const ModelEnv& e) { return e.core().args(); })
+      .def_property_readonly("done", [](const ModelEnv& e) { return e.core().done(); })
       .def_property_readonly("problem", [](const ModelEnv& e) { return &e.core().problem(); }, py::return_value_policy::reference_internal)
       .def_property_readonly("state", [](const ModelEnv& e) { return e.core().state(); })
       .def_property_readonly("name", [](const ModelEnv& e) { return e.core().scenario().name; })
@@ -595,6 +912,9 @@ PYBIND11_MODULE(_uavsim, m) {
       .def("problem", [](const VectorModelEnv& e, int i) { return &e.core(i).problem(); }, py::return_value_policy::reference_internal)
       .def("state", [](const VectorModelEnv& e, int i) { return e.core(i).state(); });
 
+  m.def("action_index", &action_index, py::arg("action"),
+        "ACTION as a node index if it is an integral number (an int, a numpy integer, a 0-d integral array or "
+        "tensor); ValueError otherwise: nothing is truncated");
   m.def("observe", [](const DecisionProblem& problem, const State& state) {
     auto [obs, info] = Observer(problem).observe(state);
     return py::make_tuple(std::move(obs), std::move(info));

@@ -18,7 +18,8 @@ writers. What this package adds is only what Python needs around them:
 - Python policies: a function choose(state, problem), a class (one instance per run, built with a
   PolicyContext) or an object with a choose(state) method; Policy is an optional base class.
 - Env and VectorEnv follow Gymnasium's API (reset() -> (obs, info), step(a) -> (obs, reward, terminated,
-  truncated, info)) without depending on it (it is not a Debian 12 package).
+  truncated, info), observation_space and action_space, same-step autoreset) without depending on it (it
+  is not a Debian 12 package): uavsim.spaces are Gymnasium's spaces when it is installed, else its own.
 
 Nodes are 0-based everywhere in Python (actions, State.priority, choose()'s answer); the outputs'
 `order` is 1-based, as in the command's files. docs/python.md has the whole API with examples.
@@ -27,14 +28,15 @@ Nodes are 0-based everywhere in Python (actions, State.priority, choose()'s answ
 import json
 import os
 
-from . import _uavsim
+from . import _uavsim, spaces
 from ._process import RemoteTraceback, call_in_child
-from ._uavsim import (DecisionProblem, EpisodeContext, Leg, PolicyContext, Rng, State, StepOutcome,
+from ._uavsim import (DecisionProblem, EnvState, EpisodeContext, Leg, PolicyContext, Rng, State, StepOutcome,
                       Transition, __version__)
 from ._env import Env, VectorEnv
 from ._policies import Policy, policy_specs
 
-__all__ = ["run", "Env", "VectorEnv", "Policy", "policies", "read_scenario", "observe", "command_line", "State", "DecisionProblem",
+__all__ = ["run", "Env", "VectorEnv", "EnvState", "spaces", "Policy", "policies", "read_scenario", "observe", "command_line",
+           "State", "DecisionProblem",
            "Transition", "EpisodeContext", "PolicyContext", "Rng", "Leg", "StepOutcome", "RemoteTraceback",
            "RunResult", "__version__"]
 

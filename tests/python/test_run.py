@@ -91,10 +91,10 @@ def test_a_python_exception_stops_the_run_and_reaches_the_caller(uavsim):
     assert uavsim.run(SCENARIO1, {"training.episodes": 0}, policies={"greedy": None})["runs"][0]["policy"] == "greedy"
 
 
-def test_a_bad_choice_is_the_episode_loops_error(uavsim):
-    with pytest.raises(ValueError, match="policy chose node 1, which is not waiting to be served"):
+def test_a_bad_choice_names_the_policy_and_its_0_based_node(uavsim):
+    with pytest.raises(ValueError, match="policy 'zero' chose node 0, which is not waiting to be served"):
         uavsim.run(SCENARIO1, policies={"zero": lambda state, problem: 0})
-    with pytest.raises(TypeError, match="choose\\(\\) returned NoneType, not a node index"):
+    with pytest.raises(TypeError, match="choose\\(\\) returned None \\(NoneType\\), not a node index"):
         uavsim.run(SCENARIO1, policies={"none": lambda state, problem: None})
 
 
