@@ -1,11 +1,13 @@
 #!/usr/bin/python3
 """scripts/bench --python: the per-step cost of uavsim.Env(engine="model").step over a bare pybind11 method
-call, side by side: each call timed alone (time.perf_counter_ns around it, the same for both, so that the
-timer's own cost cancels in the difference), medians over every call of ROUNDS rounds.
+call, and of uavsim.VectorEnv(M, engine="model").step per environment step, side by side: each call timed
+alone (time.perf_counter_ns around it, the same for all, so that the timer's own cost cancels in the
+difference), medians over every call of ROUNDS rounds.
 
-    bench/python_env_bench.py BUILD/python [--steps=N] [--rounds=R] [--scenario=FILE]
+    bench/python_env_bench.py BUILD/python [--steps=N] [--rounds=R] [--scenario=FILE] [--envs=M]
 
-Its last line: "Env.step: A us, bare pybind11 call: B us, overhead: A - B us (medians)".
+Its last two lines: "Env.step: A us, bare pybind11 call: B us, overhead: A - B us (medians)" and
+"VectorEnv(M).step: V us, per environment step: V / M us, overhead per environment step: (V - B) / M us".
 """
 
 import argparse
@@ -14,6 +16,8 @@ import statistics
 import sys
 import time
 
+import numpy as np
+
 
 def main():
     parser = argparse.ArgumentParser()
@@ -21,6 +25,7 @@ def main():
     parser.add_argument("--steps", type=int, default=60000)
     parser.add_argument("--rounds", type=int, default=5)
     parser.add_argument("--scenario", default=None)
+    parser.add_argument("--envs", type=int, default=64)
     args = parser.parse_args()
     sys.path.insert(0, args.python_dir)
     import uavsim
@@ -31,7 +36,10 @@ def main():
     order = list(range(n))  # any tour: each episode steps every node once
     bare = _uavsim._Bare()
     clock = time.perf_counter_ns
-    env_ns, bare_ns, reset_ns = [], [], []
+    vec = uavsim.VectorEnv([args.scenario] * args.envs)
+    # The same tour in every environment (strict: an int64 array per step); each resets itself after it.
+    vec_actions = [np.full(args.envs, node, dtype=np.int64) for node in order]
+    env_ns, bare_ns, reset_ns, vec_ns = [], [], [], []
     for _ in range(args.rounds):
         done = 0
         while done < args.steps:
@@ -47,11 +55,21 @@ def main():
             t0 = clock()
             bare.noop(k)
             bare_ns.append(clock() - t0)
+        vec.reset()
+        for k in range(max(args.steps // args.envs, n)):
+            actions = vec_actions[k % n]
+            t0 = clock()
+            vec.step(actions)
+            vec_ns.append(clock() - t0)
     step_us = statistics.median(env_ns) / 1000
     bare_us = statistics.median(bare_ns) / 1000
     print(f"scenario: {args.scenario or 'the embedded paper scenario 1'}, {n} nodes; {len(env_ns)} steps and "
           f"{len(bare_ns)} bare calls over {args.rounds} rounds; reset: {statistics.median(reset_ns) / 1000:.2f} us")
+    vec_us = statistics.median(vec_ns) / 1000
     print(f"Env.step: {step_us:.2f} us, bare pybind11 call: {bare_us:.2f} us, overhead: {step_us - bare_us:.2f} us (medians)")
+    print(f"VectorEnv({args.envs}).step: {vec_us:.2f} us, per environment step: {vec_us / args.envs:.3f} us, overhead "
+          f"per environment step: {(vec_us - bare_us) / args.envs:.3f} us (medians, {len(vec_ns)} vector steps; mean "
+          f"per environment step, the steps that end episodes included: {statistics.mean(vec_ns) / 1000 / args.envs:.3f} us)")
 
 
 if __name__ == "__main__":

@@ -24,11 +24,20 @@ foreach(file ${UAVSIM_PYTHON_SOURCES})
   configure_file(${file} ${PROJECT_BINARY_DIR}/python/${file} COPYONLY)
 endforeach()
 
-# Debian's layout (Debian's python3 searches /usr/lib/python3/dist-packages; for another prefix, PYTHONPATH, or
-# lib/python3.11/dist-packages for /usr/local); the extension finds uavsim's libraries from there, wherever the
-# prefix is moved.
-set(UAVSIM_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING "Where the uavsim package installs, under the prefix")
+# Where a Python whose prefix is PREFIX looks, by the interpreter's own sysconfig (its posix_prefix scheme:
+# lib/python3.X/site-packages): a virtual environment at PREFIX, the user site of PREFIX = ~/.local, a Python
+# built with --prefix=PREFIX. (Debian's own /usr and /usr/local are dist-packages directories: give
+# -DUAVSIM_PYTHON_INSTALL_DIR=lib/python3/dist-packages for --prefix=/usr.) The extension finds uavsim's
+# libraries from there, wherever the prefix is moved.
+execute_process(
+  COMMAND ${Python_EXECUTABLE} -c "import os, sysconfig; print(os.path.relpath(sysconfig.get_path('platlib', 'posix_prefix', vars={'platbase': '/P', 'base': '/P'}), '/P'))"
+  OUTPUT_VARIABLE UAVSIM_PYTHON_SCHEME_DIR OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
+set(UAVSIM_PYTHON_INSTALL_DIR ${UAVSIM_PYTHON_SCHEME_DIR} CACHE STRING "Where the uavsim package installs, under the prefix")
 file(RELATIVE_PATH UAVSIM_PYTHON_TO_LIB /${UAVSIM_PYTHON_INSTALL_DIR}/uavsim /${CMAKE_INSTALL_LIBDIR})
 set_target_properties(uavsim_python PROPERTIES INSTALL_RPATH "$ORIGIN/${UAVSIM_PYTHON_TO_LIB}")
 install(TARGETS uavsim_python LIBRARY DESTINATION ${UAVSIM_PYTHON_INSTALL_DIR}/uavsim)
 install(FILES ${UAVSIM_PYTHON_SOURCES} DESTINATION ${UAVSIM_PYTHON_INSTALL_DIR}/uavsim)
+# The distribution's metadata beside it, as pip installs it, so that importlib.metadata knows the package.
+configure_file(METADATA.in ${PROJECT_BINARY_DIR}/python/uavsim-${PROJECT_VERSION}.dist-info/METADATA @ONLY)
+file(WRITE ${PROJECT_BINARY_DIR}/python/uavsim-${PROJECT_VERSION}.dist-info/INSTALLER "cmake\n")
+install(DIRECTORY ${PROJECT_BINARY_DIR}/python/uavsim-${PROJECT_VERSION}.dist-info DESTINATION ${UAVSIM_PYTHON_INSTALL_DIR})

@@ -382,7 +382,7 @@ class VectorModelEnv {
     py::array_t<bool> terminated(size());
     py::array_t<bool> truncated(size());
     py::array_t<bool> served(size());
-    py::dict info;
+    std::optional<Endings> endings;
     for (int e = 0; e < size(); ++e) {
       ModelCore& core = *cores_[e];
       const StepResult& step = core.step(a[e]);
@@ -393,11 +393,13 @@ class VectorModelEnv {
       terminated.mutable_data()[e] = core.done();
       truncated.mutable_data()[e] = false;
       if (core.done()) {
-        end_episode(info, e, step.end == ServiceEnd::served);
+        end_episode(endings, e, step.end == ServiceEnd::served);
         core.reset();  // same-step autoreset: the row shows the next episode's start
       }
       write(b, e);
     }
+    py::dict info;
+    if (endings) endings->add_to(info);
     b.add_to(info);
     info["served"] = std::move(served);
     return py::make_tuple(b.obs(), std::move(rewards), std::move(terminated), std::move(truncated), std::move(info));
@@ -419,50 +421,67 @@ class VectorModelEnv {
     return py::array_t<long, py::array::c_style | py::array::forcecast>::ensure(array);
   }
 
-  /// Gymnasium's same-step info of environment `e`'s episode, which ended: final_obs (an object array of
-  /// the last observations), final_info (its info, batched), episode (its return r and length l), each
-  /// with its mask (_final_obs, ...), as gymnasium's vector environments and RecordEpisodeStatistics add them.
-  void end_episode(py::dict& info, int e, bool served) {
-    auto [obs, last] = observers_[e]->observe(cores_[e]->state());
-    last["served"] = served;
-    if (!info.contains("final_obs")) {
-      py::array_t<double> r(size()), time(size());
-      py::array_t<long> l(size());
-      py::array_t<bool> ended(size()), ended_served(size());
-      std::fill_n(r.mutable_data(), size(), 0.0);
-      std::fill_n(time.mutable_data(), size(), 0.0);
-      std::fill_n(l.mutable_data(), size(), 0L);
-      std::fill_n(ended.mutable_data(), size(), false);
-      std::fill_n(ended_served.mutable_data(), size(), false);
-      const py::object objects = py::module_::import("numpy").attr("full");  // arrays of None
-      info["final_obs"] = objects(size(), py::none(), py::arg("dtype") = "object");
-      const py::object final_masks = objects(size(), py::none(), py::arg("dtype") = "object");
-      info["_final_obs"] = ended;
-      py::dict final_info;
+  /// Gymnasium's same-step info of the episodes that ended in a step: final_obs (an object array of the
+  /// last observations), final_info (their info, batched), episode (return r and length l), each with its
+  /// mask (_final_obs, ...), as gymnasium's vector environments and RecordEpisodeStatistics add them. Made
+  /// in the first step that ends an episode, written through raw pointers: a step ends many at once.
+  struct Endings {
+    py::array final_obs, final_masks;  // dtype object, None where no episode ended
+    py::array_t<double> r, time;
+    py::array_t<long> l;
+    py::array_t<bool> served;
+    std::vector<py::array_t<bool>> masks;  // _final_obs, _final_info, _episode, _action_mask, _time_s, _served
+
+    explicit Endings(int m) : r(m), time(m), l(m), served(m) {
+      const py::object full = py::module_::import("numpy").attr("full");
+      final_obs = full(m, py::none(), py::arg("dtype") = "object");
+      final_masks = full(m, py::none(), py::arg("dtype") = "object");
+      std::fill_n(r.mutable_data(), m, 0.0);
+      std::fill_n(time.mutable_data(), m, 0.0);
+      std::fill_n(l.mutable_data(), m, 0L);
+      std::fill_n(served.mutable_data(), m, false);
+      for (int k = 0; k < 6; ++k) {
+        masks.emplace_back(m);
+        std::fill_n(masks.back().mutable_data(), m, false);
+      }
+    }
+    static void put(py::array& objects, int e, py::object value) {
+      auto** slots = static_cast<PyObject**>(objects.mutable_data());
+      Py_XDECREF(slots[e]);
+      slots[e] = value.release().ptr();
+    }
+    void add(int e, py::dict obs, const py::dict& info, bool ended_served, double episode_return, long length) {
+      put(final_obs, e, std::move(obs));
+      put(final_masks, e, info["action_mask"]);
+      time.mutable_data()[e] = info["time_s"].cast<double>();
+      served.mutable_data()[e] = ended_served;
+      r.mutable_data()[e] = episode_return;
+      l.mutable_data()[e] = length;
+      for (auto& mask : masks) mask.mutable_data()[e] = true;
+    }
+    void add_to(py::dict& info) const {
+      py::dict final_info, episode;
       final_info["action_mask"] = final_masks;
-      final_info["_action_mask"] = ended.attr("copy")();
+      final_info["_action_mask"] = masks[3];
       final_info["time_s"] = time;
-      final_info["_time_s"] = ended.attr("copy")();
-      final_info["served"] = ended_served;
-      final_info["_served"] = ended.attr("copy")();
-      info["final_info"] = final_info;
-      info["_final_info"] = ended.attr("copy")();
-      py::dict episode;
+      final_info["_time_s"] = masks[4];
+      final_info["served"] = served;
+      final_info["_served"] = masks[5];
       episode["r"] = r;
       episode["l"] = l;
+      info["final_obs"] = final_obs;
+      info["_final_obs"] = masks[0];
+      info["final_info"] = final_info;
+      info["_final_info"] = masks[1];
       info["episode"] = episode;
-      info["_episode"] = ended.attr("copy")();
+      info["_episode"] = masks[2];
     }
-    info["final_obs"].attr("__setitem__")(e, obs);
-    py::dict final_info = info["final_info"];
-    final_info["action_mask"].attr("__setitem__")(e, last["action_mask"]);
-    final_info["time_s"].attr("__setitem__")(e, last["time_s"]);
-    final_info["served"].attr("__setitem__")(e, served);
-    for (const char* mask : {"_action_mask", "_time_s", "_served"}) final_info[mask].attr("__setitem__")(e, true);
-    for (const char* mask : {"_final_obs", "_final_info", "_episode"}) info[mask].attr("__setitem__")(e, true);
-    py::dict episode = info["episode"];
-    episode["r"].attr("__setitem__")(e, returns_[e]);
-    episode["l"].attr("__setitem__")(e, lengths_[e]);
+  };
+
+  void end_episode(std::optional<Endings>& endings, int e, bool served) {
+    if (!endings) endings.emplace(size());
+    auto [obs, last] = observers_[e]->observe(cores_[e]->state());
+    endings->add(e, std::move(obs), last, served, returns_[e], lengths_[e]);
     returns_[e] = 0.0;
     lengths_[e] = 0;
   }

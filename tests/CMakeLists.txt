@@ -112,6 +112,10 @@ if(UAVSIM_BUILD_PYTHON)
   add_test(NAME python COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python PROPERTIES TIMEOUT 300 ENVIRONMENT
     "UAVSIM_PYTHON_DIR=${PROJECT_BINARY_DIR}/python;UAVSIM_BINARY=$<TARGET_FILE:uavsim>;UAVSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  # pip install . into a fresh virtual environment, reusing this build (setup.py, pyproject.toml).
+  add_test(NAME python_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_install_test.sh ${PROJECT_BINARY_DIR}
+           ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python_install PROPERTIES TIMEOUT 300)
 endif()
 
 # The set Q-network and its update against PyTorch as an independent implementation (needs bench_ddqn).

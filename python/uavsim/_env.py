@@ -396,9 +396,13 @@ class VectorEnv:
         if failures:
             self._broken = True
             i, error = min(failures, key=lambda f: f[0])
-            if isinstance(error, Exception):
-                raise type(error)(f"environment {i}: {error}") from error
-            raise error
+            if not isinstance(error, Exception):  # Ctrl-C: as it is
+                raise error
+            try:
+                named = type(error)(f"environment {i}: {error}")
+            except Exception:  # an exception type that takes other arguments
+                named = RuntimeError(f"environment {i}: {type(error).__name__}: {error}")
+            raise named from error
         return [out[i] for i in which]
 
     def step(self, actions):

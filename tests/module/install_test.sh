@@ -46,11 +46,12 @@ while read -r _ _ path _; do
 done < "$work/ldd"
 
 step "the Python package imports from the prefix"
-# Debian's layout: PREFIX/lib/python3/dist-packages/uavsim, the extension finding uavsim's libraries in the prefix.
-pydir=$prefix/lib/python3/dist-packages
+# Where the prefix's Python looks (python/CMakeLists.txt: the interpreter's scheme, lib/python3.X/site-packages),
+# the extension finding uavsim's libraries in the prefix, and the distribution's metadata beside the package.
+pydir=$prefix/$(sed -n 's/^UAVSIM_PYTHON_INSTALL_DIR:[A-Z]*=//p' "$build/CMakeCache.txt")
 if [[ -d $build/python/uavsim ]]; then
   extension=$(ls "$pydir"/uavsim/_uavsim*.so 2>/dev/null | head -1)
-  [[ -e $pydir/uavsim/__init__.py && -n $extension ]] || fail "the prefix lacks lib/python3/dist-packages/uavsim"
+  [[ -e $pydir/uavsim/__init__.py && -n $extension ]] || fail "the prefix lacks $pydir/uavsim"
   if [[ -n $extension ]]; then
     ldd "$extension" | grep libuavsim_ > "$work/ldd-python"
     while read -r _ _ path _; do
@@ -60,8 +61,9 @@ if [[ -d $build/python/uavsim ]]; then
   # Greedy's tour stepped in the model environment, and greedy run in the simulation by uavsim.run(): both
   # from the installed package alone (not the build tree's), both the command's -11432.2 on scenario 1.
   python_out=$(cd "$work" && PYTHONPATH=$pydir /usr/bin/python3 -c '
-import sys, uavsim
+import importlib.metadata, sys, uavsim
 assert uavsim.__file__.startswith(sys.argv[1]), uavsim.__file__
+assert importlib.metadata.version("uavsim") == uavsim.__version__
 env = uavsim.Env()
 env.reset()
 total = sum(env.step(node)[1] for node in [4, 2, 1, 0, 3, 5])

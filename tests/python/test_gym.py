@@ -428,3 +428,16 @@ def test_get_state_and_set_state(uavsim):
     with pytest.raises(ValueError, match="not a step of this environment's scenario"):
         small.set_state(saved)
     assert small.get_state() == before
+
+
+def test_with_the_shared_medium_an_episode_can_be_shorter_than_n(uavsim):
+    # docs/python.md: the nodes collected in range leave the waiting set in the same step.
+    env = uavsim.Env(SCENARIO1, {"radio.range_m": 200, "nodes.data_bytes": 20000})
+    obs, info = env.reset()
+    steps, terminated = 0, False
+    while not terminated:
+        waiting_before = int(info["action_mask"].sum())
+        obs, _, terminated, _, info = env.step(int(np.flatnonzero(info["action_mask"])[0]))
+        assert int(info["action_mask"].sum()) <= waiting_before - 1
+        steps += 1
+    assert steps < 6
