@@ -441,3 +441,51 @@ def test_with_the_shared_medium_an_episode_can_be_shorter_than_n(uavsim):
         assert int(info["action_mask"].sum()) <= waiting_before - 1
         steps += 1
     assert steps < 6
+
+
+# ---- the two engines' rewards ---------------------------------------------------------------------------
+
+def generated_layout(seed, n):
+    rng = np.random.default_rng(seed)
+    cells = rng.choice(36, size=n, replace=False)
+    return [f"{25 + 50 * (c % 6)} {25 + 50 * (c // 6)} {rng.integers(1, 5)}" for c in cells]
+
+
+class Recorder:
+    """greedy written here: its transitions' revenues, as the simulation computed them"""
+
+    def __init__(self, context):
+        self.problem, self.revenues = context.problem, []
+
+    def choose(self, state):
+        return min(state.waiting(), key=lambda i: (self.problem.distance_m(state.location, i), i))
+
+    def observe(self, transition):
+        self.revenues.append(transition.revenue)
+
+    def info(self):
+        return {"revenues": " ".join(x.hex() for x in self.revenues)}
+
+
+def test_the_engines_differ_by_the_simulated_clocks_rounding_alone(uavsim):
+    # Where the model engine's rewards and the simulation's part: the simulation measures a leg's flight and
+    # hover as differences of SimGrid's clock, (t + d) - t, which rounds unless t is 0; the model takes d.
+    # Eq. 5 over the clock's differences, worked out here, is the simulation's reward bit for bit.
+    for seed in range(12):
+        nodes = generated_layout(seed, 10)
+        run = uavsim.run(None, {"nodes.node": nodes, "training.episodes": 0}, policies={"recorder": Recorder})["runs"][0]
+        simulated = [float.fromhex(x) for x in run["policy_info"]["revenues"].split()]
+        order = [i - 1 for i in run["evaluation"]["order"]]
+        env = uavsim.Env(None, {"nodes.node": nodes})
+        env.reset()
+        problem, state = env.problem, env.problem.initial_state()
+        for node, reward in zip(order, simulated):
+            leg = problem.step(state, node).leg
+            t = state.time_s  # the simulation's clock: greedy's evaluation is its first episode, from 0
+            flight_s = (t + leg.flight_s) - t
+            hover_s = ((t + flight_s) + leg.hover_s) - (t + flight_s)
+            energy_j = problem.flight_power_w * flight_s + problem.hover_power_w * hover_s
+            assert problem.revenue(state, node, flight_s + hover_s, energy_j) == reward
+            model_reward = env.step(node)[1]
+            assert model_reward == pytest.approx(reward, rel=1e-12, abs=1e-9)
+            state = problem.next_state(state, node)
