@@ -250,6 +250,9 @@ int train_command(const std::vector<std::string>& args) {
       s.seed = seed;
       Scenario scenario = base;
       scenario.nodes = generate_nodes(s);
+      // Each layout's episode gets a world of its own: under the random channel its draws come from the
+      // layout's seed, so that episodes do not all meet the same channel (the mean channel draws nothing).
+      scenario.seed = seed;
       return problem_config(scenario);
     };
     // Every layout is checked once before training: the generator's and the decision problem's errors.

@@ -29,7 +29,7 @@ namespace uavsim {
 struct InFlightSettings {
   double range_m = 0.0;      ///< R, horizontal; 0: no collection in flight (the upload starts on arrival)
   double rate_step_s = 0.5;  ///< Delta
-  bool enabled() const { return range_m > 0.0; }
+  bool enabled() const { return range_m > 0.0; }  ///< whether the upload starts in flight
 };
 
 /// One upload collected partly or wholly in flight.
