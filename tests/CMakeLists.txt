@@ -32,6 +32,14 @@ foreach(section basic determinism faults interrupt dynamics scale learned)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR} ${section})
 endforeach()
 
+# The command at the edges (issue 27): special files, full disks (skipped without root), model files that
+# overflow, errors, SIGINT during a plan, node_off, a fleet's records, the sweep's jobs.
+foreach(section files full-disk models errors interrupt node-off fleet sweep)
+  add_test(NAME reliability.${section}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR} ${section})
+endforeach()
+set_tests_properties(reliability.full-disk PROPERTIES SKIP_RETURN_CODE 77)
+
 # [training] engine = model against engine = simulation on the paper's scenarios.
 add_test(NAME training_engine
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/training_engine_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})

@@ -332,7 +332,7 @@ train_bad() { local expect=$1; shift; expect_bad "$expect" "$work/bad.json" "$ua
 train_bad "--nodes=MIN-MAX is required" --model-out="$work/bad.json"
 train_bad "--model-out=FILE is required" --nodes=5-8
 train_bad "--nodes=8-5: must be MIN-MAX with 2 <= MIN <= MAX" --nodes=8-5 --model-out="$work/bad.json"
-train_bad "--nodes=x: not a number" --nodes=x --model-out="$work/bad.json"
+train_bad "--nodes=x: must be MIN-MAX or N, whole numbers" --nodes=x --model-out="$work/bad.json"
 train_bad "ddqn.batch = '0': must be in 1..65536" --nodes=5-8 --ddqn.batch=0 --model-out="$work/bad.json"
 train_bad "ddqn.replay_capacity = '8': must hold at least a batch" --nodes=5-8 --ddqn.replay_capacity=8 --model-out="$work/bad.json"
 train_bad "unrecognised option '--uav.wings=4'" --nodes=5-8 --uav.wings=4 --model-out="$work/bad.json"

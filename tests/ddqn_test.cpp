@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <set>
 
 #include "test_support.hpp"
@@ -288,6 +289,42 @@ TEST(DdqnLearner, AnEpisodeCutShortBootstraps) {
   EXPECT_NEAR(learner.replay()[1].reward, r1 / c1, 1e-6);
   EXPECT_NEAR(learner.replay()[1].discount, 0.95 * c2 / c1, 1e-6);
   EXPECT_EQ(learner.replay()[1].to.location, s2.location);
+}
+
+// Parameters that are finite but whose forward pass overflows float (all 1e38: the first layer's sums of
+// 1e38-sized products are infinite) are refused when read, naming the file; 1e3 times the small model's
+// parameters still load.
+TEST(DdqnModel, AModelWhoseForwardPassOverflowsIsRefused) {
+  DdqnModel model = small_model();
+  std::fill(model.parameters.begin(), model.parameters.end(), 1e38f);
+  try {
+    parse_ddqn_model(ddqn_model_text(model), "huge.json");
+    ADD_FAILURE() << "a model of 1e38s was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("huge.json: its network's output overflows", 0), 0u) << e.what();
+  }
+  DdqnModel scaled = small_model();
+  for (float& p : scaled.parameters) p *= 1e3f;
+  EXPECT_NO_THROW(parse_ddqn_model(ddqn_model_text(scaled), "scaled.json"));
+}
+
+// A training whose loss is not finite (a network of NaNs) stops at its first update with an error that says
+// so, instead of writing a model that would serve nodes in index order.
+TEST(DdqnTrainer, ALossThatIsNotFiniteStopsTraining) {
+  DdqnTrainingPlan plan = small_plan(1000, 7);
+  nn::SetQConfig network = plan.learning.network;  // the learner's: the feature layout's inputs
+  network.item_features = DdqnFeatures::kNodeFeatures;
+  network.global_features = DdqnFeatures::kStateFeatures;
+  plan.initial_parameters.assign(nn::parameter_count(network), std::numeric_limits<float>::quiet_NaN());
+  DdqnTrainer trainer(plan);
+  try {
+    trainer.train(nullptr, {}, {});
+    ADD_FAILURE() << "a training of NaNs ended";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("the training diverged: the loss of update 1 (step ", 0), 0u) << what;
+    EXPECT_NE(what.find(") is nan; no model written"), std::string::npos) << what;
+  }
 }
 
 TEST(DdqnModel, FileRoundTripAndItsChecks) {

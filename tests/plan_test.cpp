@@ -16,6 +16,7 @@
 #include "uavsim/plan/neighbourhoods.hpp"
 #include "uavsim/plan/subsequence.hpp"
 #include "uavsim/plan/tour_problem.hpp"
+#include "uavsim/run/stop_request.hpp"
 
 using namespace uavsim;
 using test::grid_layout_problem;
@@ -319,6 +320,35 @@ TEST(Ils, TheTimeLimitStopsTheSearchWithAValidTour) {
   expect_close(tour_return(p, r.order), r.discounted_return, "the tour's J");
   EXPECT_GE(r.discounted_return, r.initial_return);
   EXPECT_LT(r.elapsed_s, 5.0);  // one O(n^2) scan past the limit, on a loaded machine
+}
+
+// A stop request (SIGINT) ends the search at its first check, before any move: the plan is the first
+// restart's start, the myopic greedy (construct_greedy with alpha = 0, drawn independently here), with no
+// time limit at all.
+TEST(Ils, AStopRequestEndsTheSearchWithTheBestTourSoFar) {
+  Rng instances(27);
+  const TourProblem p = grid_layout_problem(instances, 1000);
+  IlsSettings settings;
+  settings.time_limit_s = 0.0;
+  Rng rng(11);
+  Rng greedy_rng(12);
+  const std::vector<int> greedy = construct_greedy(p, 0.0, greedy_rng);
+  request_stop();
+  const IlsResult r = plan_ils(p, settings, rng);
+  clear_stop_request();
+  EXPECT_TRUE(r.interrupted);
+  EXPECT_FALSE(r.time_limit_hit);
+  EXPECT_EQ(r.order, greedy);
+  EXPECT_EQ(r.restarts_run, 1);
+  EXPECT_EQ(r.moves_applied, 0);
+  expect_close(tour_return(p, greedy), r.discounted_return, "the greedy tour's J");
+  EXPECT_LT(r.elapsed_s, 5.0);
+  // Without the request the same search runs on and improves the tour (until a short time limit).
+  Rng again(11);
+  settings.time_limit_s = 0.2;
+  const IlsResult full = plan_ils(p, settings, again);
+  EXPECT_FALSE(full.interrupted);
+  EXPECT_GT(full.moves_applied, 0);
 }
 
 TEST(Ils, PlansEmptyAndOneNodeProblems) {

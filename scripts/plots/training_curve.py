@@ -27,7 +27,7 @@ def main():
     top.set_ylabel("validation gap\nto ils (%)")
     for column, label, style in (("loss", "TD (Huber)", "-"), ("margin_loss", "margin", "--")):
         points = [(s, float(r[column])) for s, r in zip(steps, rows)
-                  if column in r and not math.isnan(float(r[column])) and float(r[column]) > 0]
+                  if r.get(column) and not math.isnan(float(r[column])) and float(r[column]) > 0]
         if points:
             bottom.plot(*zip(*points), color="0.3", lw=1, ls=style, label=label)
     bottom.set_yscale("log")

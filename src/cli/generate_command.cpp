@@ -125,10 +125,9 @@ int generate_command(const std::vector<std::string>& args) {
       return 0;
     }
     const fs::path path(output);
-    if (fs::is_directory(path)) throw InputError("--output=" + output + ": is a directory");
-    check_output_dir(path.has_parent_path() ? path.parent_path() : fs::path("."), "--output=" + output);
-    if (path.has_parent_path()) fs::create_directories(path.parent_path());
-    write_file_atomically(path, text);
+    check_output_dir(path.has_parent_path() ? path.parent_path() : fs::path("."), "--output=" + output,
+                     {path.filename().string()});
+    write_files_atomically({{path, text}});  // its missing directories too, removed again on a failure
     return 0;
   } catch (const InputError& e) {
     std::cerr << "uavsim generate: " << e.what() << "\n";

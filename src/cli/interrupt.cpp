@@ -5,6 +5,8 @@
 #include <csignal>
 #include <cstring>
 
+#include "uavsim/run/stop_request.hpp"
+
 namespace uavsim {
 
 namespace {
@@ -17,7 +19,8 @@ struct sigaction g_previous_term;
 extern "C" void on_signal(int signal) {
   if (g_received == 0) {
     g_received = signal;
-    static const char kMessage[] = "uavsim: stopping after the current episode (send it again to stop at once)\n";
+    request_stop();  // the long loops (a plan, an episode) poll it
+    static const char kMessage[] = "uavsim: stopping (send it again to stop at once)\n";
     [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
     return;
   }
@@ -29,6 +32,7 @@ extern "C" void on_signal(int signal) {
 
 InterruptMonitor::InterruptMonitor() {
   g_received = 0;
+  clear_stop_request();
   struct sigaction action;
   std::memset(&action, 0, sizeof action);
   action.sa_handler = on_signal;

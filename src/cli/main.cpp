@@ -41,11 +41,11 @@ int main(int argc, char** argv) {
       std::cout << uavsim::policy_help_text();
       return 0;
     }
-    if (!options.output_dir.empty()) uavsim::check_output_dir(options.output_dir, "--output=" + options.output_dir);
-    if (!options.policy_out.empty()) {
-      const std::filesystem::path parent = std::filesystem::path(options.policy_out).parent_path();
-      uavsim::check_output_dir(parent.empty() ? "." : parent, "--policy-out=" + options.policy_out);
+    if (!options.output_dir.empty()) {
+      uavsim::check_output_dir(options.output_dir, "--output=" + options.output_dir,
+                               uavsim::output_file_names(invocation.scenario));
     }
+    if (!options.policy_out.empty()) uavsim::check_output_file(options.policy_out, "--policy-out=" + options.policy_out);
 
     uavsim::Simulation simulation(invocation.scenario, options.simgrid_args);
     std::optional<uavsim::PolicyLoad> policy_in;
@@ -68,12 +68,17 @@ int main(int argc, char** argv) {
     uavsim::InterruptMonitor interrupt;  // after the engine, whose own SIGINT handler would exit at once
     monitors.add(interrupt);
     const uavsim::Recorder recorder = simulation.run(&monitors);
+    // The outputs and the policy file are one set: a full disk leaves none of them.
+    std::vector<uavsim::OutputFile> files;
     if (options.output_dir.empty()) {
       std::cout << uavsim::comparison_table(invocation.scenario, recorder);
     } else {
-      uavsim::write_outputs(options.output_dir, invocation.scenario, recorder, policy_in ? &*policy_in : nullptr);
+      files = uavsim::output_files(options.output_dir, invocation.scenario, recorder, policy_in ? &*policy_in : nullptr);
     }
-    if (!options.policy_out.empty()) uavsim::save_policies(options.policy_out, invocation.scenario, simulation.policy_runs());
+    if (!options.policy_out.empty()) {
+      files.push_back({options.policy_out, uavsim::policy_file_text(invocation.scenario, simulation.policy_runs())});
+    }
+    uavsim::write_files_atomically(files);
     return uavsim::InterruptMonitor::exit_status();
   } catch (const uavsim::SettingError& e) {
     std::cerr << "uavsim: " << invocation.sources.describe(e) << "\n";

@@ -81,6 +81,7 @@ struct SweepCommand {
   bool gather_only = false;
   bool quiet = false;
   int jobs = 1;
+  bool jobs_given = false;  ///< --jobs on the command line (else the number of cores)
   std::vector<std::string> sbatch_options;
 };
 
@@ -92,7 +93,8 @@ SweepCommand parse(const std::vector<std::string>& args) {
   SweepCommand c;
   if (!vm.count("output") || vm["output"].as<std::string>().empty()) throw InputError("--output=DIR is required");
   c.spec.output_dir = fs::absolute(vm["output"].as<std::string>()).lexically_normal();
-  check_output_dir(c.spec.output_dir, "--output=" + vm["output"].as<std::string>());
+  check_output_dir(c.spec.output_dir, "--output=" + vm["output"].as<std::string>(),
+                   {"sweep.json", "jobs.txt", "joblog.txt", "slurm.sh", "runs.csv", "summary.csv"});
   if (vm.count("scenario")) c.spec.scenarios = vm["scenario"].as<std::vector<std::string>>();
   for (const std::string& scenario : c.spec.scenarios) {
     if (!fs::is_regular_file(scenario)) throw InputError("cannot read scenario file '" + scenario + "'");
@@ -104,6 +106,7 @@ SweepCommand parse(const std::vector<std::string>& args) {
     for (const std::string& v : vm["case"].as<std::vector<std::string>>()) c.spec.cases.push_back(parse_case(v));
   }
   if (vm.count("seeds")) c.spec.seeds = parse_seed_list(vm["seeds"].as<std::string>());
+  c.jobs_given = vm.count("jobs") > 0;
   c.jobs = vm.count("jobs") ? positive_integer("jobs", vm["jobs"].as<std::string>())
                             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (vm.count("engine")) c.engine = vm["engine"].as<std::string>();
@@ -162,13 +165,21 @@ int report_and_gather(const SweepCommand& c, const std::vector<SweepRun>& runs) 
   return 0;
 }
 
-int run(const SweepCommand& c) {
+int run(SweepCommand c) {
   const std::vector<SweepRun> runs = plan_sweep(c.spec);
   std::vector<const SweepRun*> pending;
   for (const SweepRun& run : runs) {
     if (!run_complete(run)) pending.push_back(&run);
   }
   if (c.gather_only || pending.empty()) return report_and_gather(c, runs);
+  // More jobs than runs would only start idle job slots (GNU parallel starts them all: 1900 processes for
+  // --jobs=100000), so the runs to do cap them.
+  if (c.engine == "parallel" && static_cast<std::size_t>(c.jobs) > pending.size()) {
+    if (c.jobs_given && !c.quiet) {
+      std::cerr << "uavsim sweep: --jobs=" << c.jobs << " capped at " << pending.size() << ", the runs to do\n";
+    }
+    c.jobs = static_cast<int>(pending.size());
+  }
 
   write_sweep_json(c.spec, runs);
   std::string jobs;

@@ -87,9 +87,13 @@ Number number(const std::string& option, const std::string& text) {
 
 std::pair<int, int> range(const std::string& option, const std::string& text) {
   const auto dash = text.find('-');
-  const int low = number<int>(option, text.substr(0, dash));
-  const int high = dash == std::string::npos ? low : number<int>(option, text.substr(dash + 1));
-  return {low, high};
+  try {
+    const int low = number<int>(option, text.substr(0, dash));
+    const int high = dash == std::string::npos ? low : number<int>(option, text.substr(dash + 1));
+    return {low, high};
+  } catch (const InputError&) {  // named whole: "--nodes=-1", not the empty text before its dash
+    throw InputError("--" + option + "=" + text + ": must be MIN-MAX or N, whole numbers");
+  }
 }
 
 /// The [ddqn] learning keys of `scenario` (their defaults filled in by the reader).
@@ -134,11 +138,8 @@ DdqnLearningSettings learning_settings(const Scenario& scenario) {
 /// network's shape is the model's; a [ddqn] network key set, in the file or on the command line, to another
 /// value is refused, naming it.
 void start_from_model(const std::string& path, const SettingSources& sources, DdqnTrainingPlan& plan) {
-  std::ifstream in(path);
-  if (!in) throw InputError("--init-model=" + path + ": cannot read the model file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  const DdqnModel model = parse_ddqn_model(text.str(), "--init-model=" + path);
+  const std::string text = read_ddqn_model_text(path, "--init-model=" + path);
+  const DdqnModel model = parse_ddqn_model(text, "--init-model=" + path);
   const nn::SetQConfig& saved = model.network;
   const nn::SetQConfig& given = plan.learning.network;
   const std::tuple<const char*, std::string, std::string> shape[] = {
@@ -156,10 +157,51 @@ void start_from_model(const std::string& path, const SettingSources& sources, Dd
   plan.learning.network = saved;
   plan.initial_parameters = model.parameters;
   plan.training_notes["init_model"] = path;
-  plan.training_notes["init_model_fnv1a64"] = fnv1a64_hex(text.str());
+  plan.training_notes["init_model_fnv1a64"] = fnv1a64_hex(text);
 }
 
+/// What a training writes into --output while it runs (training.csv, the checkpoints) and the directories it
+/// creates for them: all of it is removed again if the training fails (a full disk, a loss that is not
+/// finite), so that a train leaves its whole output set or none of it.
+class WrittenDuringTraining {
+ public:
+  WrittenDuringTraining() = default;
+  WrittenDuringTraining(const WrittenDuringTraining&) = delete;
+  WrittenDuringTraining& operator=(const WrittenDuringTraining&) = delete;
+  ~WrittenDuringTraining() {
+    if (kept_) return;
+    std::error_code ec;
+    for (const fs::path& file : files_) fs::remove(file, ec);
+    for (auto dir = directories_.rbegin(); dir != directories_.rend(); ++dir) fs::remove(*dir, ec);  // if empty
+  }
+
+  /// Creates `dir` and its missing parents, remembering those it created.
+  void create_directories(const fs::path& dir) {
+    std::vector<fs::path> missing;
+    for (fs::path d = fs::absolute(dir); !fs::exists(d); d = d.parent_path()) missing.push_back(d);
+    for (auto d = missing.rbegin(); d != missing.rend(); ++d) {
+      fs::create_directory(*d);
+      directories_.push_back(*d);
+    }
+  }
+  /// write_file_atomically, remembering the file.
+  void write(const fs::path& path, std::string_view content) {
+    if (std::find(files_.begin(), files_.end(), path) == files_.end()) files_.push_back(path);
+    write_file_atomically(path, content);
+  }
+  /// The training succeeded: its files stay.
+  void keep() { kept_ = true; }
+
+ private:
+  std::vector<fs::path> files_;
+  std::vector<fs::path> directories_;
+  bool kept_ = false;
+};
+
 std::string csv_number(double v) { return std::isnan(v) ? "nan" : shortest_text(v); }
+/// A field of training.csv: empty where there is no value (NaN: no update yet, so no loss; no episode of the
+/// network's own, so no mean return), as a CSV reader takes a missing value.
+std::string curve_field(double v) { return std::isnan(v) ? std::string() : shortest_text(v); }
 
 }  // namespace
 
@@ -180,11 +222,17 @@ int train_command(const std::vector<std::string>& args) {
     if (!vm.count("model-out")) throw InputError("--model-out=FILE is required");
     const std::string model_out = vm["model-out"].as<std::string>();
     if (model_out.empty()) throw InputError("--model-out needs a file name");
-    if (fs::is_directory(model_out)) throw InputError("--model-out=" + model_out + ": is a directory");
-    const fs::path model_dir = fs::path(model_out).has_parent_path() ? fs::path(model_out).parent_path() : fs::path(".");
-    check_output_dir(model_dir, "--model-out=" + model_out);
+    // Checked before training, which may take hours: the model's directory must exist (it is not created).
+    check_output_file(model_out, "--model-out=" + model_out);
     const std::string output = vm.count("output") ? vm["output"].as<std::string>() : std::string();
-    if (!output.empty()) check_output_dir(output, "--output=" + output);
+    if (!output.empty()) {
+      check_output_dir(output, "--output=" + output,
+                       {"training.csv", "validation.csv", "summary.json", "checkpoints/best.json", "checkpoints/last.json"});
+      if (fs::exists(fs::path(output) / "checkpoints") && !fs::is_directory(fs::path(output) / "checkpoints")) {
+        throw InputError("--output=" + output + ": " + (fs::path(output) / "checkpoints").string() +
+                         " exists and is not a directory");
+      }
+    }
 
     // The base scenario, with the command line's scenario keys.
     std::vector<std::string> overrides;
@@ -268,27 +316,30 @@ int train_command(const std::vector<std::string>& args) {
     std::string curve =
         "step,episodes,updates,epsilon,learning_rate,loss,margin_loss,mean_return,validation_gap,wall_s\n";
     const fs::path dir(output);
-    if (!output.empty()) fs::create_directories(dir / "checkpoints");
+    WrittenDuringTraining written;  // removed again unless the training and its last files succeed
+    if (!output.empty()) written.create_directories(dir / "checkpoints");
     const DdqnModel model = trainer.train(
         &monitors,
         [&](const DdqnTrainingRow& r) {
           curve += std::to_string(r.step) + "," + std::to_string(r.episodes) + "," + std::to_string(r.updates) + "," +
-                   csv_number(r.epsilon) + "," + csv_number(r.learning_rate) + "," + csv_number(r.loss) + "," +
-                   csv_number(r.margin_loss) + "," + csv_number(r.mean_return) + "," +
-                   csv_number(r.validation_gap) + "," + csv_number(r.wall_s) + "\n";
-          if (!output.empty()) write_file_atomically(dir / "training.csv", curve);
+                   curve_field(r.epsilon) + "," + curve_field(r.learning_rate) + "," + curve_field(r.loss) + "," +
+                   curve_field(r.margin_loss) + "," + curve_field(r.mean_return) + "," +
+                   curve_field(r.validation_gap) + "," + curve_field(r.wall_s) + "\n";
+          if (!output.empty()) written.write(dir / "training.csv", curve);
         },
         [&](long step, const DdqnModel& best, const DdqnModel& last) {
           if (output.empty()) return;
-          write_file_atomically(dir / "checkpoints" / "best.json", ddqn_model_text(best));
-          write_file_atomically(dir / "checkpoints" / "last.json", ddqn_model_text(last));
+          written.write(dir / "checkpoints" / "best.json", ddqn_model_text(best));
+          written.write(dir / "checkpoints" / "last.json", ddqn_model_text(last));
           // Every validation's network is kept too (80 kB each at the shipped size), so that the checkpoints
           // of one training can be evaluated and compared after it (docs/scaling.md does).
           char name[32];
           std::snprintf(name, sizeof name, "step-%07ld.json", step);
-          write_file_atomically(dir / "checkpoints" / name, ddqn_model_text(last));
+          written.write(dir / "checkpoints" / name, ddqn_model_text(last));
         });
-    write_file_atomically(model_out, ddqn_model_text(model));
+
+    // The model and the files that summarize the training are one set, written after everything else.
+    std::vector<OutputFile> files = {{model_out, ddqn_model_text(model)}};
 
     if (!output.empty()) {
       const DdqnValidation& v = trainer.validation();
@@ -306,15 +357,17 @@ int train_command(const std::vector<std::string>& args) {
                       csv_number((reference - v.greedy_return[i]) / std::abs(reference)) + "," +
                       csv_number((reference - ddqn_return) / std::abs(reference)) + "\n";
       }
-      write_file_atomically(dir / "validation.csv", validation);
+      files.push_back({dir / "validation.csv", validation});
       const nlohmann::json summary = {{"model", model_out},
                                       {"parameters", model.parameters.size()},
                                       {"interrupted", InterruptMonitor::exit_status() != 0},
                                       {"stopped_early", trainer.stopped_early()},
                                       {"settings", model.settings},
                                       {"training", model.training}};
-      write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
+      files.push_back({dir / "summary.json", summary.dump(2) + "\n"});
     }
+    write_files_atomically(files);
+    written.keep();
     std::cerr << "uavsim train: " << model_out << ": " << model.parameters.size() << " parameters, "
               << model.training.at("steps_done") << " steps, validation gap to ils "
               << format_text("%.2f%%", 100.0 * std::stod(model.training.at("validation_gap"))) << " (greedy "

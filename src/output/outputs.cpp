@@ -166,6 +166,13 @@ std::vector<int> collected_in_range(const std::vector<LegRecord>& legs) {
   return nodes;
 }
 
+/// What a leg's hover collected: the node below's upload and, with the shared medium, those in range.
+double leg_uploaded_bytes(const LegRecord& leg) {
+  double bytes = leg.uploaded_bytes;
+  for (const RangeCollection& c : leg.range) bytes += c.collected ? c.uploaded_bytes : 0.0;
+  return bytes;
+}
+
 /// A fleet's UAVs in the evaluation: each one's base, order and totals.
 nlohmann::json uavs_json(const PolicyRecord& record) {
   nlohmann::json uavs = nlohmann::json::array();
@@ -286,7 +293,8 @@ std::string summary_json(const Scenario& scenario, const Recorder& recorder, con
     interrupted = interrupted || record.interrupted;
     nlohmann::json run = {{"policy", record.policy},
                     {"interrupted", record.interrupted},
-                    {"episodes", record.episodes.size()},
+                    // A fleet records a row per UAV per episode: the episodes are the rows over the UAVs.
+                    {"episodes", record.episodes.size() / static_cast<std::size_t>(std::max(1, scenario.fleet.uavs))},
                     {"training",
                      {{"engine", training_engine_name(record.training_engine)},
                       {"wall_s", record.training_wall_s},
@@ -318,7 +326,7 @@ std::string summary_json(const Scenario& scenario, const Recorder& recorder, con
                             {"mission", rounds_mode(scenario) ? "rounds" : "episodes"},
                             {"interrupted", interrupted},
                             {"seed", scenario.seed},
-                            {"start_m", {scenario.uav.start_m.x(), scenario.uav.start_m.y()}},
+                            {"start_m", position_json(scenario.base_of(0))},  // where (the first) UAV flew from
                             {"nodes", nodes},
                             {"weights", {{"w1", scenario.revenue.w1}, {"w2", scenario.revenue.w2}, {"w3", scenario.revenue.w3}}},
                             {"gamma", scenario.training.learning.gamma},
@@ -364,7 +372,7 @@ std::string trajectory_csv(const Scenario& scenario, const Recorder& recorder) {
            shortest_text(leg.depart_s) + "," + shortest_text(leg.arrive_s) + "," + shortest_text(leg.energy_j) + "," +
            shortest_text(leg.service_end_s) + "," + shortest_text(leg.distance_m) + "," + shortest_text(leg.revenue) + "," +
            failure_name(leg.failure) + "," + std::to_string(round) + "," + std::to_string(leg.battery_swaps) + "," +
-           shortest_text(leg.uploaded_bytes);
+           shortest_text(leg_uploaded_bytes(leg));
     if (in_range) {
       std::vector<int> nodes;
       for (const RangeCollection& c : leg.range) {
@@ -517,18 +525,30 @@ std::string comparison_table(const Scenario& scenario, const Recorder& recorder)
   return out.str();
 }
 
+std::vector<std::string> output_file_names(const Scenario& scenario) {
+  std::vector<std::string> names;
+  if (rounds_mode(scenario)) names.push_back("rounds.csv");
+  for (const char* name : {"episodes.csv", "trajectory.csv", "summary.json"}) names.push_back(name);
+  return names;
+}
+
+std::vector<OutputFile> output_files(const std::filesystem::path& dir, const Scenario& scenario, const Recorder& recorder,
+                                     const PolicyLoad* policy_in) {
+  std::vector<OutputFile> files;
+  for (const std::string& name : output_file_names(scenario)) {
+    std::string content;
+    if (name == "rounds.csv") content = rounds_csv(recorder);
+    if (name == "episodes.csv") content = episodes_csv(scenario, recorder);
+    if (name == "trajectory.csv") content = trajectory_csv(scenario, recorder);
+    if (name == "summary.json") content = summary_json(scenario, recorder, policy_in);
+    files.push_back({dir / name, std::move(content)});
+  }
+  return files;
+}
+
 void write_outputs(const std::filesystem::path& dir, const Scenario& scenario, const Recorder& recorder,
                    const PolicyLoad* policy_in) {
-  // Everything is formatted before the first file is written, so a failure leaves nothing behind.
-  const std::string summary = summary_json(scenario, recorder, policy_in);
-  const std::string episodes = episodes_csv(scenario, recorder);
-  const std::string trajectory = trajectory_csv(scenario, recorder);
-  const std::string rounds = rounds_mode(scenario) ? rounds_csv(recorder) : std::string();
-  std::filesystem::create_directories(dir);
-  if (rounds_mode(scenario)) write_file_atomically(dir / "rounds.csv", rounds);
-  write_file_atomically(dir / "episodes.csv", episodes);
-  write_file_atomically(dir / "trajectory.csv", trajectory);
-  write_file_atomically(dir / "summary.json", summary);
+  write_files_atomically(output_files(dir, scenario, recorder, policy_in));
 }
 
 }  // namespace uavsim

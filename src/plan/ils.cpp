@@ -25,6 +25,7 @@
 #include <string>
 
 #include "uavsim/plan/neighbourhoods.hpp"
+#include "uavsim/run/stop_request.hpp"
 
 namespace uavsim {
 
@@ -52,6 +53,8 @@ class Deadline {
       : enabled_(limit_s > 0.0),
         at_(start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limit_s))) {}
   bool passed() const { return enabled_ && Clock::now() >= at_; }
+  /// Whether the search must stop: the time limit passed, or a stop was requested (SIGINT).
+  bool stop() const { return stop_requested() || passed(); }
 
  private:
   bool enabled_;
@@ -76,7 +79,7 @@ class Search {
     std::array<Neighbourhood, kNeighbourhoods.size()> list = kNeighbourhoods;
     auto count = static_cast<std::uint32_t>(list.size());
     while (count > 0) {
-      if (deadline_.passed()) {
+      if (deadline_.stop()) {
         stopped_ = true;
         return;
       }
@@ -258,7 +261,8 @@ IlsResult plan_ils(const TourProblem& problem, const IlsSettings& settings, Rng&
     if (search.stopped()) break;
   }
   result.moves_applied = search.moves_applied();
-  result.time_limit_hit = search.stopped();
+  result.interrupted = search.stopped() && stop_requested();
+  result.time_limit_hit = search.stopped() && !result.interrupted;
   result.elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
   return result;
 }

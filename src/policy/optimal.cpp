@@ -1,8 +1,11 @@
 #include "uavsim/policy/optimal.hpp"
 
+#include <limits>
+
 #include "uavsim/common/errors.hpp"
 #include "uavsim/common/text.hpp"
 #include "uavsim/policy/registry.hpp"
+#include "uavsim/run/stop_request.hpp"
 
 namespace uavsim {
 
@@ -41,6 +44,13 @@ void OptimalPolicy::prepare(const State& state) {
   best_.assign(subsets * (n + 1), 0);
   // W \ {a} < W as integers, so increasing W sees every successor first.
   for (std::uint64_t waiting = 1; waiting < subsets; ++waiting) {
+    // A stop request (SIGINT) ends the programme, which at 22 nodes takes minutes: no plan (choose() then
+    // serves any waiting node, and the episode loop stops before the next decision).
+    if ((waiting & 0xfff) == 0 && stop_requested()) {
+      built_ = false;
+      value_.clear();
+      return;
+    }
     int priority_sum = 0;
     for_each_in(waiting, [&](int node) { priority_sum += priorities_[node]; });
     for (int location = 0; location <= n; ++location) {
@@ -67,11 +77,17 @@ void OptimalPolicy::prepare(const State& state) {
 
 int OptimalPolicy::choose(const State& state) {
   prepare(state);
+  if (!built_) {  // stopped while it was built: any waiting node (the episode ends before the next decision)
+    int first = -1;
+    for_each_waiting(state, [&](int node) { first = first < 0 ? node : first; });
+    return first;
+  }
   return best_[index(waiting_set(state), state.location)];
 }
 
 double OptimalPolicy::value(const State& state) {
   prepare(state);
+  if (!built_) return std::numeric_limits<double>::quiet_NaN();
   return value_[index(waiting_set(state), state.location)];
 }
 

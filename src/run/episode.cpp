@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "uavsim/run/model_world.hpp"
+#include "uavsim/run/stop_request.hpp"
 
 namespace uavsim {
 
@@ -14,6 +15,7 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
   out.totals = EpisodeTotals{};
   out.order.resize(n_);  // written by index below, then cut to the decisions made
   out.legs.clear();
+  out.cut_short = false;
 
   if (reset) world.reset();
   const double start_s = record_legs ? world.now_s() : 0.0;
@@ -24,6 +26,10 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
   policy.begin_episode(context);
   while (!DecisionProblem::is_terminal(state) &&
          (context.max_decisions <= 0 || out.totals.decisions < context.max_decisions)) {
+    if (stoppable_ && stop_requested()) {  // SIGINT: the episode ends here, cut short (one relaxed load a decision)
+      out.cut_short = true;
+      break;
+    }
     // Recorded episodes (evaluations, rounds) time each decision; training episodes are not slowed by it.
     double decision_wall_s = 0.0;
     const int node = checked_choice(policy, state, n_, record_legs, decision_wall_s);

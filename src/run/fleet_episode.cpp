@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "uavsim/run/episode.hpp"
+#include "uavsim/run/stop_request.hpp"
 
 namespace uavsim {
 
@@ -13,6 +14,7 @@ void run_fleet_episode(const DecisionProblem& problem, double gamma, int uav, Cl
   out.order.clear();
   out.legs.clear();
   out.collected_in_range = 0;
+  out.cut_short = false;
   State& state = out.state;
   State& next = out.next;
   board.view(problem, uav, 0, world.now_s() - episode_start_s, state);
@@ -20,6 +22,10 @@ void run_fleet_episode(const DecisionProblem& problem, double gamma, int uav, Cl
   policy.begin_episode(context);
   while (!DecisionProblem::is_terminal(state) &&
          (context.max_decisions <= 0 || out.totals.decisions < context.max_decisions)) {
+    if (stop_requested()) {  // SIGINT: the episode ends here, cut short
+      out.cut_short = true;
+      break;
+    }
     double decision_wall_s = 0.0;
     const int node = checked_choice(policy, state, problem.node_count(), record_legs, decision_wall_s);
     board.claim(uav, node);

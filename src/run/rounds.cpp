@@ -83,6 +83,11 @@ void run_rounds(const Scenario& scenario, const DecisionProblem& problem, Policy
     r.planned_priority = planned;
     runner.run_round(policy, world, EpisodeContext{round, mission.epsilon, mission.learning && policy.learns()}, initial,
                      result);
+    if (result.cut_short) {  // stopped during the round: it is not recorded
+      record.rounds.pop_back();
+      record.interrupted = true;
+      break;
+    }
     r.totals = result.totals;
     r.order = result.order;
     r.legs = result.legs;

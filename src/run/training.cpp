@@ -23,6 +23,10 @@ void train_in(const EpisodeRunner& runner, const DecisionProblem& problem, const
   for (int episode = 1; episode <= episodes; ++episode) {
     const EpisodeContext context{episode, schedule.epsilon.at(episode), true};
     runner.run(policy, world, context, false, result);
+    if (result.cut_short) {  // stopped during the episode: what it did is not recorded
+      record.interrupted = true;
+      break;
+    }
     EpisodeRow& row = record.episodes.emplace_back();
     row.episode = episode;
     row.epsilon = context.epsilon;
@@ -65,6 +69,10 @@ void train_and_evaluate(const DecisionProblem& problem, double gamma, const Trai
 
   EpisodeResult result;
   runner.run(policy, evaluation_world, EpisodeContext{0, 0.0, false}, true, result);
+  if (result.cut_short) {  // stopped during the evaluation (a plan, say): no evaluation
+    record.interrupted = true;
+    return;
+  }
   Evaluation& evaluation = record.evaluation;
   evaluation.totals = result.totals;
   evaluation.order = result.order;

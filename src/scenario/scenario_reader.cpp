@@ -7,6 +7,7 @@
 #include "uavsim/scenario/scenario_reader.hpp"
 
 #include <boost/program_options.hpp>
+#include <cmath>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -42,6 +43,17 @@ void check_fleet_and_radio(const Scenario& s) {
                        "given " + std::to_string(fleet.bases.size()) + " times for fleet.uavs = " + uavs +
                            ": one per UAV, or none (every UAV at uav.start_m)");
   }
+  // A start or a base so far out that its distance to a node overflows is that key's fault, not the node's.
+  const auto check_distances = [&](const char* key, const Position& from) {
+    for (std::size_t i = 0; i < s.nodes.size(); ++i) {
+      if (!std::isfinite(distance_m(from, s.nodes[i].position_m)) && std::isfinite(s.nodes[i].position_m.norm())) {
+        throw SettingError(key, shortest_text(from.x()) + " " + shortest_text(from.y()),
+                           "the distance from it to node-" + std::to_string(i + 1) + " is not finite");
+      }
+    }
+  };
+  check_distances("uav.start_m", s.uav.start_m);
+  for (const Position& base : fleet.bases) check_distances("fleet.base", base);
   if (fleet.uavs > 1) {
     if (!s.platform_file.empty()) {
       throw SettingError("fleet.uavs", uavs, "a fleet flies on the platform built in code (platform names a file with one UAV host)");
@@ -70,6 +82,14 @@ void check_fleet_and_radio(const Scenario& s) {
     }
     const double rate_bps = scenario_channel(s).rate_below_bps();
     if (!(rate_bps > 0.0) || !std::isfinite(rate_bps)) {
+      Scenario low = s;  // the same channel 1 m above the node: if its rate is fine, the altitude is at fault
+      low.uav.altitude_m = 1.0;
+      const double low_rate_bps = scenario_channel(low).rate_below_bps();
+      if (low_rate_bps > 0.0 && std::isfinite(low_rate_bps)) {
+        throw SettingError("uav.altitude_m", shortest_text(s.altitude_m()),
+                           "the a2g channel gives the node below a rate of " + shortest_text(rate_bps) +
+                               " bit/s from this altitude: it must be finite and > 0 (fly lower)");
+      }
       throw SettingError("radio.model", "a2g",
                          "the channel gives the node below a rate of " + shortest_text(rate_bps) +
                              " bit/s: it must be finite and > 0 (check radio.bandwidth_hz and radio.tx_power_dbm)");

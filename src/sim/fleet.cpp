@@ -106,6 +106,10 @@ bool Fleet::begin_episode(int uav) {
   return true;
 }
 
+bool Fleet::cut_short() const {
+  return std::any_of(results_.begin(), results_.end(), [](const FleetEpisodeResult& r) { return r.cut_short; });
+}
+
 void Fleet::run_policy(int uav, std::size_t p) {
   PolicyRun& run = (*runs_[uav])[p];
   PolicyRecord& record = *(*runs_[0])[p].record;
@@ -134,6 +138,11 @@ void Fleet::run_policy(int uav, std::size_t p) {
                       results_[uav]);
     barrier_->wait();
     if (uav != 0) continue;
+    if (cut_short()) {  // stopped during the episode: not recorded; every UAV's next begin_episode says stop
+      record.interrupted = true;
+      stop_ = true;
+      continue;
+    }
     for (int u = 0; u < k; ++u) {
       const FleetEpisodeResult& r = results_[u];
       EpisodeRow& row = record.episodes.emplace_back();
@@ -165,6 +174,12 @@ void Fleet::run_policy(int uav, std::size_t p) {
                     episode_start_s_, true, results_[uav]);
   barrier_->wait();
   if (uav != 0) return;
+  if (cut_short()) {  // stopped during the evaluation (a plan, say): no evaluation
+    record.interrupted = true;
+    stop_ = true;
+    record.info = run.policy->info();
+    return;
+  }
 
   Evaluation& evaluation = record.evaluation;
   evaluation = Evaluation{};

@@ -69,12 +69,14 @@ void SensorNode::power_off() {
   // data it had taken from the buffer goes back here, before the kill, so that nothing is lost uncounted.
   if (in_flight_bytes_ > 0.0) buffer_.put_back(now_s, std::exchange(in_flight_bytes_, 0.0));
   battery_.set_power(now_s, 0.0);
+  buffer_.set_sensing(now_s, false);  // powered off: no drain, and no sensing either
   host_->turn_off();
 }
 
 void SensorNode::power_on() {
   host_->turn_on();
   battery_.set_power(sg4::Engine::get_clock(), energy_.idle_power_w);
+  buffer_.set_sensing(sg4::Engine::get_clock(), true);
   start();  // the new actor looks for a pending request before it waits
 }
 

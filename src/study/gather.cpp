@@ -190,8 +190,7 @@ std::string summary_table(const std::vector<GatheredRow>& rows) {
 void write_gathered(const SweepSpec& spec, const std::vector<GatheredRow>& rows) {
   const std::string runs = runs_csv(spec, rows);
   const std::string summary = summary_csv(spec, rows);
-  write_file_atomically(spec.output_dir / "runs.csv", runs);
-  write_file_atomically(spec.output_dir / "summary.csv", summary);
+  write_files_atomically({{spec.output_dir / "runs.csv", runs}, {spec.output_dir / "summary.csv", summary}});
 }
 
 }  // namespace uavsim

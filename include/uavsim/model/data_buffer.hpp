@@ -5,6 +5,8 @@
 //   b(t) = min(B, b(t_u) + r (t - t_u)),   lost(t) = lost(t_u) + max(0, b(t_u) + r (t - t_u) - B)
 //
 // An upload takes the whole bytes of the buffer; when the node dies its buffer is lost and generation stops.
+// A node powered off (faults' node_off) does not sense: generation pauses until it is powered on again, as
+// its battery stops draining.
 
 #include <algorithm>
 #include <cmath>
@@ -63,6 +65,13 @@ class DataBuffer {
     lost_bytes_ += std::max(0.0, bytes - room);
   }
 
+  /// Sensing stops at `now_s` (`sensing` false: the node was powered off) or goes on again (true: powered on);
+  /// the buffer keeps what it holds. A dead node's stays stopped.
+  void set_sensing(double now_s, bool sensing) {
+    update(now_s);
+    sensing_ = sensing;
+  }
+
   /// The node died at `now_s`: what it held is lost and it generates no more.
   void lose_all(double now_s) {
     update(now_s);
@@ -74,7 +83,7 @@ class DataBuffer {
  private:
   void update(double now_s) {
     if (now_s < last_update_s_) now_s = last_update_s_;  // clock rounding: time never runs back
-    const double generated = rate_bytes_per_s_ * (now_s - last_update_s_);
+    const double generated = sensing_ ? rate_bytes_per_s_ * (now_s - last_update_s_) : 0.0;
     generated_bytes_ += generated;
     const double filled = buffered_bytes_ + generated;
     buffered_bytes_ = std::min(capacity_bytes_, filled);
@@ -88,6 +97,7 @@ class DataBuffer {
   double lost_bytes_;
   double generated_bytes_ = 0.0;
   double last_update_s_;
+  bool sensing_ = true;
 };
 
 }  // namespace uavsim

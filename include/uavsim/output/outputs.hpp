@@ -5,7 +5,9 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
+#include "uavsim/output/atomic_file.hpp"
 #include "uavsim/run/recorder.hpp"
 #include "uavsim/scenario/scenario.hpp"
 
@@ -27,7 +29,14 @@ std::string rounds_csv(const Recorder& recorder);
 /// The stdout table: one line per policy.
 std::string comparison_table(const Scenario& scenario, const Recorder& recorder);
 
-/// Writes the three files into `dir` (created if needed), each atomically; `policy_in` as for summary_json.
+/// The names of the files that write_outputs writes into its directory (rounds.csv in the rounds mode).
+std::vector<std::string> output_file_names(const Scenario& scenario);
+/// What write_outputs writes, formatted: the files of output_file_names with their paths under `dir`, in
+/// the order they are renamed into place (summary.json last).
+std::vector<OutputFile> output_files(const std::filesystem::path& dir, const Scenario& scenario, const Recorder& recorder,
+                                     const PolicyLoad* policy_in = nullptr);
+/// Writes output_files into `dir` (created if needed) as one set (write_files_atomically): all of them or,
+/// on a failure, none; `policy_in` as for summary_json.
 void write_outputs(const std::filesystem::path& dir, const Scenario& scenario, const Recorder& recorder,
                    const PolicyLoad* policy_in = nullptr);
 

@@ -51,6 +51,7 @@ struct IlsResult {
   int restarts_run = 0;            ///< restarts begun (fewer than I_max only when the time limit stopped it)
   int moves_applied = 0;           ///< improving moves applied by the local searches
   bool time_limit_hit = false;     ///< whether the time limit stopped the search
+  bool interrupted = false;        ///< whether a stop request (SIGINT, stop_request.hpp) stopped it: the best so far
   double elapsed_s = 0.0;          ///< wall-clock time of the search (informative only)
 };
 

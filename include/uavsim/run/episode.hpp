@@ -111,6 +111,7 @@ struct EpisodeResult {
   std::vector<LegRecord> legs;  ///< filled only when asked for
   State state;  ///< where the episode ended (the loop's storage: reused, so that steps do not allocate)
   State next;   ///< the loop's other state
+  bool cut_short = false;  ///< ended before its end by a stop request (stop_request.hpp): not to be recorded
 };
 
 /// The episode loop, shared by training, evaluation and every world.
@@ -135,6 +136,10 @@ class EpisodeRunner {
   void run_from(Policy& policy, ModelWorld& world, const EpisodeContext& context, const State& initial,
                 EpisodeResult& out) const;
 
+  /// This runner's episodes run to their end whatever a stop request says (stop_request.hpp): for episodes
+  /// that are short and whose values are results (the ddqn trainer's validations, after a stop too).
+  void ignore_stop_requests() { stoppable_ = false; }
+
  private:
   template <class AnyWorld>
   void run_in(Policy& policy, AnyWorld& world, const EpisodeContext& context, bool record_legs, const State& initial,
@@ -144,6 +149,7 @@ class EpisodeRunner {
   int n_;
   double gamma_;
   State initial_;  // the scenario's initial state, built once
+  bool stoppable_ = true;
 };
 
 }  // namespace uavsim

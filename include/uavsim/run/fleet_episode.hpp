@@ -33,6 +33,7 @@ struct FleetEpisodeResult {
   int collected_in_range = 0;   ///< nodes it collected over the shared medium
   State state;  ///< the loop's storage (reused, so that steps do not allocate)
   State next;   ///< the loop's other state
+  bool cut_short = false;  ///< ended before its end by a stop request (stop_request.hpp): not to be recorded
 };
 
 /// UAV `uav` (0-based) of a fleet flies one episode: `problem` is its own (location 0 is its base), the

@@ -57,6 +57,8 @@ class Fleet {
  private:
   void mission(int uav);
   bool begin_episode(int uav);
+  // Whether a UAV's episode just flown was cut short by a stop request (after the barrier that ends it).
+  bool cut_short() const;
   void run_policy(int uav, std::size_t policy);
 
   const Scenario& scenario_;

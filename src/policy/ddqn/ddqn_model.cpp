@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -20,6 +21,34 @@ std::string float_text(float value) {
   char buffer[32];
   const auto written = std::to_chars(buffer, buffer + sizeof buffer, value);
   return std::string(buffer, written.ptr);
+}
+
+/// Why the network of `model` cannot be used, or "": finite parameters can still overflow float in a forward
+/// pass (all of them 1e38), and a network whose Q-values are NaN or infinite would serve nodes in index
+/// order. It is run on sets of 1 and 3 items whose features and state are all 0, all 1, all -1 and a mix of
+/// those: the features are scaled to magnitudes of about 1 (features.hpp), so a usable network gives finite
+/// values on all of them.
+std::string forward_pass_overflow(const DdqnModel& model) {
+  nn::SetQNetwork<float> network(model.network);
+  network.set_parameters(model.parameters);
+  const int f = model.network.item_features, g = model.network.global_features;
+  for (const int items : {1, 3}) {
+    for (const float value : {0.0f, 1.0f, -1.0f, 0.5f}) {
+      nn::RowMatrix<float> x(items, f);
+      nn::Vector<float> globals(g);
+      for (int i = 0; i < items; ++i) {
+        for (int j = 0; j < f; ++j) x(i, j) = value == 0.5f ? static_cast<float>((i + j) % 3) - 1.0f : value;
+      }
+      for (int j = 0; j < g; ++j) globals(j) = value == 0.5f ? static_cast<float>(j % 3) - 1.0f : value;
+      for (const float q : network.q_values(x, globals)) {
+        if (!std::isfinite(q)) {
+          return "its network's output overflows (a Q-value of " + std::string(std::isnan(q) ? "nan" : "infinity") +
+                 " on inputs of magnitude 1): its parameters are too large to use";
+        }
+      }
+    }
+  }
+  return "";
 }
 
 }  // namespace
@@ -88,6 +117,14 @@ DdqnModel parse_ddqn_model(const std::string& text, const std::string& source) {
   nlohmann::json file;
   try {
     file = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    // nlohmann's message ends with the token it last read, which for a truncated file is the whole list of
+    // parameters (63 672 characters on one line): the byte and the reason say enough.
+    std::string why = e.what();
+    if (const auto last = why.find("; last read"); last != std::string::npos) why.resize(last);
+    if (const auto reason = why.find(": syntax error"); reason != std::string::npos) why = why.substr(reason + 2);
+    fail("not a JSON file: " + why + " (at byte " + std::to_string(e.byte) + " of " + std::to_string(text.size()) +
+         (e.byte >= text.size() ? ": the file is cut short)" : ")"));
   } catch (const nlohmann::json::exception& e) {
     fail(std::string("not a JSON file: ") + e.what());
   }
@@ -145,18 +182,23 @@ DdqnModel parse_ddqn_model(const std::string& text, const std::string& source) {
       fail("it holds " + std::to_string(model.parameters.size()) + " parameters; its network has " +
            std::to_string(expected));
     }
+    if (const std::string overflow = forward_pass_overflow(model); !overflow.empty()) fail(overflow);
   } catch (const nlohmann::json::exception& e) {
     fail(std::string("a field is missing or of the wrong type: ") + e.what());
   }
   return model;
 }
 
-DdqnModel read_ddqn_model(const std::string& path) {
+std::string read_ddqn_model_text(const std::string& path, const std::string& source) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(source + ": is a directory, not a model file");
   std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot read the model file");
+  if (!in) throw InputError(source + ": cannot read the model file");
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_ddqn_model(text.str(), path);
+  return text.str();
 }
+
+DdqnModel read_ddqn_model(const std::string& path) { return parse_ddqn_model(read_ddqn_model_text(path, path), path); }
 
 }  // namespace uavsim

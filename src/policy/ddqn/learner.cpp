@@ -175,6 +175,13 @@ void DdqnLearner::update() {
   adam_.set_learning_rate(learning_rate());
   const learn::UpdateStats stats = update_.update(online_, target_, adam_, batch_);
   ++updates_;
+  // A loss that is not finite has made the network's parameters NaN or infinite: every later update and
+  // every Q-value would be too, and a model saved from it would act in index order.
+  if (!std::isfinite(stats.loss) || !std::isfinite(stats.margin_loss)) {
+    throw std::runtime_error("the training diverged: the loss of update " + std::to_string(updates_) + " (step " +
+                             std::to_string(steps_) + ") is " + (std::isnan(stats.loss + stats.margin_loss) ? "nan" : "infinite") +
+                             "; no model written (a lower ddqn.learning_rate, or another --init-model)");
+  }
   loss_sum_ += stats.loss;
   margin_loss_sum_ += stats.margin_loss;
   ++loss_count_;

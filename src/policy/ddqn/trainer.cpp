@@ -45,7 +45,8 @@ std::uint64_t draw_seed(Rng& rng) {
 
 double greedy_episode_return(Policy& policy, const DecisionProblem& problem, double gamma) {
   ModelWorld world(problem);
-  const EpisodeRunner runner(problem, gamma);
+  EpisodeRunner runner(problem, gamma);
+  runner.ignore_stop_requests();  // a validation's value is a result, also in the one after SIGINT
   EpisodeResult result;
   runner.run(policy, world, EpisodeContext{0, 0.0, false}, false, result);
   return result.totals.discounted_return;

@@ -51,6 +51,9 @@ std::string ddqn_model_text(const DdqnModel& model);
 /// network. Throws InputError "SOURCE: what is wrong".
 DdqnModel parse_ddqn_model(const std::string& text, const std::string& source);
 
+/// The text of the model file `path`; throws InputError naming `source` if it is a directory or cannot be read.
+std::string read_ddqn_model_text(const std::string& path, const std::string& source);
+
 /// The model in the file `path`; throws InputError naming the file if it cannot be read or is not one.
 DdqnModel read_ddqn_model(const std::string& path);
 
