@@ -42,7 +42,7 @@ void check_output_dir(const std::filesystem::path& dir, const std::string& optio
   std::error_code ec;
   while (!std::filesystem::exists(existing, ec) && existing.has_relative_path()) existing = existing.parent_path();
   if (!std::filesystem::is_directory(existing, ec)) {
-    throw InputError(option + ": " + existing.string() + " is not a writable directory (not a directory)");
+    throw InputError(option + ": " + existing.string() + " is not a writable directory");  // as python/uavsim says
   }
   if (const std::string error = creation_error(existing); !error.empty()) {
     throw InputError(option + ": " + existing.string() + " is not a writable directory (" + error + ")");

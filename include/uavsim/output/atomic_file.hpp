@@ -31,8 +31,8 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
 
 /// One file of a set: where it goes and what it holds.
 struct OutputFile {
-  std::filesystem::path path;
-  std::string content;
+  std::filesystem::path path;  ///< its final name
+  std::string content;         ///< what it holds
 };
 
 /// Writes every file of `files` atomically, as one: the missing directories on their paths are created,
