@@ -49,6 +49,9 @@ configure_file(include/uavsim/version.hpp.in ${UAVSIM_GENERATED}/uavsim/version.
 file(READ scenarios/paper-scenario1.ini UAVSIM_DEFAULT_SCENARIO)
 configure_file(cmake/default_scenario.hpp.in ${UAVSIM_GENERATED}/default_scenario.hpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS scenarios/paper-scenario1.ini)
+file(READ src/cli/replay.html UAVSIM_REPLAY_PAGE)
+configure_file(cmake/replay_page.hpp.in ${UAVSIM_GENERATED}/replay_page_template.hpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS src/cli/replay.html)
 
 # The neural networks (a set Q-network on Eigen, Adam, Huber) and the Double DQN update: no SimGrid, nothing
 # of the model but the random generator. Its own symbols only are exported (Eigen's stay inside).
@@ -116,12 +119,13 @@ add_library(uavsim_study STATIC src/study/statistics.cpp src/study/generator.cpp
 target_include_directories(uavsim_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(uavsim_study PUBLIC uavsim_io PRIVATE Boost::headers nlohmann_json::nlohmann_json uavsim_warnings)
 
-# The command line: --plugin loading, the subcommands (sweep, generate, train), the progress display, the
-# SIGINT/SIGTERM monitor.
+# The command line: --plugin loading, the subcommands (sweep, generate, train, view and its replay page), the
+# progress display, the SIGINT/SIGTERM monitor.
 add_library(uavsim_cli STATIC src/cli/commands.cpp src/cli/plugins.cpp src/cli/progress.cpp src/cli/interrupt.cpp
-  src/cli/sweep_command.cpp src/cli/generate_command.cpp src/cli/train_command.cpp)
+  src/cli/sweep_command.cpp src/cli/generate_command.cpp src/cli/train_command.cpp src/cli/view_command.cpp
+  src/cli/replay_page.cpp)
 target_include_directories(uavsim_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/cli)
-target_link_libraries(uavsim_cli PUBLIC uavsim_study Boost::program_options PRIVATE uavsim_warnings)
+target_link_libraries(uavsim_cli PUBLIC uavsim_study Boost::program_options PRIVATE nlohmann_json::nlohmann_json uavsim_warnings)
 
 add_executable(uavsim src/cli/main.cpp)
 target_link_libraries(uavsim PRIVATE uavsim_cli uavsim_sim uavsim_io uavsim_warnings)

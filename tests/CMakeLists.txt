@@ -73,6 +73,11 @@ add_test(NAME samples COMMAND ${PROJECT_SOURCE_DIR}/scripts/render-samples --che
 add_test(NAME slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400)
 
+# uavsim view: the replay page of a 2-UAV run in headless Chromium, against trajectory.csv (skips without
+# chromium).
+add_test(NAME view COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(view PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # Saving and loading learned tables.
 add_executable(policy_file_tests policy_file_test.cpp)
 target_link_libraries(policy_file_tests PRIVATE uavsim_io nlohmann_json::nlohmann_json GTest::gtest_main uavsim_warnings)

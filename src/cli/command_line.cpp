@@ -143,7 +143,9 @@ std::string help_text() {
   std::ostringstream out;
   out << "usage: uavsim [SCENARIO.ini] [--key=value ...] [--output=DIR] [--cfg=simgrid/option:value ...]\n"
          "       uavsim sweep ...     runs of many settings and seeds (uavsim sweep --help)\n"
-         "       uavsim generate ...  a random scenario file (uavsim generate --help)\n\n"
+         "       uavsim generate ...  a random scenario file (uavsim generate --help)\n"
+         "       uavsim train ...     train ddqn's network over random layouts (uavsim train --help)\n"
+         "       uavsim view DIR      a replay of a run's outputs in one HTML page (uavsim view --help)\n\n"
          "Simulates a UAV base station that collects data from IoT nodes with service priorities, choosing\n"
          "the next node with a policy (--policy=help lists them). Without SCENARIO, runs the embedded paper\n"
          "scenario 1 with greedy and double-q. Every scenario key is also an option: --section.key=value.\n\n"
@@ -155,6 +157,7 @@ std::string help_text() {
          "                    with --policy-in: load a file saved under other settings too, listing them in\n"
          "                    summary.json (policy_in)\n"
          "  --policy-out=FILE save the learners' tables after the run (docs/dynamics.md: the format)\n"
+         "  --view            with --output: also write DIR/replay.html, the run's replay (uavsim view)\n"
          "  --quiet           no progress or informational messages\n"
          "  --plugin=PATH.so  load the policies of a plugin (repeatable; docs/module.md)\n"
          "  --cfg=NAME:VALUE  a SimGrid configuration (for example --cfg=network/model:LV08)\n"

@@ -17,6 +17,7 @@ std::optional<int> run_subcommand(int argc, char** argv) {
   if (std::strcmp(argv[1], "sweep") == 0) return sweep_command(rest);
   if (std::strcmp(argv[1], "generate") == 0) return generate_command(rest);
   if (std::strcmp(argv[1], "train") == 0) return train_command(rest);
+  if (std::strcmp(argv[1], "view") == 0) return view_command(rest);
   return std::nullopt;
 }
 

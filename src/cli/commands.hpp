@@ -1,6 +1,6 @@
 #pragma once
 // uavsim's subcommands: `uavsim sweep ...` (docs/studies.md), `uavsim generate ...` and `uavsim train ...`
-// (docs/scaling.md). Each returns the
+// (docs/scaling.md), `uavsim view ...` (docs/view.md). Each returns the
 // process's exit status: 0 success, 2 bad arguments (one line on stderr), 1 anything else.
 
 #include <boost/program_options.hpp>
@@ -31,5 +31,6 @@ SubcommandLine parse_subcommand_line(const std::vector<std::string>& args,
 int sweep_command(const std::vector<std::string>& args);
 int generate_command(const std::vector<std::string>& args);
 int train_command(const std::vector<std::string>& args);
+int view_command(const std::vector<std::string>& args);
 
 }  // namespace uavsim

@@ -17,16 +17,19 @@
 #include "uavsim/sim/simulation.hpp"
 #include "uavsim/version.hpp"
 #include "plugins.hpp"
+#include "replay_page.hpp"
 #include "interrupt.hpp"
 
 int main(int argc, char** argv) {
   // `plugin = PATH.so` lines of scenario files load like --plugin (for sweeps' checks too).
   uavsim::set_scenario_plugin_loader([](const std::string& path) { uavsim::load_policy_plugin(path); });
-  if (const std::optional<int> status = uavsim::run_subcommand(argc, argv)) return *status;  // uavsim sweep, generate
+  if (const std::optional<int> status = uavsim::run_subcommand(argc, argv)) return *status;  // uavsim sweep, generate, train, view
   uavsim::Invocation invocation;
   try {
     std::vector<std::string> args(argv + 1, argv + argc);
     uavsim::cli::load_plugins(args);  // first: a plugin's policies and their option keys must be known
+    // --view: the replay page of the outputs, DIR/replay.html (uavsim view; docs/view.md).
+    const bool view = std::erase(args, std::string("--view")) > 0;
     invocation = uavsim::parse_command_line(args);
     const uavsim::RunOptions& options = invocation.options;
     if (options.help) {
@@ -41,6 +44,7 @@ int main(int argc, char** argv) {
       std::cout << uavsim::policy_help_text();
       return 0;
     }
+    if (view && options.output_dir.empty()) throw uavsim::InputError("command line: --view needs --output=DIR");
     if (!options.output_dir.empty()) uavsim::check_output_dir(options.output_dir, "--output=" + options.output_dir);
     if (!options.policy_out.empty()) {
       const std::filesystem::path parent = std::filesystem::path(options.policy_out).parent_path();
@@ -72,6 +76,7 @@ int main(int argc, char** argv) {
       std::cout << uavsim::comparison_table(invocation.scenario, recorder);
     } else {
       uavsim::write_outputs(options.output_dir, invocation.scenario, recorder, policy_in ? &*policy_in : nullptr);
+      if (view) uavsim::write_replay_page(options.output_dir, std::filesystem::path(options.output_dir) / "replay.html");
     }
     if (!options.policy_out.empty()) uavsim::save_policies(options.policy_out, invocation.scenario, simulation.policy_runs());
     return uavsim::InterruptMonitor::exit_status();
