@@ -216,7 +216,10 @@ Summary read_summary(const fs::path& path) {
   } catch (const json::exception& e) {
     throw InputError(path.string() + ": not a uavsim run's summary.json (" + e.what() + ")");
   }
-  if (s.nodes.empty()) throw InputError(path.string() + ": 'nodes' is empty (not a uavsim run's summary.json)");
+  if (s.nodes.empty() || s.runs.empty()) {
+    throw InputError(path.string() + ": 'nodes' or 'runs' is empty (not a uavsim run's summary.json)");
+  }
+  if (s.bases.empty()) throw InputError(path.string() + ": 'fleet.bases_m' is empty (not a uavsim run's summary.json)");
   return s;
 }
 
