@@ -78,6 +78,9 @@ set_tests_properties(slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400)
 add_test(NAME view COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(view PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
+# A node's data_bytes over its buffer_bytes: reported, not refused (docs/dynamics.md).
+add_test(NAME data_over_buffer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/data_over_buffer_test.sh $<TARGET_FILE:uavsim>)
+
 # Saving and loading learned tables.
 add_executable(policy_file_tests policy_file_test.cpp)
 target_link_libraries(policy_file_tests PRIVATE uavsim_io nlohmann_json::nlohmann_json GTest::gtest_main uavsim_warnings)

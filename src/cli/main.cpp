@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "progress.hpp"
 #include "uavsim/common/errors.hpp"
+#include "uavsim/common/text.hpp"
 #include "uavsim/output/outputs.hpp"
 #include "uavsim/persistence/policy_file.hpp"
 #include "uavsim/policy/plugin.hpp"
@@ -19,6 +20,31 @@
 #include "plugins.hpp"
 #include "replay_page.hpp"
 #include "interrupt.hpp"
+
+namespace {
+
+/// A node given more data_bytes than its buffer_bytes holds the buffer's worth and loses the rest at the start
+/// (counted in its lost_bytes; docs/dynamics.md says why this is not refused): said once, on stderr.
+void note_data_over_buffer(const uavsim::Scenario& scenario) {
+  std::string nodes;
+  int count = 0;
+  double lost_bytes = 0.0;
+  for (int i = 0; i < static_cast<int>(scenario.nodes.size()); ++i) {
+    const uavsim::NodeDataParams data = uavsim::node_params(scenario, i).data;
+    if (!(data.initial_bytes > data.buffer_bytes)) continue;
+    lost_bytes += data.initial_bytes - data.buffer_bytes;
+    if (++count <= 3) {
+      nodes += (count == 1 ? "" : ", ") + std::string("node-") + std::to_string(i + 1) + " " +
+               uavsim::shortest_text(data.initial_bytes) + " > " + uavsim::shortest_text(data.buffer_bytes);
+    }
+  }
+  if (count == 0) return;
+  std::cerr << "uavsim: " << count << (count == 1 ? " node has" : " nodes have") << " data_bytes over buffer_bytes ("
+            << nodes << (count > 3 ? ", ..." : "") << "): " << uavsim::shortest_text(lost_bytes)
+            << " bytes are lost at the start (counted as lost)\n";
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   // `plugin = PATH.so` lines of scenario files load like --plugin (for sweeps' checks too).
@@ -51,6 +77,7 @@ int main(int argc, char** argv) {
       uavsim::check_output_dir(parent.empty() ? "." : parent, "--policy-out=" + options.policy_out);
     }
 
+    if (!options.quiet) note_data_over_buffer(invocation.scenario);
     uavsim::Simulation simulation(invocation.scenario, options.simgrid_args);
     std::optional<uavsim::PolicyLoad> policy_in;
     if (!options.policy_in.empty()) {
