@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "progress.hpp"
 #include "uavsim/common/errors.hpp"
+#include "uavsim/common/text.hpp"
 #include "uavsim/output/outputs.hpp"
 #include "uavsim/persistence/policy_file.hpp"
 #include "uavsim/policy/plugin.hpp"
@@ -17,16 +18,44 @@
 #include "uavsim/sim/simulation.hpp"
 #include "uavsim/version.hpp"
 #include "plugins.hpp"
+#include "replay_page.hpp"
 #include "interrupt.hpp"
+
+namespace {
+
+/// A node given more data_bytes than its buffer_bytes holds the buffer's worth and loses the rest at the start
+/// (counted in its lost_bytes; docs/dynamics.md says why this is not refused): said once, on stderr.
+void note_data_over_buffer(const uavsim::Scenario& scenario) {
+  std::string nodes;
+  int count = 0;
+  double lost_bytes = 0.0;
+  for (int i = 0; i < static_cast<int>(scenario.nodes.size()); ++i) {
+    const uavsim::NodeDataParams data = uavsim::node_params(scenario, i).data;
+    if (!(data.initial_bytes > data.buffer_bytes)) continue;
+    lost_bytes += data.initial_bytes - data.buffer_bytes;
+    if (++count <= 3) {
+      nodes += (count == 1 ? "" : ", ") + std::string("node-") + std::to_string(i + 1) + " " +
+               uavsim::shortest_text(data.initial_bytes) + " > " + uavsim::shortest_text(data.buffer_bytes);
+    }
+  }
+  if (count == 0) return;
+  std::cerr << "uavsim: " << count << (count == 1 ? " node has" : " nodes have") << " data_bytes over buffer_bytes ("
+            << nodes << (count > 3 ? ", ..." : "") << "): " << uavsim::shortest_text(lost_bytes)
+            << " bytes are lost at the start (counted as lost)\n";
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   // `plugin = PATH.so` lines of scenario files load like --plugin (for sweeps' checks too).
   uavsim::set_scenario_plugin_loader([](const std::string& path) { uavsim::load_policy_plugin(path); });
-  if (const std::optional<int> status = uavsim::run_subcommand(argc, argv)) return *status;  // uavsim sweep, generate
+  if (const std::optional<int> status = uavsim::run_subcommand(argc, argv)) return *status;  // uavsim sweep, generate, train, view
   uavsim::Invocation invocation;
   try {
     std::vector<std::string> args(argv + 1, argv + argc);
     uavsim::cli::load_plugins(args);  // first: a plugin's policies and their option keys must be known
+    // --view: the replay page of the outputs, DIR/replay.html (uavsim view; docs/view.md).
+    const bool view = std::erase(args, std::string("--view")) > 0;
     invocation = uavsim::parse_command_line(args);
     const uavsim::RunOptions& options = invocation.options;
     if (options.help) {
@@ -41,12 +70,14 @@ int main(int argc, char** argv) {
       std::cout << uavsim::policy_help_text();
       return 0;
     }
+    if (view && options.output_dir.empty()) throw uavsim::InputError("command line: --view needs --output=DIR");
     if (!options.output_dir.empty()) {
       uavsim::check_output_dir(options.output_dir, "--output=" + options.output_dir,
                                uavsim::output_file_names(invocation.scenario));
     }
     if (!options.policy_out.empty()) uavsim::check_output_file(options.policy_out, "--policy-out=" + options.policy_out);
 
+    if (!options.quiet) note_data_over_buffer(invocation.scenario);
     uavsim::Simulation simulation(invocation.scenario, options.simgrid_args);
     std::optional<uavsim::PolicyLoad> policy_in;
     if (!options.policy_in.empty()) {
@@ -79,6 +110,10 @@ int main(int argc, char** argv) {
       files.push_back({options.policy_out, uavsim::policy_file_text(invocation.scenario, simulation.policy_runs())});
     }
     uavsim::write_files_atomically(files);
+    // The replay page reads the outputs just written (uavsim view).
+    if (view && !options.output_dir.empty()) {
+      uavsim::write_replay_page(options.output_dir, std::filesystem::path(options.output_dir) / "replay.html");
+    }
     return uavsim::InterruptMonitor::exit_status();
   } catch (const uavsim::SettingError& e) {
     std::cerr << "uavsim: " << invocation.sources.describe(e) << "\n";
