@@ -69,6 +69,9 @@ set_tests_properties(reproduce_scaling PROPERTIES TIMEOUT 600)
 add_test(NAME samples COMMAND ${PROJECT_SOURCE_DIR}/scripts/render-samples --check --skip-examples --jobs=2
          --uavsim=$<TARGET_FILE:uavsim>)
 
+# The folders are layers (docs/module.md, "How the source is layered"): no include of a layer above.
+add_test(NAME layering COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.py ${PROJECT_SOURCE_DIR})
+
 # uavsim sweep --engine=slurm against a single-node Slurm that the test starts (skips without root or Slurm).
 add_test(NAME slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400)
