@@ -16,7 +16,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -380,6 +382,30 @@ class PythonPolicy final : public Policy {
   bool learns_ = false;
 };
 
+/// A Python policy's option (key, default, help, kind, min, max, choices) as declared by _policies.py; a
+/// bound of None is none.
+PolicyOption python_option(const py::tuple& option) {
+  auto key = py::cast<std::string>(option[0]);
+  auto default_value = py::cast<std::string>(option[1]);
+  auto help = py::cast<std::string>(option[2]);
+  const auto kind = py::cast<std::string>(option[3]);
+  if (kind == "real") {
+    const double min = option[4].is_none() ? -INFINITY : py::cast<double>(option[4]);
+    const double max = option[5].is_none() ? INFINITY : py::cast<double>(option[5]);
+    return PolicyOption::real(std::move(key), std::move(default_value), std::move(help), Bounds{min, max});
+  }
+  if (kind == "integer") {
+    const long long min = option[4].is_none() ? std::numeric_limits<long long>::min() : py::cast<long long>(option[4]);
+    const long long max = option[5].is_none() ? std::numeric_limits<long long>::max() : py::cast<long long>(option[5]);
+    return PolicyOption::integer(std::move(key), std::move(default_value), std::move(help), min, max);
+  }
+  if (kind == "choice") {
+    return PolicyOption::choice(std::move(key), std::move(default_value), std::move(help),
+                                py::cast<std::vector<std::string>>(option[6]));
+  }
+  return {std::move(key), std::move(default_value), std::move(help)};
+}
+
 /// Registers the Python policies of one run in the global registry, so that the scenario's `policy` key,
 /// their options' keys and the Simulation see them as any policy. Meant for the child process that runs one
 /// simulation (uavsim.run, Env(engine="simulation")): the registry, like the SimGrid engine, is the process's.
@@ -390,19 +416,25 @@ void register_python_policies(const py::list& policies) {
     auto summary = py::cast<std::string>(spec[1]);
     std::vector<PolicyOption> options;
     for (const py::handle o : py::cast<py::list>(spec[2])) {
-      const auto option = py::cast<py::tuple>(o);
-      options.push_back({py::cast<std::string>(option[0]), py::cast<std::string>(option[1]),
-                         py::cast<std::string>(option[2])});
+      options.push_back(python_option(py::cast<py::tuple>(o)));
     }
     // Shared, so that copies of the factory (the registry moves it) never touch the reference count.
     auto factory = std::make_shared<py::object>(spec[3]);
-    std::vector<std::string> keys;
-    for (const PolicyOption& o : options) keys.push_back(o.key);
+    std::vector<std::pair<std::string, PolicyOptionKind>> keys;
+    for (const PolicyOption& o : options) keys.emplace_back(o.key, o.kind);
     PolicyRegistry::global().add(
         {name, summary, options, [name, keys, factory](const PolicyContext& c) -> std::unique_ptr<Policy> {
            py::gil_scoped_acquire gil;
            PyPolicyContext context{name, &c.problem, c.learning.alpha, c.learning.gamma, py::dict(), &c.rng};
-           for (const std::string& key : keys) context.options[py::str(key)] = c.options.text(key);
+           for (const auto& [key, kind] : keys) {
+             if (kind == PolicyOptionKind::real) {
+               context.options[py::str(key)] = py::float_(c.options.real(key));
+             } else if (kind == PolicyOptionKind::integer) {
+               context.options[py::str(key)] = py::int_(c.options.integer(key));
+             } else {
+               context.options[py::str(key)] = c.options.text(key);
+             }
+           }
            return std::make_unique<PythonPolicy>((*factory)(context), name);
          }});
   }

@@ -78,6 +78,17 @@ check_bad "uav.speed_mps = '-5': must be > 0" --uav.speed_mps=-5
 check_bad "unknown policy 'dqn'" --policy=greedy,dqn
 check_bad "double_q.selector = 'x'" --double_q.selector=x
 check_bad "cannot read scenario file" "$work/none.ini"
+# Every policy key is checked when the scenario is read, whether or not the run uses that policy.
+check_bad "command line: ddqn.learning_rate = 'abc': not a number" --policy=ddqn --ddqn.learning_rate=abc
+check_bad "command line: ddqn.learning_rate = '-1': must be in [1e-09, 1]" --policy=ddqn --ddqn.learning_rate=-1
+check_bad "command line: ddqn.symmetry = 'sideways': must be one of dihedral, mirror, none" --policy=ddqn \
+  --ddqn.symmetry=sideways
+check_bad "command line: ils.iterations = '-3': must be in 0..1000000000" --ils.iterations=-3
+check_bad "command line: double_q.selector = 'bogus': must be one of random, alternate" --double_q.selector=bogus
+check_bad "command line: ddqn.batch = '0': must be in 1..65536" --policy=greedy --ddqn.batch=0
+check_bad "command line: ils.time_limit_s = 'nan': must be finite" --policy=greedy --ils.time_limit_s=nan
+printf '[nodes]\nnode = 1 1 1\n[ils]\nrestarts = 2.5\n' > "$work/bad-ils.ini"
+check_bad "bad-ils.ini:4: ils.restarts = '2.5': not an integer" "$work/bad-ils.ini" --policy=greedy
 check_bad "no such platform file" --platform="$work/none.xml"
 check_bad "unrecognised option '--wings=2'" --wings=2
 check_bad "unrecognised option '--\x25original_token\x25=1'" '--%original_token%=1'  # Boost's message used to loop
@@ -335,6 +346,13 @@ train_bad "--nodes=8-5: must be MIN-MAX with 2 <= MIN <= MAX" --nodes=8-5 --mode
 train_bad "--nodes=x: not a number" --nodes=x --model-out="$work/bad.json"
 train_bad "ddqn.batch = '0': must be in 1..65536" --nodes=5-8 --ddqn.batch=0 --model-out="$work/bad.json"
 train_bad "ddqn.replay_capacity = '8': must hold at least a batch" --nodes=5-8 --ddqn.replay_capacity=8 --model-out="$work/bad.json"
+# Keys uavsim train cannot honour are refused, not ignored.
+train_bad "fleet.uavs = '4': uavsim train trains one UAV" --nodes=5-8 --fleet.uavs=4 --model-out="$work/bad.json"
+train_bad "faults.silent = '1': uavsim train trains without faults" --nodes=5-8 --faults.silent=1 \
+  --model-out="$work/bad.json"
+train_bad "mission.mode = 'rounds': uavsim train trains on single missions" --nodes=5-8 --mission.mode=rounds \
+  --model-out="$work/bad.json"
+train_bad "ddqn.learning_rate = 'abc': not a number" --nodes=5-8 --ddqn.learning_rate=abc --model-out="$work/bad.json"
 train_bad "unrecognised option '--uav.wings=4'" --nodes=5-8 --uav.wings=4 --model-out="$work/bad.json"
 train_bad "--placement=grid: must be mixed, cells or uniform" --nodes=5-8 --placement=grid --model-out="$work/bad.json"
 train_bad "--same-priority-share=2: must be in 0..1" --nodes=5-8 --same-priority-share=2 --model-out="$work/bad.json"

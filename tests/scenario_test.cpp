@@ -212,18 +212,28 @@ TEST(ScenarioReader, CommandLineErrorsSaySo) {
   EXPECT_EQ(error_of(kMinimal, {"seed=1\n2"}), "command line: seed = '1\\n2': not an integer");
 }
 
-TEST(ScenarioReader, PolicyOptionsAreCheckedWhenThePolicyIsBuilt) {
-  SettingSources sources;
-  std::istringstream in("[double_q]\nselector = sometimes\n" + kMinimal);
-  const Scenario s = read_scenario(in, "test.ini", {}, &sources);
-  const DecisionProblem problem(problem_config(s));
-  Recorder recorder;
-  try {
-    make_policy_runs(s, problem, recorder);
-    FAIL() << "no error";
-  } catch (const SettingError& e) {
-    EXPECT_EQ(sources.describe(e), "test.ini:2: double_q.selector = 'sometimes': must be one of random, alternate");
+TEST(ScenarioReader, PolicyOptionsAreCheckedWhenReadWhetherOrNotThePolicyRuns) {
+  // Each policy key as its policy declares it (kind, bounds, choices), with the file's line, when the
+  // scenario is read: here double-q and ils do not run at all.
+  const std::pair<std::string, std::string> bad[] = {
+      {"[double_q]\nselector = sometimes\n", "test.ini:3: double_q.selector = 'sometimes': must be one of random, alternate"},
+      {"[ils]\niterations = -3\n", "test.ini:3: ils.iterations = '-3': must be in 0..1000000000"},
+      {"[ils]\ntime_limit_s = nan\n", "test.ini:3: ils.time_limit_s = 'nan': must be finite"},
+      {"[ddqn]\nlearning_rate = abc\n", "test.ini:3: ddqn.learning_rate = 'abc': not a number"},
+      {"[ddqn]\nbatch = 0\n", "test.ini:3: ddqn.batch = '0': must be in 1..65536"},
+      {"[ddqn]\nsymmetry = sideways\n", "test.ini:3: ddqn.symmetry = 'sideways': must be one of dihedral, mirror, none"}};
+  for (const auto& [section, message] : bad) {
+    std::istringstream in("policy = greedy\n" + section + kMinimal);
+    try {
+      read_scenario(in, "test.ini", {});
+      ADD_FAILURE() << section << ": no error";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), message);
+    }
   }
+  // A good value reaches the policy, typed.
+  std::istringstream good("[ils]\ntime_limit_s = 0.5\n" + kMinimal);
+  EXPECT_EQ(read_scenario(good, "test.ini", {}).policy_options.at("ils").real("time_limit_s"), 0.5);
 }
 
 TEST(CommandLine, RunOptionsAndSimGridArguments) {

@@ -16,7 +16,10 @@ class Policy:
       info() -> dict           once, after the run: summary.json's policy_info (values as text)
     A learner sets `learns = True` to get the scenario's training episodes ([training] episodes) before
     its evaluation round. A class attribute `options = {"key": "default"}` (or {"key": ("default",
-    "help")}) declares options: scenario keys of the policy's own section, [name] key = value.
+    "help")}) declares options: scenario keys of the policy's own section, [name] key = value, given to the
+    policy as text. {"key": {"default": "0.5", "help": "...", "kind": "real", "min": 0, "max": 1}} declares
+    a typed one (kind real, integer, choice with "choices": [...], or text), checked when the scenario is
+    read and given to the policy as a float, an int or a str.
     """
 
     learns = False
@@ -60,11 +63,29 @@ def _summary(value):
     return line or f"Python policy {getattr(value, '__qualname__', type(value).__name__)}"
 
 
+_KINDS = ("text", "real", "integer", "choice")
+
+
 def _options(cls):
+    """The options as (key, default, help, kind, min, max, choices): the reader checks every value as its
+    kind says, whether or not the run uses the policy."""
     out = []
     for key, spec in dict(getattr(cls, "options", {}) or {}).items():
+        if isinstance(spec, dict):
+            unknown = set(spec) - {"default", "help", "kind", "min", "max", "choices"}
+            if unknown or "default" not in spec:
+                raise TypeError(f"options: '{key}' is a dict of default, help, kind, min, max, choices "
+                                f"(default required){': not ' + ', '.join(sorted(unknown)) if unknown else ''}")
+            kind = spec.get("kind", "text")
+            if kind not in _KINDS:
+                raise TypeError(f"options: '{key}' has kind '{kind}': one of {', '.join(_KINDS)}")
+            bound = (lambda v: None if v is None else float(v)) if kind == "real" else \
+                (lambda v: None if v is None else int(v))
+            out.append((str(key), str(spec["default"]), str(spec.get("help", "an option of a Python policy")), kind,
+                        bound(spec.get("min")), bound(spec.get("max")), [str(c) for c in spec.get("choices", [])]))
+            continue
         default, help_text = spec if isinstance(spec, tuple) else (spec, "an option of a Python policy")
-        out.append((str(key), str(default), str(help_text)))
+        out.append((str(key), str(default), str(help_text), "text", None, None, []))
     return out
 
 

@@ -92,42 +92,20 @@ std::pair<int, int> range(const std::string& option, const std::string& text) {
   return {low, high};
 }
 
-/// The [ddqn] learning keys of `scenario` (their defaults filled in by the reader).
-DdqnLearningSettings learning_settings(const Scenario& scenario) {
-  const PolicyOptions& o = scenario.policy_options.at("ddqn");
-  DdqnLearningSettings s;
-  s.network.architecture = o.choice("architecture", {"pooled", "attention"}) == "pooled" ? nn::Architecture::pooled
-                                                                                        : nn::Architecture::attention;
-  s.network.encoder_width = static_cast<int>(o.integer("encoder_width", 1, 4096));
-  s.network.context_width = static_cast<int>(o.integer("context_width", 1, 4096));
-  s.network.scorer_width = static_cast<int>(o.integer("scorer_width", 1, 4096));
-  s.steps = o.integer("steps", 1, 1000000000);
-  s.batch = static_cast<int>(o.integer("batch", 1, 65536));
-  s.replay_capacity = static_cast<int>(o.integer("replay_capacity", 1, 100000000));
-  s.learning_starts = static_cast<int>(o.integer("learning_starts", 0, 100000000));
-  s.train_every = static_cast<int>(o.integer("train_every", 1, 1000000));
-  s.n_step = static_cast<int>(o.integer("n_step", 1, 1000));
-  s.max_episode_steps = static_cast<int>(o.integer("max_episode_steps", 0, 100000000));
-  s.demonstrations = o.real("demonstrations", 0.0, 1.0);
-  s.margin = o.real("margin", 0.0, 1e3);
-  s.margin_weight = o.real("margin_weight", 0.0, 1e3);
-  s.learning_rate = o.real("learning_rate", 1e-9, 1.0);
-  s.final_learning_rate = o.real("final_learning_rate", 1e-9, 1.0);
-  s.epsilon_start = o.real("epsilon_start", 0.0, 1.0);
-  s.epsilon_end = o.real("epsilon_end", 0.0, 1.0);
-  s.epsilon_fraction = o.real("epsilon_fraction", 0.0, 1.0);
-  s.target_tau = o.real("target_tau", 0.0, 1.0);
-  s.target_period = static_cast<int>(o.integer("target_period", 1, 100000000));
-  s.huber_delta = o.real("huber_delta", 1e-9, 1e9);
-  s.max_gradient_norm = o.real("max_gradient_norm", 1e-9, 1e9);
-  s.threads = static_cast<int>(o.integer("threads", 1, 256));
-  s.feature_cache_mb = o.integer("feature_cache_mb", 0, kMaxFeatureCacheMb);
-  s.gamma = scenario.training.learning.gamma;
-  if (s.replay_capacity < s.batch) {
-    throw SettingError("ddqn.replay_capacity", std::to_string(s.replay_capacity),
-                       "must hold at least a batch (ddqn.batch = " + std::to_string(s.batch) + ")");
+/// The keys of the base scenario that uavsim train cannot honour: it trains one UAV on single missions
+/// without faults in the engine-free model, so a fleet, an outage or the rounds mode would be ignored.
+void refuse_untrainable(const Scenario& base) {
+  if (base.fleet.uavs > 1) {
+    throw SettingError("fleet.uavs", std::to_string(base.fleet.uavs), "uavsim train trains one UAV");
   }
-  return s;
+  if (!base.faults.empty()) {
+    const Fault& f = base.faults.faults().front();
+    throw SettingError(std::string("faults.") + fault_key(f.kind), std::to_string(f.node + 1),
+                       "uavsim train trains without faults");
+  }
+  if (base.mission.mode == Scenario::Mission::Mode::rounds) {
+    throw SettingError("mission.mode", "rounds", "uavsim train trains on single missions (mission.mode = episodes)");
+  }
 }
 
 /// --init-model=PATH: the training starts from PATH's network (fine-tuning it) instead of a random one. The
@@ -200,8 +178,9 @@ int train_command(const std::vector<std::string>& args) {
       base = read_scenario(text, "the embedded paper scenario 1", overrides, &sources);
     }
 
+    refuse_untrainable(base);
     DdqnTrainingPlan plan;
-    plan.learning = learning_settings(base);
+    set_ddqn_plan(base.policy_options.at("ddqn"), base.training.learning.gamma, plan);
     std::tie(plan.min_nodes, plan.max_nodes) = range("nodes", vm["nodes"].as<std::string>());
     if (plan.min_nodes < 2 || plan.max_nodes < plan.min_nodes) {
       throw InputError("--nodes=" + vm["nodes"].as<std::string>() + ": must be MIN-MAX with 2 <= MIN <= MAX");
@@ -212,17 +191,13 @@ int train_command(const std::vector<std::string>& args) {
       plan.time_limit_s = number<double>("time-limit-s", vm["time-limit-s"].as<std::string>());
       if (!(plan.time_limit_s > 0.0)) throw InputError("--time-limit-s=" + vm["time-limit-s"].as<std::string>() + ": must be > 0");
     }
-    const PolicyOptions& ddqn = base.policy_options.at("ddqn");
-    plan.validate_every = ddqn.integer("validate_every", 1, 1000000000);
-    plan.validation_seeds = static_cast<int>(ddqn.integer("validation_seeds", 1, 100));
-    plan.keep = ddqn.choice("keep", {"best", "last"}) == "last" ? DdqnKeep::last : DdqnKeep::best;
     const std::string placement = vm.count("placement") ? vm["placement"].as<std::string>() : "mixed";
     if (placement == "mixed") {
-      plan.placement = LayoutPlacement::mixed;
+      plan.placement = Placement::mixed;
     } else if (placement == "cells") {
-      plan.placement = LayoutPlacement::cells;
+      plan.placement = Placement::cells;
     } else if (placement == "uniform") {
-      plan.placement = LayoutPlacement::uniform;
+      plan.placement = Placement::uniform;
     } else {
       throw InputError("--placement=" + placement + ": must be mixed, cells or uniform");
     }

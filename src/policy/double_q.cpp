@@ -58,10 +58,12 @@ namespace {
 const PolicyRegistrar kDoubleQ{
     {"double-q",
      "tabular Double Q-learning, the paper's method ([double_q] selector; [training] schedule, alpha, gamma)",
-     {{"selector", "random",
-       "random: fair coin per update, act on Q_A + Q_B (van Hasselt 2010); alternate: Algorithm 1 as printed"}},
+     {PolicyOption::choice(
+         "selector", "random",
+         "random: fair coin per update, act on Q_A + Q_B (van Hasselt 2010); alternate: Algorithm 1 as printed",
+         {"random", "alternate"})},
      [](const PolicyContext& c) {
-       const std::string& selector = c.options.choice("selector", {"random", "alternate"});
+       const std::string& selector = c.options.choice("selector");
        return std::make_unique<DoubleQPolicy>(
            c.problem, c.learning, selector == "random" ? DoubleQPolicy::Selector::random : DoubleQPolicy::Selector::alternate,
            c.rng);

@@ -88,14 +88,21 @@ const PolicyRegistrar kIls{
     {"ils",
      "iterated local search (GILS-RVND: swap, 2-opt, reinsertion, Or-opt) planning the tour, replanning after a "
      "failed visit",
-     {{"iterations", "0", "I_ILS: iterations without improvement before a restart (0: automatic, min(n, 25))"},
-      {"restarts", "0", "I_max: restarts, each a randomized greedy construction (0: automatic, 10 up to 25 nodes, 4 from 63)"},
-      {"time_limit_s", "2", "wall-clock cap of one plan, s (0: none); a plan it cuts short depends on the machine"}},
+     {PolicyOption::integer("iterations", "0",
+                            "I_ILS: iterations without improvement before a restart (0: automatic, min(n, 25))", 0,
+                            1000000000),
+      PolicyOption::integer("restarts", "0",
+                            "I_max: restarts, each a randomized greedy construction (0: automatic, 10 up to 25 nodes, 4 "
+                            "from 63)",
+                            0, 1000000000),
+      PolicyOption::real("time_limit_s", "2",
+                         "wall-clock cap of one plan, s (0: none); a plan it cuts short depends on the machine",
+                         Bounds{0.0, 1e9})},
      [](const PolicyContext& c) {
        IlsSettings settings;
-       settings.iterations = static_cast<int>(c.options.integer("iterations", 0, 1000000000));
-       settings.restarts = static_cast<int>(c.options.integer("restarts", 0, 1000000000));
-       settings.time_limit_s = c.options.real("time_limit_s", 0.0, 1e9);
+       settings.iterations = static_cast<int>(c.options.integer("iterations"));
+       settings.restarts = static_cast<int>(c.options.integer("restarts"));
+       settings.time_limit_s = c.options.real("time_limit_s");
        return std::make_unique<IlsPolicy>(c.problem, c.learning.gamma, settings, c.rng);
      }}};
 }  // namespace

@@ -1,19 +1,75 @@
 #include "uavsim/policy/registry.hpp"
 
-#include <cmath>
+#include <stdexcept>
 
-#include "uavsim/common/text.hpp"
 #include "uavsim/common/errors.hpp"
 
 namespace uavsim {
 
+PolicyOption PolicyOption::real(std::string key, std::string default_value, std::string help, Bounds bounds) {
+  PolicyOption o{std::move(key), std::move(default_value), std::move(help)};
+  o.kind = PolicyOptionKind::real;
+  o.bounds = bounds;
+  return o;
+}
+
+PolicyOption PolicyOption::integer(std::string key, std::string default_value, std::string help, long long min,
+                                   long long max) {
+  PolicyOption o{std::move(key), std::move(default_value), std::move(help)};
+  o.kind = PolicyOptionKind::integer;
+  o.min_integer = min;
+  o.max_integer = max;
+  return o;
+}
+
+PolicyOption PolicyOption::choice(std::string key, std::string default_value, std::string help,
+                                  std::vector<std::string> choices) {
+  PolicyOption o{std::move(key), std::move(default_value), std::move(help)};
+  o.kind = PolicyOptionKind::choice;
+  o.choices = std::move(choices);
+  return o;
+}
+
+void PolicyOption::check(const std::string& section, const std::string& text) const {
+  const std::string name = section + "." + key;
+  switch (kind) {
+    case PolicyOptionKind::text: return;
+    case PolicyOptionKind::real: checked_real(name, text, bounds); return;
+    case PolicyOptionKind::integer: checked_integer(name, text, min_integer, max_integer); return;
+    case PolicyOptionKind::choice: checked_choice(name, text, choices); return;
+  }
+}
+
 namespace {
 
-std::string format_range(double min, double max) {
-  return "[" + shortest_text(min) + ", " + shortest_text(max) + "]";
+/// The declarations of the registered policy whose section is `section`, in the registry, which never
+/// removes a policy (null: none).
+const std::vector<PolicyOption>* registered_options(const std::string& section) {
+  for (const PolicyInfo* info : PolicyRegistry::global().all()) {
+    if (PolicyRegistry::section_of(info->name) == section) return &info->options;
+  }
+  return nullptr;
 }
 
 }  // namespace
+
+PolicyOptions::PolicyOptions(std::string section, const std::vector<PolicyOption>& keys,
+                             std::map<std::string, std::string> values)
+    : section_(std::move(section)), values_(std::move(values)),
+      declared_(std::make_shared<const std::vector<PolicyOption>>(keys)) {
+  for (const PolicyOption& option : keys) option.check(section_, text(option.key));
+}
+
+const PolicyOption& PolicyOptions::declared(const std::string& key, PolicyOptionKind kind) const {
+  // Built from values alone (a program that builds a policy itself): the registered policy's declarations.
+  const std::vector<PolicyOption>* declarations = declared_ != nullptr ? declared_.get() : registered_options(section_);
+  if (declarations != nullptr) {
+    for (const PolicyOption& option : *declarations) {
+      if (option.key == key && option.kind == kind) return option;
+    }
+  }
+  throw std::logic_error("policy section [" + section_ + "] declares no key '" + key + "' of that kind");
+}
 
 const std::string& PolicyOptions::text(const std::string& key) const {
   auto it = values_.find(key);
@@ -21,41 +77,32 @@ const std::string& PolicyOptions::text(const std::string& key) const {
   return it->second;
 }
 
+double PolicyOptions::real(const std::string& key) const {
+  return checked_real(section_ + "." + key, text(key), declared(key, PolicyOptionKind::real).bounds);
+}
+
+long long PolicyOptions::integer(const std::string& key) const {
+  const PolicyOption& o = declared(key, PolicyOptionKind::integer);
+  return checked_integer(section_ + "." + key, text(key), o.min_integer, o.max_integer);
+}
+
+const std::string& PolicyOptions::choice(const std::string& key) const {
+  const PolicyOption& o = declared(key, PolicyOptionKind::choice);
+  checked_choice(section_ + "." + key, text(key), o.choices);
+  return text(key);
+}
+
 double PolicyOptions::real(const std::string& key, double min, double max) const {
-  const std::string& value = text(key);
-  double parsed = 0.0;
-  auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), parsed);
-  if (ec != std::errc() || end != value.data() + value.size() || !std::isfinite(parsed)) {
-    throw SettingError(section_ + "." + key, value, "not a finite number");
-  }
-  if (parsed < min || parsed > max) {
-    throw SettingError(section_ + "." + key, value, "must be in " + format_range(min, max));
-  }
-  return parsed;
+  return checked_real(section_ + "." + key, text(key), Bounds{min, max, false, false});
 }
 
 long PolicyOptions::integer(const std::string& key, long min, long max) const {
-  const std::string& value = text(key);
-  long parsed = 0;
-  auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), parsed);
-  if (ec != std::errc() || end != value.data() + value.size()) {
-    throw SettingError(section_ + "." + key, value, "not an integer");
-  }
-  if (parsed < min || parsed > max) {
-    throw SettingError(section_ + "." + key, value,
-                       "must be in " + std::to_string(min) + ".." + std::to_string(max));
-  }
-  return parsed;
+  return static_cast<long>(checked_integer(section_ + "." + key, text(key), min, max));
 }
 
 const std::string& PolicyOptions::choice(const std::string& key, const std::vector<std::string>& allowed) const {
-  const std::string& value = text(key);
-  std::string listed;
-  for (const std::string& a : allowed) {
-    if (a == value) return value;
-    listed += (listed.empty() ? "" : ", ") + a;
-  }
-  throw SettingError(section_ + "." + key, value, "must be one of " + listed);
+  checked_choice(section_ + "." + key, text(key), allowed);
+  return text(key);
 }
 
 PolicyRegistry& PolicyRegistry::global() {

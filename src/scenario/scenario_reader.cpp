@@ -207,7 +207,7 @@ Scenario read(const std::string& text, const std::string& source, const std::str
           values[option.key] = relative_to(base_dir, values[option.key]);
         }
       }
-      scenario.policy_options[section] = PolicyOptions(section, std::move(values));
+      scenario.policy_options[section] = PolicyOptions(section, info->options, std::move(values));  // checks them
     }
     if (scenario.nodes.empty()) throw SettingError("nodes.node", "", "the scenario needs at least one node");
     for (std::size_t i = 0; i < scenario.nodes.size(); ++i) {

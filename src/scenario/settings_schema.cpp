@@ -18,24 +18,6 @@ namespace po = boost::program_options;
 
 namespace {
 
-/// An interval of allowed values; open ends exclude the bound.
-struct Bounds {
-  double min = -INFINITY;
-  double max = INFINITY;
-  bool min_open = false;
-  bool max_open = false;
-
-  bool contains(double v) const {
-    return (min_open ? v > min : v >= min) && (max_open ? v < max : v <= max);
-  }
-  std::string describe() const {
-    if (std::isinf(max)) return std::string(min_open ? "> " : ">= ") + shortest_text(min);
-    if (std::isinf(min)) return std::string(max_open ? "< " : "<= ") + shortest_text(max);
-    return std::string("in ") + (min_open ? "(" : "[") + shortest_text(min) + ", " + shortest_text(max) +
-           (max_open ? ")" : "]");
-  }
-};
-
 const Bounds kAny{};
 const Bounds kPositive{0.0, INFINITY, true, false};
 const Bounds kNonNegative{0.0, INFINITY, false, false};
@@ -45,9 +27,7 @@ template <class Access>
 Setting real(std::string key, std::string help, Access access, Bounds bounds) {
   auto show = [access](const Scenario& s) { return shortest_text(access(s)); };
   auto apply = [access, bounds, key](Scenario& s, const std::vector<std::string>& values) {
-    const double v = parse_real(key, values.back());
-    if (!bounds.contains(v)) throw SettingError(key, values.back(), "must be " + bounds.describe());
-    access(s) = v;
+    access(s) = checked_real(key, values.back(), bounds);
   };
   return {std::move(key), std::move(help), show, apply};
 }
@@ -56,11 +36,7 @@ template <class Access>
 Setting integer(std::string key, std::string help, Access access, long long min, long long max) {
   auto show = [access](const Scenario& s) { return std::to_string(access(s)); };
   auto apply = [access, min, max, key](Scenario& s, const std::vector<std::string>& values) {
-    const long long v = parse_integer(key, values.back());
-    if (v < min || v > max) {
-      throw SettingError(key, values.back(), "must be in " + std::to_string(min) + ".." + std::to_string(max));
-    }
-    access(s) = static_cast<std::remove_reference_t<decltype(access(s))>>(v);
+    access(s) = static_cast<std::remove_reference_t<decltype(access(s))>>(checked_integer(key, values.back(), min, max));
   };
   return {std::move(key), std::move(help), show, apply};
 }
@@ -74,16 +50,10 @@ Setting choice(std::string key, std::string help, Access access, std::vector<std
     }
     return std::string();
   };
-  auto apply = [access, names, key](Scenario& s, const std::vector<std::string>& values) {
-    std::string listed;
-    for (const auto& [name, value] : names) {
-      if (name == values.back()) {
-        access(s) = value;
-        return;
-      }
-      listed += (listed.empty() ? "" : ", ") + name;
-    }
-    throw SettingError(key, values.back(), "must be one of " + listed);
+  std::vector<std::string> listed;
+  for (const auto& [name, value] : names) listed.push_back(name);
+  auto apply = [access, names, listed, key](Scenario& s, const std::vector<std::string>& values) {
+    access(s) = names[checked_choice(key, values.back(), listed)].second;
   };
   return {std::move(key), std::move(help), show, apply};
 }

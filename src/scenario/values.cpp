@@ -1,7 +1,5 @@
 #include "scenario/values.hpp"
 
-#include <charconv>
-#include <cmath>
 #include <sstream>
 
 #include "uavsim/common/errors.hpp"
@@ -25,28 +23,6 @@ std::vector<std::string> split(const std::string& text, char separator) {
     while (std::getline(in, part, separator)) parts.push_back(trim(part));
   }
   return parts;
-}
-
-double parse_real(const std::string& key, const std::string& text) {
-  double value = 0.0;
-  const char* begin = text.data();
-  const char* end = begin + text.size();
-  if (begin != end && *begin == '+') ++begin;
-  auto [stop, ec] = std::from_chars(begin, end, value);
-  if (ec != std::errc() || stop != end || begin == end) throw SettingError(key, text, "not a number");
-  if (!std::isfinite(value)) throw SettingError(key, text, "must be finite");
-  return value;
-}
-
-long long parse_integer(const std::string& key, const std::string& text) {
-  long long value = 0;
-  const char* begin = text.data();
-  const char* end = begin + text.size();
-  if (begin != end && *begin == '+') ++begin;
-  auto [stop, ec] = std::from_chars(begin, end, value);
-  if (ec == std::errc::result_out_of_range) throw SettingError(key, text, "out of range");
-  if (ec != std::errc() || stop != end || begin == end) throw SettingError(key, text, "not an integer");
-  return value;
 }
 
 Position parse_position(const std::string& key, const std::string& text) {

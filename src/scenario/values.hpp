@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "uavsim/common/setting_checks.hpp"  // parse_real, parse_integer
 #include "uavsim/model/geometry.hpp"
 
 namespace uavsim::reader {
@@ -15,12 +16,6 @@ std::string trim(const std::string& s);
 
 /// The parts of `text` between `separator`s, each trimmed; for ' ', the words (runs of blanks separate).
 std::vector<std::string> split(const std::string& text, char separator);
-
-/// A finite number (a leading '+' allowed, nothing after it).
-double parse_real(const std::string& key, const std::string& text);
-
-/// An integer that fits a long long (a leading '+' allowed, nothing after it).
-long long parse_integer(const std::string& key, const std::string& text);
 
 /// 'x y' in metres.
 Position parse_position(const std::string& key, const std::string& text);

@@ -3,6 +3,8 @@
 import json
 import os
 
+import re
+
 import pytest
 
 from conftest import (BINARY, SCENARIO1, SCENARIO2, command, command_summary, nearest_neighbour_order,
@@ -176,6 +178,39 @@ def test_a_learner_class_gets_the_training_loop(uavsim):
     # The policy's generator is seeded from the scenario's seed and its name: the same draws again.
     again = u.run(SCENARIO1, {"training.episodes": 50, "counter.scale": 2.5}, policies={"counter": Counter})
     assert again["runs"][0]["policy_info"]["draws"] == info["draws"]
+
+
+def test_typed_options_are_checked_when_read_and_given_typed(uavsim):
+    import uavsim as u
+
+    class Typed(u.Policy):
+        """nearest, with typed options"""
+        options = {"weight": {"default": "0.5", "help": "a real in [0, 1]", "kind": "real", "min": 0, "max": 1},
+                   "depth": {"default": "3", "kind": "integer", "min": 1, "max": 10},
+                   "mode": {"default": "fast", "kind": "choice", "choices": ["fast", "slow"]},
+                   "label": ("x", "a text option, as before")}
+
+        def __init__(self, context):
+            super().__init__(context)
+            self.problem, self.got = context.problem, dict(context.options)
+
+        def choose(self, state):
+            return nearest(state, self.problem)
+
+        def info(self):
+            return {k: f"{type(v).__name__}:{v}" for k, v in self.got.items()}
+
+    got = u.run(SCENARIO1, {"typed.weight": 0.25, "typed.depth": 7}, policies={"typed": Typed})
+    assert got["runs"][0]["policy_info"] == {"weight": "float:0.25", "depth": "int:7", "mode": "str:fast",
+                                             "label": "str:x"}
+    # A bad value is refused when the scenario is read, even when the run does not use the policy.
+    for key, value, problem in (("typed.weight", "2", "must be in [0, 1]"), ("typed.depth", "0", "must be in 1..10"),
+                                ("typed.mode", "medium", "must be one of fast, slow"),
+                                ("typed.weight", "abc", "not a number")):
+        with pytest.raises(ValueError, match=re.escape(f"{key} = '{value}': {problem}")):
+            u.run(SCENARIO1, {"policy": "greedy", key: value}, policies={"typed": Typed, "greedy": None})
+    with pytest.raises(TypeError, match="kind 'float'"):
+        u.run(SCENARIO1, policies={"bad": type("Bad", (u.Policy,), {"options": {"k": {"default": "1", "kind": "float"}}})})
 
 
 def test_run_flies_a_fleet_as_the_command_does(uavsim, tmp_path):

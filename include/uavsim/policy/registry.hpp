@@ -7,6 +7,7 @@
 //       [](const uavsim::PolicyContext& c) { return std::make_unique<Mine>(c.problem); }}};
 
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "uavsim/common/rng.hpp"
+#include "uavsim/common/setting_checks.hpp"
 #include "uavsim/policy/policy.hpp"
 
 namespace uavsim {
@@ -24,19 +26,59 @@ struct LearningParams {
   double gamma = 0.95;  ///< discount factor, in [0, 1]
 };
 
+/// What a policy key's value is. A key declared before kinds existed (a plugin's {key, default, help}) is
+/// text: any value, for the policy to check when it is built.
+enum class PolicyOptionKind { text, real, integer, choice };
+
+/// A key of a policy's settings section: declared once, with its kind and bounds, checked by the reader
+/// with the scenario schema's own checks (common/setting_checks.hpp).
+struct PolicyOption {
+  std::string key;            ///< "selector"
+  std::string default_value;  ///< "random"
+  std::string help;           ///< one line
+  /// A file: a relative path given in a scenario file is taken from the file's folder (one given on the
+  /// command line, from the working directory). The default value is never a path (a keyword: "shipped").
+  bool path = false;
+  PolicyOptionKind kind = PolicyOptionKind::text;
+  Bounds bounds{};                                              ///< real: the allowed values
+  long long min_integer = std::numeric_limits<long long>::min();  ///< integer: the allowed values
+  long long max_integer = std::numeric_limits<long long>::max();
+  std::vector<std::string> choices{};                           ///< choice: the allowed values
+
+  /// A finite number within `bounds`.
+  static PolicyOption real(std::string key, std::string default_value, std::string help, Bounds bounds);
+  /// An integer in min..max.
+  static PolicyOption integer(std::string key, std::string default_value, std::string help, long long min,
+                              long long max);
+  /// One of `choices`.
+  static PolicyOption choice(std::string key, std::string default_value, std::string help,
+                             std::vector<std::string> choices);
+  /// Checks `text` as this key's value; throws SettingError naming "section.key".
+  void check(const std::string& section, const std::string& text) const;
+};
+
 /// A policy's own settings: the keys of its section ([double_q] for double-q), each with its value as
-/// text (its default when the scenario does not set it). The getters check the value and throw a
+/// text (its default when the scenario does not set it). Built from the policy's declarations, it checks
+/// every value as declared (kind and bounds) when it is built: the reader builds one for every registered
+/// policy, so that a bad value is refused whether or not the run uses that policy. The getters throw a
 /// SettingError naming "section.key".
 class PolicyOptions {
  public:
   PolicyOptions() = default;
-  /// The keys of `section` with their values as text.
+  /// The keys of `section` with their values as text, unchecked (every key as if declared as text).
   PolicyOptions(std::string section, std::map<std::string, std::string> values)
       : section_(std::move(section)), values_(std::move(values)) {}
+  /// The declared `keys` of `section` with their values; checks each value as its declaration says.
+  PolicyOptions(std::string section, const std::vector<PolicyOption>& keys,
+                std::map<std::string, std::string> values);
 
   const std::string& section() const { return section_; }  ///< "double_q"
   /// The value of `key` as text; throws InputError if the section has no such key.
   const std::string& text(const std::string& key) const;
+  /// The value of a key declared real, integer or choice, within its declared bounds or choices.
+  double real(const std::string& key) const;
+  long long integer(const std::string& key) const;
+  const std::string& choice(const std::string& key) const;
   /// The value of `key` as a finite number in [min, max]; throws SettingError otherwise.
   double real(const std::string& key, double min, double max) const;
   /// The value of `key` as an integer in [min, max]; throws SettingError otherwise.
@@ -45,8 +87,12 @@ class PolicyOptions {
   const std::string& choice(const std::string& key, const std::vector<std::string>& allowed) const;
 
  private:
+  /// The declaration of `key`, which must be of `kind` (std::logic_error otherwise: a bug, not bad input).
+  const PolicyOption& declared(const std::string& key, PolicyOptionKind kind) const;
+
   std::string section_;
   std::map<std::string, std::string> values_;
+  std::shared_ptr<const std::vector<PolicyOption>> declared_;  ///< shared: scenarios are copied often (null: none)
 };
 
 /// Everything a factory may use to build a policy for one run.
@@ -55,16 +101,6 @@ struct PolicyContext {
   const LearningParams& learning;  ///< [training] alpha and gamma
   const PolicyOptions& options;  ///< the policy's own section, defaults filled in
   Rng& rng;  ///< the run's one generator: all of the policy's randomness comes from it
-};
-
-/// A key of a policy's settings section.
-struct PolicyOption {
-  std::string key;            ///< "selector"
-  std::string default_value;  ///< "random"
-  std::string help;           ///< one line
-  /// A file: a relative path given in a scenario file is taken from the file's folder (one given on the
-  /// command line, from the working directory). The default value is never a path (a keyword: "shipped").
-  bool path = false;
 };
 
 /// A registered policy: what --policy=help says of it and how to build it.

@@ -1,6 +1,8 @@
 #include "uavsim/policy/ddqn/ddqn_policy.hpp"
 
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <system_error>
 
 #include "uavsim/common/errors.hpp"
@@ -94,17 +96,11 @@ namespace {
 
 std::unique_ptr<Policy> make_ddqn(const PolicyContext& c) {
   const std::string& model_option = c.options.text("model");
-  const bool transfer = c.options.choice("transfer", {"false", "true"}) == "true";
-  // The names of [ddqn] symmetry, once: the choice's allowed values and their meaning come from this table.
-  static const std::vector<std::pair<std::string, DdqnSymmetry>> kSymmetries{
-      {"dihedral", DdqnSymmetry::dihedral}, {"mirror", DdqnSymmetry::mirror}, {"none", DdqnSymmetry::none}};
-  std::vector<std::string> names;
-  for (const auto& [name, value] : kSymmetries) names.push_back(name);
-  const std::string symmetry_name = c.options.choice("symmetry", names);
-  DdqnSymmetry symmetry = DdqnSymmetry::none;
-  for (const auto& [name, value] : kSymmetries) {
-    if (name == symmetry_name) symmetry = value;
-  }
+  const bool transfer = c.options.choice("transfer") == "true";
+  const std::string& symmetry_name = c.options.choice("symmetry");
+  const DdqnSymmetry symmetry = symmetry_name == "dihedral" ? DdqnSymmetry::dihedral
+                                : symmetry_name == "mirror" ? DdqnSymmetry::mirror
+                                                            : DdqnSymmetry::none;
   std::string path;
   try {
     path = model_option == "shipped" ? shipped_ddqn_model_path() : model_option;
@@ -134,56 +130,173 @@ std::unique_ptr<Policy> make_ddqn(const PolicyContext& c) {
                                       std::move(info));
 }
 
-/// [ddqn]'s keys: serving (model, transfer, symmetry), then learning (read by uavsim train), their defaults from
-/// DdqnLearningSettings, the one place they are set.
-std::vector<PolicyOption> ddqn_options() {
-  const DdqnLearningSettings d;
-  const DdqnTrainingPlan plan;
-  const auto integer = [](long v) { return std::to_string(v); };
-  return {
-      {"model", "shipped", "the model file to serve (uavsim train writes one); shipped: the model shipped with uavsim",
-       true},
-      {"transfer", "false",
-       "true: serve a model trained under other weights, gamma, speed or rotor (summary.json lists the differences)"},
-      {"symmetry", "mirror",
-       "average the Q-values over the state and its mirror in x = y, the training layouts' symmetry (mirror), "
-       "over its 8 rotations and reflections (dihedral), or serve the network alone (none)"},
-      {"architecture", std::string(nn::to_string(d.network.architecture)),
-       "uavsim train: pooled (mean and max of the node encodings) or attention (one self-attention layer first)"},
-      {"encoder_width", integer(d.network.encoder_width), "uavsim train: width of the per-node encoder"},
-      {"context_width", integer(d.network.context_width), "uavsim train: width of the state's context vector"},
-      {"scorer_width", integer(d.network.scorer_width), "uavsim train: width of the per-node scorer's layers"},
-      {"steps", integer(d.steps), "uavsim train: environment steps (decisions) of training"},
-      {"batch", integer(d.batch), "uavsim train: transitions per update"},
-      {"replay_capacity", integer(d.replay_capacity), "uavsim train: transitions the replay memory keeps"},
-      {"learning_starts", integer(d.learning_starts), "uavsim train: transitions stored before the first update"},
-      {"train_every", integer(d.train_every), "uavsim train: environment steps per update"},
-      {"n_step", integer(d.n_step), "uavsim train: N of the N-step return"},
-      {"max_episode_steps", integer(d.max_episode_steps),
-       "uavsim train: training episodes end after this many steps, bootstrapping (0: when every node is served)"},
-      {"demonstrations", shortest_text(d.demonstrations),
-       "uavsim train: fraction of the training episodes played by ils, stored in the replay as demonstrations"},
-      {"margin", shortest_text(d.margin),
-       "uavsim train: DQfD's large margin by which a demonstrated node's scaled Q must lead (0: no margin loss)"},
-      {"margin_weight", shortest_text(d.margin_weight), "uavsim train: weight of the margin loss against the TD loss"},
-      {"learning_rate", shortest_text(d.learning_rate), "uavsim train: Adam's learning rate at the start"},
-      {"final_learning_rate", shortest_text(d.final_learning_rate), "uavsim train: ... at the end (linear in between)"},
-      {"epsilon_start", shortest_text(d.epsilon_start), "uavsim train: exploration at the start"},
-      {"epsilon_end", shortest_text(d.epsilon_end), "uavsim train: exploration after epsilon_fraction of the steps"},
-      {"epsilon_fraction", shortest_text(d.epsilon_fraction), "uavsim train: fraction of the steps over which epsilon falls"},
-      {"target_tau", shortest_text(d.target_tau), "uavsim train: Polyak averaging of the target network (0: hard copies)"},
-      {"target_period", integer(d.target_period), "uavsim train: updates between hard copies (target_tau = 0)"},
-      {"huber_delta", shortest_text(d.huber_delta), "uavsim train: delta of the Huber loss"},
-      {"max_gradient_norm", shortest_text(d.max_gradient_norm), "uavsim train: the global gradient norm is clipped to it"},
-      {"threads", integer(d.threads), "uavsim train: threads of an update (the model does not depend on them)"},
-      {"feature_cache_mb", integer(d.feature_cache_mb),
-       "uavsim train: MiB for the replay's precomputed network inputs (0: none; the model does not depend on it)"},
-      {"validate_every", integer(plan.validate_every), "uavsim train: environment steps between validations and checkpoints"},
-      {"validation_seeds", integer(plan.validation_seeds), "uavsim train: validation layouts per size and placement"},
-      {"keep", "best",
-       "uavsim train: the model written: the network of the lowest validation gap (best) or the last (last)"},
-  };
+/// One key of [ddqn]: its declaration, and for a learning key the field of uavsim train's plan it fills
+/// (`field` is a getter of that field, const or not), its value as text (its default, the model file's record).
+struct DdqnKey {
+  PolicyOption option;
+  std::function<void(const PolicyOptions&, DdqnTrainingPlan&)> set{};  ///< empty: a serving key
+  std::function<std::string(const DdqnTrainingPlan&)> show{};
+  bool recorded = false;  ///< in the model file's training block under its own name
+};
+
+template <class Field>
+DdqnKey integer_key(std::string key, std::string help, Field field, long long min, long long max,
+                    bool recorded = false) {
+  auto show = [field](const DdqnTrainingPlan& p) { return std::to_string(field(p)); };
+  std::string default_value = show(DdqnTrainingPlan{});
+  return {PolicyOption::integer(key, std::move(default_value), "uavsim train: " + help, min, max),
+          [field, key](const PolicyOptions& o, DdqnTrainingPlan& p) {
+            field(p) = static_cast<std::remove_reference_t<decltype(field(p))>>(o.integer(key));
+          },
+          show, recorded};
 }
+
+template <class Field>
+DdqnKey real_key(std::string key, std::string help, Field field, Bounds bounds, bool recorded = false) {
+  auto show = [field](const DdqnTrainingPlan& p) { return shortest_text(field(p)); };
+  std::string default_value = show(DdqnTrainingPlan{});
+  return {PolicyOption::real(key, std::move(default_value), "uavsim train: " + help, bounds),
+          [field, key](const PolicyOptions& o, DdqnTrainingPlan& p) { field(p) = o.real(key); }, show, recorded};
+}
+
+/// A key naming one of `names`' values.
+template <class Field, class Enum>
+DdqnKey choice_key(std::string key, std::string help, Field field, std::vector<std::pair<std::string, Enum>> names) {
+  auto show = [field, names](const DdqnTrainingPlan& p) {
+    for (const auto& [name, value] : names) {
+      if (value == field(p)) return name;
+    }
+    return std::string();
+  };
+  std::vector<std::string> listed;
+  for (const auto& [name, value] : names) listed.push_back(name);
+  std::string default_value = show(DdqnTrainingPlan{});
+  return {PolicyOption::choice(key, std::move(default_value), "uavsim train: " + help, listed),
+          [field, key, names](const PolicyOptions& o, DdqnTrainingPlan& p) {
+            const std::string& chosen = o.choice(key);
+            for (const auto& [name, value] : names) {
+              if (name == chosen) field(p) = value;
+            }
+          },
+          show};
+}
+
+/// [ddqn]'s keys, each declared once: serving (model, transfer, symmetry), then learning (read by uavsim
+/// train), their defaults from DdqnLearningSettings and DdqnTrainingPlan, the one place they are set.
+const std::vector<DdqnKey>& ddqn_keys() {
+  static const std::vector<DdqnKey> keys = [] {
+    const Bounds unit{0.0, 1.0};
+    const Bounds weight{0.0, 1e3};
+    const Bounds rate{1e-9, 1.0};
+    const Bounds scale{1e-9, 1e9};
+    std::vector<DdqnKey> t;
+    PolicyOption model{"model", "shipped",
+                       "the model file to serve (uavsim train writes one); shipped: the model shipped with uavsim", true};
+    t.push_back({model});
+    t.push_back({PolicyOption::choice(
+        "transfer", "false",
+        "true: serve a model trained under other weights, gamma, speed or rotor (summary.json lists the differences)",
+        {"false", "true"})});
+    t.push_back({PolicyOption::choice(
+        "symmetry", "mirror",
+        "average the Q-values over the state and its mirror in x = y, the training layouts' symmetry (mirror), "
+        "over its 8 rotations and reflections (dihedral), or serve the network alone (none)",
+        {"dihedral", "mirror", "none"})});
+    t.push_back(choice_key("architecture",
+                           "pooled (mean and max of the node encodings) or attention (one self-attention layer first)",
+                           [](auto& p) -> auto& { return p.learning.network.architecture; },
+                           std::vector<std::pair<std::string, nn::Architecture>>{
+                               {"pooled", nn::Architecture::pooled}, {"attention", nn::Architecture::attention}}));
+    t.push_back(integer_key("encoder_width", "width of the per-node encoder",
+                            [](auto& p) -> auto& { return p.learning.network.encoder_width; }, 1, 4096));
+    t.push_back(integer_key("context_width", "width of the state's context vector",
+                            [](auto& p) -> auto& { return p.learning.network.context_width; }, 1, 4096));
+    t.push_back(integer_key("scorer_width", "width of the per-node scorer's layers",
+                            [](auto& p) -> auto& { return p.learning.network.scorer_width; }, 1, 4096));
+    t.push_back(integer_key("steps", "environment steps (decisions) of training",
+                            [](auto& p) -> auto& { return p.learning.steps; }, 1, 1000000000, true));
+    t.push_back(integer_key("batch", "transitions per update", [](auto& p) -> auto& { return p.learning.batch; }, 1,
+                            65536, true));
+    t.push_back(integer_key("replay_capacity", "transitions the replay memory keeps",
+                            [](auto& p) -> auto& { return p.learning.replay_capacity; }, 1, 100000000, true));
+    t.push_back(integer_key("learning_starts", "transitions stored before the first update",
+                            [](auto& p) -> auto& { return p.learning.learning_starts; }, 0, 100000000));
+    t.push_back(integer_key("train_every", "environment steps per update",
+                            [](auto& p) -> auto& { return p.learning.train_every; }, 1, 1000000));
+    t.push_back(integer_key("n_step", "N of the N-step return", [](auto& p) -> auto& { return p.learning.n_step; }, 1,
+                            1000, true));
+    t.push_back(integer_key("max_episode_steps",
+                            "training episodes end after this many steps, bootstrapping (0: when every node is served)",
+                            [](auto& p) -> auto& { return p.learning.max_episode_steps; }, 0, 100000000, true));
+    t.push_back(real_key("demonstrations",
+                         "fraction of the training episodes played by ils, stored in the replay as demonstrations",
+                         [](auto& p) -> auto& { return p.learning.demonstrations; }, unit, true));
+    t.push_back(real_key("margin",
+                         "DQfD's large margin by which a demonstrated node's scaled Q must lead (0: no margin loss)",
+                         [](auto& p) -> auto& { return p.learning.margin; }, weight));
+    t.push_back(real_key("margin_weight", "weight of the margin loss against the TD loss",
+                         [](auto& p) -> auto& { return p.learning.margin_weight; }, weight));
+    t.push_back(real_key("learning_rate", "Adam's learning rate at the start",
+                         [](auto& p) -> auto& { return p.learning.learning_rate; }, rate));
+    t.push_back(real_key("final_learning_rate", "... at the end (linear in between)",
+                         [](auto& p) -> auto& { return p.learning.final_learning_rate; }, rate));
+    t.push_back(real_key("epsilon_start", "exploration at the start",
+                         [](auto& p) -> auto& { return p.learning.epsilon_start; }, unit));
+    t.push_back(real_key("epsilon_end", "exploration after epsilon_fraction of the steps",
+                         [](auto& p) -> auto& { return p.learning.epsilon_end; }, unit));
+    t.push_back(real_key("epsilon_fraction", "fraction of the steps over which epsilon falls",
+                         [](auto& p) -> auto& { return p.learning.epsilon_fraction; }, unit));
+    t.push_back(real_key("target_tau", "Polyak averaging of the target network (0: hard copies)",
+                         [](auto& p) -> auto& { return p.learning.target_tau; }, unit));
+    t.push_back(integer_key("target_period", "updates between hard copies (target_tau = 0)",
+                            [](auto& p) -> auto& { return p.learning.target_period; }, 1, 100000000));
+    t.push_back(real_key("huber_delta", "delta of the Huber loss", [](auto& p) -> auto& { return p.learning.huber_delta; },
+                         scale));
+    t.push_back(real_key("max_gradient_norm", "the global gradient norm is clipped to it",
+                         [](auto& p) -> auto& { return p.learning.max_gradient_norm; }, scale));
+    t.push_back(integer_key("threads", "threads of an update (the model does not depend on them)",
+                            [](auto& p) -> auto& { return p.learning.threads; }, 1, 256));
+    t.push_back(integer_key("feature_cache_mb",
+                            "MiB for the replay's precomputed network inputs (0: none; the model does not depend on it)",
+                            [](auto& p) -> auto& { return p.learning.feature_cache_mb; }, 0, kMaxFeatureCacheMb));
+    t.push_back(integer_key("validate_every", "environment steps between validations and checkpoints",
+                            [](auto& p) -> auto& { return p.validate_every; }, 1, 1000000000));
+    t.push_back(integer_key("validation_seeds", "validation layouts per size and placement",
+                            [](auto& p) -> auto& { return p.validation_seeds; }, 1, 100));
+    t.push_back(choice_key("keep", "the model written: the network of the lowest validation gap (best) or the last (last)",
+                           [](auto& p) -> auto& { return p.keep; },
+                           std::vector<std::pair<std::string, DdqnKeep>>{{"best", DdqnKeep::best}, {"last", DdqnKeep::last}}));
+    return t;
+  }();
+  return keys;
+}
+
+std::vector<PolicyOption> ddqn_options() {
+  std::vector<PolicyOption> options;
+  for (const DdqnKey& key : ddqn_keys()) options.push_back(key.option);
+  return options;
+}
+
+}  // namespace
+
+void set_ddqn_plan(const PolicyOptions& ddqn, double gamma, DdqnTrainingPlan& plan) {
+  for (const DdqnKey& key : ddqn_keys()) {
+    if (key.set) key.set(ddqn, plan);
+  }
+  plan.learning.gamma = gamma;
+  if (plan.learning.replay_capacity < plan.learning.batch) {
+    throw SettingError("ddqn.replay_capacity", std::to_string(plan.learning.replay_capacity),
+                       "must hold at least a batch (ddqn.batch = " + std::to_string(plan.learning.batch) + ")");
+  }
+}
+
+void record_ddqn_plan(const DdqnTrainingPlan& plan, std::map<std::string, std::string>& record) {
+  for (const DdqnKey& key : ddqn_keys()) {
+    if (key.recorded) record[key.option.key] = key.show(plan);
+  }
+}
+
+namespace {
 
 const PolicyRegistrar kDdqn{
     {"ddqn",

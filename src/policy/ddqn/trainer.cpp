@@ -71,8 +71,8 @@ DdqnTrainer::DdqnTrainer(DdqnTrainingPlan plan) : plan_(std::move(plan)) {
   if (middle > sizes.back()) sizes.push_back(middle);
   if (plan_.max_nodes > sizes.back()) sizes.push_back(plan_.max_nodes);
   std::vector<bool> placements;
-  if (plan_.placement != LayoutPlacement::uniform) placements.push_back(true);
-  if (plan_.placement != LayoutPlacement::cells) placements.push_back(false);
+  if (plan_.placement != Placement::uniform) placements.push_back(true);
+  if (plan_.placement != Placement::cells) placements.push_back(false);
   const double gamma = plan_.learning.gamma;
   double greedy_gap_sum = 0.0;
   for (int nodes : sizes) {
@@ -114,16 +114,11 @@ DdqnModel DdqnTrainer::model_of(const nn::SetQNetwork<float>& network) const {
   const DdqnLearningSettings& l = plan_.learning;
   model.training = {
       {"nodes", std::to_string(plan_.min_nodes) + "-" + std::to_string(plan_.max_nodes)},
-      {"placement", plan_.placement == LayoutPlacement::cells     ? "cells"
-                    : plan_.placement == LayoutPlacement::uniform ? "uniform"
+      {"placement", plan_.placement == Placement::cells     ? "cells"
+                    : plan_.placement == Placement::uniform ? "uniform"
                                                                   : "mixed"},
       {"seed", std::to_string(plan_.seed)},
-      {"steps", std::to_string(l.steps)},
-      {"batch", std::to_string(l.batch)},
-      {"replay_capacity", std::to_string(l.replay_capacity)},
-      {"n_step", std::to_string(l.n_step)},
-      {"max_episode_steps", std::to_string(l.max_episode_steps)},
-      {"demonstrations", shortest_text(l.demonstrations)},
+      // What two keys say together; the keys recorded alone come from [ddqn]'s declarations below.
       {"margin", shortest_text(l.margin) + " (weight " + shortest_text(l.margin_weight) + ")"},
       {"learning_rate", shortest_text(l.learning_rate) + " -> " + shortest_text(l.final_learning_rate)},
       {"epsilon", shortest_text(l.epsilon_start) + " -> " + shortest_text(l.epsilon_end) + " over " +
@@ -131,6 +126,7 @@ DdqnModel DdqnTrainer::model_of(const nn::SetQNetwork<float>& network) const {
       {"target", l.target_tau > 0.0 ? "polyak " + shortest_text(l.target_tau) : "hard every " + std::to_string(l.target_period)},
       {"validation_reference", "ils, 2 restarts of 10 iterations, no time limit"},
       {"validation_greedy_gap", shortest_text(validation_.greedy_gap)}};
+  record_ddqn_plan(plan_, model.training);
   model.training.insert(plan_.training_notes.begin(), plan_.training_notes.end());
   return model;
 }
@@ -189,8 +185,8 @@ DdqnModel DdqnTrainer::train(
 
   while (learner.steps() < total) {
     const int nodes = log_uniform_nodes(layouts, plan_.min_nodes, plan_.max_nodes);
-    const bool on_cells = plan_.placement == LayoutPlacement::cells ||
-                          (plan_.placement == LayoutPlacement::mixed && layouts.coin());
+    const bool on_cells = plan_.placement == Placement::cells ||
+                          (plan_.placement == Placement::mixed && layouts.coin());
     const std::uint64_t seed = draw_seed(layouts);
     auto layout = std::make_shared<const DdqnLayout>(plan_.layout(nodes, seed, on_cells), plan_.learning.gamma);
     DdqnPolicy network_policy(layout, learner);

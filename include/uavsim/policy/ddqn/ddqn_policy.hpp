@@ -15,6 +15,7 @@
 // symmetries, Kwon et al. 2020, but of the values, so still one greedy tour). It costs a forward pass per
 // view. symmetry = none serves the network alone, as it acts while it trains.
 
+#include <map>
 #include <memory>
 #include <string>
 #include <utility>
@@ -87,5 +88,17 @@ class DdqnPolicy final : public Policy {
 /// (PREFIX/share/uavsim/models/ddqn.json), or in the source tree it was built from. Throws InputError if
 /// neither exists.
 std::string shipped_ddqn_model_path();
+
+struct DdqnTrainingPlan;
+class PolicyOptions;
+
+/// uavsim train's plan from the scenario's [ddqn] section (its learning keys, each declared once with the
+/// field it fills, checked when the scenario was read) and [training] gamma. Throws SettingError on a
+/// combination no one key can refuse (a replay smaller than a batch).
+void set_ddqn_plan(const PolicyOptions& ddqn, double gamma, DdqnTrainingPlan& plan);
+
+/// Adds to a model file's training block the [ddqn] keys recorded under their own names, from the same
+/// declarations.
+void record_ddqn_plan(const DdqnTrainingPlan& plan, std::map<std::string, std::string>& record);
 
 }  // namespace uavsim
