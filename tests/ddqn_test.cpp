@@ -69,7 +69,7 @@ DdqnTrainingPlan small_plan(long steps, std::uint64_t seed) {
   plan.learning.epsilon_fraction = 0.3;
   plan.min_nodes = 5;
   plan.max_nodes = 8;
-  plan.placement = LayoutPlacement::cells;
+  plan.placement = Placement::cells;
   plan.layout = grid;
   plan.validate_every = steps / 2;
   plan.validation_seeds = 3;

@@ -79,12 +79,6 @@ nlohmann::json failures_json(const std::vector<LegRecord>& legs) {
   return failures;
 }
 
-std::vector<int> scenario_priorities(const Scenario& scenario) {
-  std::vector<int> p;
-  for (const NodeSpec& n : scenario.nodes) p.push_back(n.priority);
-  return p;
-}
-
 nlohmann::json round_json(const RoundRecord& r) {
   const nlohmann::json failures = failures_json(r.legs);
   return {{"round", r.round},

@@ -87,4 +87,10 @@ NodeParams node_params(const Scenario& scenario, int index) {
   return p;
 }
 
+std::vector<int> scenario_priorities(const Scenario& scenario) {
+  std::vector<int> p;
+  for (const NodeSpec& n : scenario.nodes) p.push_back(n.priority);
+  return p;
+}
+
 }  // namespace uavsim

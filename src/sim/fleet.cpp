@@ -27,16 +27,6 @@ std::vector<int> fleet_owners(const Scenario& scenario) {
                                                                       : partition_sectors(nodes_m, bases_m);
 }
 
-namespace {
-
-std::vector<int> scenario_priorities(const Scenario& scenario) {
-  std::vector<int> p;
-  for (const NodeSpec& n : scenario.nodes) p.push_back(n.priority);
-  return p;
-}
-
-}  // namespace
-
 Fleet::Fleet(const Scenario& scenario, std::vector<const DecisionProblem*> problems, std::vector<sg4::Host*> hosts,
              std::vector<SensorNode*> nodes, std::vector<sg4::Link*> radios, FaultInjector* faults,
              std::vector<std::vector<PolicyRun>*> runs, TrainingMonitor* monitor)

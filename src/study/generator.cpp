@@ -33,6 +33,9 @@ void check_spec(const GeneratorSpec& spec) {
   if (spec.nodes < 1 || spec.nodes > kMaxNodes) {
     bad("nodes", std::to_string(spec.nodes), "must be in 1.." + std::to_string(kMaxNodes));
   }
+  if (spec.placement == Placement::mixed) {
+    bad("placement", "mixed", "one layout's nodes go on the cells or anywhere (mixed is uavsim train's, per layout)");
+  }
   if (spec.placement == Placement::cells && spec.nodes > cells) {
     bad("nodes", std::to_string(spec.nodes), "more nodes than the " + std::to_string(cells) + " cells of the grid");
   }

@@ -8,22 +8,17 @@
 #include <string>
 #include <vector>
 
+#include "uavsim/model/placement.hpp"
 #include "uavsim/scenario/scenario.hpp"
 
 namespace uavsim {
-
-/// Where the generator puts the nodes.
-enum class Placement {
-  cells,    ///< on distinct cell centres of the grid (the paper's layouts)
-  uniform,  ///< anywhere in the grid's field, uniformly
-};
 
 /// What to generate.
 struct GeneratorSpec {
   int nodes = 6;                 ///< with cells placement: distinct cells, at most cells_x * cells_y
   int cells_x = 6;               ///< the paper's 6 x 6 grid
   int cells_y = 6;
-  Placement placement = Placement::cells;  ///< on the cell centres, or anywhere in the field
+  Placement placement = Placement::cells;  ///< on the cell centres, or anywhere in the field (not mixed)
   double cell_size_m = 50.0;     ///< Table I
   int min_priority = 1;          ///< priorities drawn uniformly in [min, max], within 1..4
   int max_priority = 4;

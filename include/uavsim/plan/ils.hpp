@@ -25,9 +25,8 @@ struct IlsSettings {
   int restarts = 0;
   /// Wall-clock cap on the whole search, s, >= 0; 0: none. When it stops the search, the result is the best
   /// tour found so far and IlsResult::time_limit_hit is set; only then does the result depend on the clock.
-  /// The automatic budget plans n = 100 in 0.17 to 0.31 s of CPU (20 layouts); 2 s leaves room for cores
-  /// shared with other work (at 1 s, half of 20 such plans were cut short while the load average was 7 on
-  /// 2 cores).
+  /// The default leaves the automatic budget's plans of n = 100 room on cores shared with other work
+  /// (bench_plan measures their time; bench/README-plan.md).
   double time_limit_s = 2.0;
   /// The construction picks uniformly among the ceil(alpha |CL|) best candidates, alpha drawn uniformly in
   /// [0, alpha_max] at each restart (the paper's R = {0, 0.01, ..., 0.25}); in [0, 1].

@@ -4,8 +4,8 @@
 // over all (n + 1) * 5^n keys) while that fits in `dense_limit_bytes`, else only the states stored, in a
 // hash index (absl::flat_hash_map, open addressing) over rows kept back to back.
 //
-// Memory that a process touches for the first time is expensive (on the 2-core VM of docs/performance.md,
-// about 10 us per 4 KiB page), so a table is laid out to touch few pages: the dense array is anonymous
+// Memory that a process touches for the first time is expensive (a page fault per 4 KiB page: bench_model's
+// BM_FirstTouch measures it), so a table is laid out to touch few pages: the dense array is anonymous
 // memory that the kernel zeroes on first touch (building a table costs nothing, only the pages of rows
 // visited take memory), and hashed rows are stored in visit order, a state's row next to the previous one.
 

@@ -167,6 +167,9 @@ std::vector<Uplink> radio_uplinks(const Scenario& scenario);
 /// Node `index`'s energy and data parameters: the [nodes] defaults with its own overrides applied.
 NodeParams node_params(const Scenario& scenario, int index);
 
+/// Every node's scenario priority (1..4), node-1 first.
+std::vector<int> scenario_priorities(const Scenario& scenario);
+
 /// The [nodes] keys a node line may override for itself (data_bytes, battery_j, ...).
 const std::vector<std::string>& node_override_keys();
 

@@ -13,7 +13,7 @@
 // rate); a DdqnPolicy acts for it on one layout at a time and hands it every step. Replay entries keep the
 // layout they came from (shared), their states, and the network's inputs for both states, computed once
 // when the state is observed: an entry is drawn about batch / train_every times while it stays in the
-// replay, and computing both states' features at every draw took 29% of the training thread's time.
+// replay, so computing both states' features at every draw would repeat that work as often.
 // One state's inputs are shared by the entry it starts and the one it ends. Past feature_cache_mb, new
 // entries keep none and their features are computed when drawn: the same numbers either way.
 

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "uavsim/model/placement.hpp"
 #include "uavsim/plan/ils.hpp"
 #include "uavsim/policy/ddqn/ddqn_model.hpp"
 #include "uavsim/policy/ddqn/learner.hpp"
@@ -21,9 +22,6 @@
 #include "uavsim/run/training.hpp"
 
 namespace uavsim {
-
-/// Where a layout's nodes go, as the generator places them.
-enum class LayoutPlacement { cells, uniform, mixed };
 
 /// Which network training returns: the validation's best, or the last one. The validation set is small
 /// (validation_seeds layouts per size and placement), and its best can be a network that is worse on
@@ -35,7 +33,7 @@ struct DdqnTrainingPlan {
   DdqnLearningSettings learning;  ///< the learner's hyper-parameters
   int min_nodes = 10;             ///< layouts of min_nodes .. max_nodes nodes, drawn log-uniformly
   int max_nodes = 200;            ///< the largest layouts
-  LayoutPlacement placement = LayoutPlacement::mixed;  ///< mixed: cells or uniform, half and half
+  Placement placement = Placement::mixed;  ///< mixed: cells or uniform, half and half
   /// The problem of a layout of `nodes` nodes drawn from `seed`, placed on cell centres (`on_cells`) or
   /// anywhere in the field: the generator's, with every other setting from the scenario.
   std::function<DecisionProblem::Config(int nodes, std::uint64_t seed, bool on_cells)> layout;
