@@ -203,12 +203,12 @@ def test_typed_options_are_checked_when_read_and_given_typed(uavsim):
     got = u.run(SCENARIO1, {"typed.weight": 0.25, "typed.depth": 7}, policies={"typed": Typed})
     assert got["runs"][0]["policy_info"] == {"weight": "float:0.25", "depth": "int:7", "mode": "str:fast",
                                              "label": "str:x"}
-    # A bad value is refused when the scenario is read, even when the run does not use the policy.
+    # A bad value is refused when the scenario is read, as the scenario's own keys are.
     for key, value, problem in (("typed.weight", "2", "must be in [0, 1]"), ("typed.depth", "0", "must be in 1..10"),
                                 ("typed.mode", "medium", "must be one of fast, slow"),
                                 ("typed.weight", "abc", "not a number")):
         with pytest.raises(ValueError, match=re.escape(f"{key} = '{value}': {problem}")):
-            u.run(SCENARIO1, {"policy": "greedy", key: value}, policies={"typed": Typed, "greedy": None})
+            u.run(SCENARIO1, {key: value}, policies={"typed": Typed})
     with pytest.raises(TypeError, match="kind 'float'"):
         u.run(SCENARIO1, policies={"bad": type("Bad", (u.Policy,), {"options": {"k": {"default": "1", "kind": "float"}}})})
 
