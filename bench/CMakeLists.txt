@@ -7,6 +7,10 @@ add_executable(bench_model model_bench.cpp)
 target_link_libraries(bench_model PRIVATE uavsim_io benchmark::benchmark uavsim_warnings)
 target_compile_definitions(bench_model PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The same floor as one process on any scenario, timed as uavsim times its training (scripts/bench --offline).
+add_executable(bench_offline_floor offline_floor.cpp)
+target_link_libraries(bench_offline_floor PRIVATE uavsim_io uavsim_warnings)
+
 # Training in the simulation (uavsim's SimGrid actors), one engine per process.
 add_executable(bench_simulation simulation_bench.cpp)
 target_link_libraries(bench_simulation PRIVATE uavsim_sim uavsim_io benchmark::benchmark uavsim_warnings)

@@ -81,6 +81,16 @@ DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
     }
   }
 
+  // The flight home from every location, once: the UAV weighs it before every step (a square root and a
+  // division that the per-decision path would otherwise repeat).
+  home_legs_.resize(static_cast<std::size_t>(n) + 1);
+  for (int location = 0; location <= n; ++location) {
+    Leg& home = home_legs_[location];
+    home.distance_m = ::uavsim::distance_m(position_of(location), config_.start_m);
+    home.flight_s = home.distance_m / config_.speed_mps;
+    home.energy_j = energy_j(home.flight_s, 0.0);
+  }
+
   // Whether a full battery reaches every node and back, with the longest hover it may need there.
   const UavBatteryParams& battery = config_.uav_battery;
   for (int to = 0; to < n; ++to) {

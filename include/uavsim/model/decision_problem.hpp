@@ -298,13 +298,7 @@ class DecisionProblem {
 
   /// The flight from `location` back to the base (the start): no hover. Rounds end with it, and the UAV
   /// takes it when its battery would not see it through the next step.
-  Leg home_leg(int location) const {
-    Leg home;
-    home.distance_m = ::uavsim::distance_m(position_of(location), config_.start_m);
-    home.flight_s = home.distance_m / config_.speed_mps;
-    home.energy_j = energy_j(home.flight_s, 0.0);
-    return home;
-  }
+  const Leg& home_leg(int location) const { return home_legs_[location]; }
 
   /// What the UAV's battery must still hold before it flies from `state`'s location to `node`: the flight
   /// there, the longest hover it may need (the hover timeout, or the node's predicted service time when the
@@ -412,6 +406,7 @@ class DecisionProblem {
   double hover_power_w_;
   std::vector<double> distances_m_;    // (n + 1) x n, row = from location
   std::vector<double> fixed_hover_s_;  // per node: the upload of its scenario data at time 0
+  std::vector<Leg> home_legs_;         // n + 1: from each location to the base (weighed before every step)
   bool time_dependent_ = false;        // some node senses: service times depend on the arrival time
   bool keyed_;
   std::uint64_t location_stride_ = 0;     // 5^n

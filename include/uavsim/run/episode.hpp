@@ -32,8 +32,7 @@ struct StepResult {
 /// every loop and of the Python module's environments (python/), so that none computes a step of its own.
 template <class AnyWorld>
 inline StepResult take_step(const DecisionProblem& problem, AnyWorld& world, const State& state, int node, State& next) {
-  StepResult step;
-  step.visit = world.visit(state, node);
+  StepResult step{world.visit(state, node)};  // the visit built in place (it holds a vector)
   const double elapsed_s = step.visit.elapsed_s();
   step.end = step.visit.failure == ServiceFailure::none ? ServiceEnd::served : ServiceEnd::failed;
   if (step.visit.range.empty()) {
