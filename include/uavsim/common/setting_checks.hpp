@@ -16,12 +16,14 @@ namespace uavsim {
 
 /// An interval of allowed values; open ends exclude the bound.
 struct Bounds {
-  double min = -INFINITY;
-  double max = INFINITY;
-  bool min_open = false;
-  bool max_open = false;
+  double min = -INFINITY;  ///< the lowest allowed value
+  double max = INFINITY;   ///< the highest allowed value
+  bool min_open = false;   ///< min itself excluded
+  bool max_open = false;   ///< max itself excluded
 
+  /// Whether `v` is allowed.
   bool contains(double v) const { return (min_open ? v > min : v >= min) && (max_open ? v < max : v <= max); }
+  /// The interval as an error says it: "> 0", "in [0, 1]".
   std::string describe() const {
     if (std::isinf(max)) return std::string(min_open ? "> " : ">= ") + shortest_text(min);
     if (std::isinf(min)) return std::string(max_open ? "< " : "<= ") + shortest_text(max);

@@ -39,10 +39,10 @@ struct PolicyOption {
   /// A file: a relative path given in a scenario file is taken from the file's folder (one given on the
   /// command line, from the working directory). The default value is never a path (a keyword: "shipped").
   bool path = false;
-  PolicyOptionKind kind = PolicyOptionKind::text;
+  PolicyOptionKind kind = PolicyOptionKind::text;  ///< what the reader checks the value as
   Bounds bounds{};                                              ///< real: the allowed values
   long long min_integer = std::numeric_limits<long long>::min();  ///< integer: the allowed values
-  long long max_integer = std::numeric_limits<long long>::max();
+  long long max_integer = std::numeric_limits<long long>::max();  ///< integer: the highest allowed
   std::vector<std::string> choices{};                           ///< choice: the allowed values
 
   /// A finite number within `bounds`.
@@ -75,9 +75,11 @@ class PolicyOptions {
   const std::string& section() const { return section_; }  ///< "double_q"
   /// The value of `key` as text; throws InputError if the section has no such key.
   const std::string& text(const std::string& key) const;
-  /// The value of a key declared real, integer or choice, within its declared bounds or choices.
+  /// The value of a key declared real, within its declared bounds.
   double real(const std::string& key) const;
+  /// The value of a key declared integer, within its declared min..max.
   long long integer(const std::string& key) const;
+  /// The value of a key declared choice, one of its declared choices.
   const std::string& choice(const std::string& key) const;
   /// The value of `key` as a finite number in [min, max]; throws SettingError otherwise.
   double real(const std::string& key, double min, double max) const;
