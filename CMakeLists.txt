@@ -80,7 +80,7 @@ add_library(uavsim_model SHARED
   src/policy/ddqn/ddqn_policy.cpp src/policy/ddqn/trainer.cpp
   src/plan/tour_problem.cpp src/plan/neighbourhoods.cpp src/plan/ils.cpp src/policy/ils_policy.cpp
   src/run/episode.cpp src/run/training.cpp src/run/mission.cpp src/run/rounds.cpp src/run/fleet_episode.cpp
-  src/run/stop_request.cpp src/scenario/scenario.cpp)
+  src/common/stop_request.cpp src/scenario/scenario.cpp)
 target_include_directories(uavsim_model PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${UAVSIM_GENERATED}>)
 target_link_libraries(uavsim_model PUBLIC Eigen3::Eigen uavsim_nn

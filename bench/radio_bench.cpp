@@ -5,9 +5,12 @@
 // its own run of this binary:
 //
 //   bench_radio --mode=uavsim [--episodes=N] [--coherence_s=C]   prints: uploads U blocks K wall_s W
-//   bench_radio --mode=floor --uploads=U --blocks=K               prints: wall_s W
+//   bench_radio --mode=floor --uploads=U --blocks=K               prints: wall_s W changes C
 //
-// K is the uploads' bandwidth changes in all (from uavsim's measured hover time over the block length).
+// K is the uploads' bandwidth changes in all (from uavsim's measured hover time over the block length). The
+// floor prints the changes it made as well: SimGrid keeps its first upload at its first block's bandwidth
+// (seen here, not understood), so it makes more changes than asked, and scripts/bench compares the cost per
+// bandwidth change rather than the totals.
 
 #include <simgrid/s4u.hpp>
 
@@ -64,10 +67,15 @@ int run_uavsim(int episodes, double coherence_s) {
 }
 
 int run_floor(int argc, char** argv, long uploads, long blocks) {
-  sg4::Engine engine(&argc, argv);
-  engine.set_config("network/model:CM02");
-  engine.set_config("network/crosstraffic:0");
-  engine.set_config("network/TCP-gamma:0");
+  (void)argc;
+  // uavsim's network configuration (Simulation::default_simgrid_args), given as uavsim gives it.
+  std::vector<std::string> args{argv[0], "--cfg=network/model:CM02", "--cfg=network/crosstraffic:0",
+                                "--cfg=network/TCP-gamma:0", "--log=root.thres:critical"};
+  std::vector<char*> raw;
+  for (std::string& a : args) raw.push_back(a.data());
+  raw.push_back(nullptr);
+  int raw_count = static_cast<int>(args.size());
+  sg4::Engine engine(&raw_count, raw.data());
   auto* zone = sg4::create_star_zone("field");
   sg4::Host* uav = zone->create_host("uav", 1e9);
   sg4::Host* node = zone->create_host("node", 1e9);
@@ -80,6 +88,7 @@ int run_floor(int argc, char** argv, long uploads, long blocks) {
   const long per_upload = std::max(1L, blocks / std::max(1L, uploads));
   const std::uint64_t bytes = 200000;
   static int payload = 0;
+  long changes = 0;
   // The node: on each poll, an upload whose bandwidth changes every block, as SensorNode::send does.
   sg4::Actor::create("node", node, [&] {
     sg4::Actor::self()->daemonize();
@@ -95,6 +104,7 @@ int run_floor(int argc, char** argv, long uploads, long blocks) {
       for (long block = 1;; ++block) {
         if (sg4::Comm::wait_any_for(comms, start_s + static_cast<double>(block) * coherence_s - sg4::Engine::get_clock()) == 0) break;
         link->set_bandwidth(mean_bytes_per_s * gain(engine64));
+        ++changes;
       }
     }
   });
@@ -107,7 +117,7 @@ int run_floor(int argc, char** argv, long uploads, long blocks) {
   });
   const auto start = std::chrono::steady_clock::now();
   engine.run();
-  std::printf("wall_s %.6f\n", seconds_since(start));
+  std::printf("wall_s %.6f changes %ld\n", seconds_since(start), changes);
   return 0;
 }
 

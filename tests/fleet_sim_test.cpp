@@ -398,7 +398,9 @@ void expect_conserved_with(const std::vector<std::string>& feature, bool with_fa
     expect_conserved(record);
     int failures = 0;
     for (const LegRecord& leg : record.evaluation.legs) failures += leg.failure != ServiceFailure::none;
-    if (with_faults) EXPECT_GT(failures, 0) << record.policy << ": the faults should bite";
+    if (with_faults) {
+      EXPECT_GT(failures, 0) << record.policy << ": the faults should bite";
+    }
   }
 }
 

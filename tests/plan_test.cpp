@@ -16,7 +16,7 @@
 #include "uavsim/plan/neighbourhoods.hpp"
 #include "uavsim/plan/subsequence.hpp"
 #include "uavsim/plan/tour_problem.hpp"
-#include "uavsim/run/stop_request.hpp"
+#include "uavsim/common/stop_request.hpp"
 
 using namespace uavsim;
 using test::grid_layout_problem;

@@ -5,7 +5,7 @@
 #include <csignal>
 #include <cstring>
 
-#include "uavsim/run/stop_request.hpp"
+#include "uavsim/common/stop_request.hpp"
 
 namespace uavsim {
 

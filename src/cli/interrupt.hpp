@@ -1,6 +1,6 @@
 #pragma once
 // SIGINT and SIGTERM as a request to stop: the handler makes the stop request that the long loops poll
-// (uavsim/run/stop_request.hpp), so the run ends at its next decision (a plan in progress returns its best
+// (uavsim/common/stop_request.hpp), so the run ends at its next decision (a plan in progress returns its best
 // tour so far); the outputs hold every completed episode and say interrupted, and the process exits with 128 + the signal (130, 143), as a
 // process killed by it would. A second signal stops at once (outputs are written atomically, so that
 // leaves at most a temporary file, never a half-written output).

@@ -25,7 +25,7 @@
 #include <string>
 
 #include "uavsim/plan/neighbourhoods.hpp"
-#include "uavsim/run/stop_request.hpp"
+#include "uavsim/common/stop_request.hpp"
 
 namespace uavsim {
 

@@ -5,7 +5,7 @@
 #include "uavsim/common/errors.hpp"
 #include "uavsim/common/text.hpp"
 #include "uavsim/policy/registry.hpp"
-#include "uavsim/run/stop_request.hpp"
+#include "uavsim/common/stop_request.hpp"
 
 namespace uavsim {
 

@@ -3,7 +3,7 @@
 #include <utility>
 
 #include "uavsim/run/episode.hpp"
-#include "uavsim/run/stop_request.hpp"
+#include "uavsim/common/stop_request.hpp"
 
 namespace uavsim {
 

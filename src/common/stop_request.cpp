@@ -1,4 +1,4 @@
-#include "uavsim/run/stop_request.hpp"
+#include "uavsim/common/stop_request.hpp"
 
 #include <atomic>
 
