@@ -30,6 +30,7 @@ class CoChannelMedium {
   std::vector<simgrid::s4u::Link*> links_;
   std::vector<Position> nodes_m_;
   std::vector<ActiveUpload> active_;
+  unsigned long version_ = 0;  // counts the changes of active_, which apply() checks
 };
 
 }  // namespace uavsim
