@@ -112,3 +112,38 @@ TEST(IlsPolicy, PlansEveryRoundFromItsStateAndRefusesBadOptions) {
     EXPECT_EQ(e.key(), "ils.iterations");
   }
 }
+
+// [ils] replan = true plans again at every decision, and on the mean channel its tour still earns the
+// exact optimum (each plan from the current state, warm-started from the rest of the last tour).
+TEST(IlsPolicy, ReplanningAtEveryDecisionPlansOnceADecision) {
+  Rng layouts(5);
+  const DecisionProblem p(test::random_grid_problem(layouts, 10, 8));
+  OptimalPolicy optimal(p, 0.95);
+  const double optimum = optimal.value(p.initial_state());
+  Rng rng(3);
+  IlsPolicy ils(p, 0.95, IlsSettings{}, rng);
+  ils.set_replan_every_decision(true);
+  const Evaluation e = evaluate(ils, p);
+  EXPECT_NEAR(e.totals.discounted_return, optimum, 1e-9 * std::abs(optimum));
+  std::string plans;
+  for (const auto& [key, value] : ils.info()) {
+    if (key == "plans") plans = value;
+  }
+  EXPECT_EQ(plans, "10");
+  // Through the registry: the key is read and checked.
+  const PolicyInfo& info = PolicyRegistry::global().at("ils");
+  std::map<std::string, std::string> values;
+  for (const PolicyOption& o : info.options) values[o.key] = o.default_value;
+  values["replan"] = "true";
+  const PolicyOptions options("ils", info.options, values);
+  Rng rng2(3);
+  const LearningParams learning;
+  auto policy = info.make(PolicyContext{p, learning, options, rng2});
+  const Evaluation again = evaluate(*policy, p);
+  EXPECT_NEAR(again.totals.discounted_return, optimum, 1e-9 * std::abs(optimum));
+  for (const auto& [key, value] : policy->info()) {
+    if (key == "plans") {
+      EXPECT_EQ(value, "10");
+    }
+  }
+}

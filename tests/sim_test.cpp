@@ -482,3 +482,22 @@ void expect_in_flight_step_rule(const std::string& data) {
 TEST(InFlight, SimulationFollowsTheStepRuleWhenTheUavHoversForTheRest) { expect_in_flight_step_rule("nodes.data_bytes=4000000"); }
 
 TEST(InFlight, SimulationFollowsTheStepRuleWhenUploadsEndInFlight) { expect_in_flight_step_rule("nodes.data_bytes=30000"); }
+
+// Common random numbers: each policy's run starts the channel's draws again, so policies run one after
+// another meet the same draws upload by upload. Right above a node P_LoS is the same for every node, so the
+// k-th upload of every policy's evaluation has the same LoS state, whatever node it is.
+TEST(RandomChannel, EachPolicysRunMeetsTheSameDraws) {
+  Scenario scenario = random_channel_scenario({});
+  scenario.policies = {"greedy", "random", "ils"};
+  Simulation simulation(scenario, {});
+  const Recorder& recorder = simulation.run();
+  std::vector<std::vector<int>> los;
+  for (const PolicyRecord& record : recorder.policies()) {
+    los.emplace_back();
+    for (const LegRecord& leg : record.evaluation.legs) los.back().push_back(leg.upload_los);
+  }
+  ASSERT_EQ(los.size(), 3u);
+  EXPECT_EQ(los[0], los[1]);
+  EXPECT_EQ(los[0], los[2]);
+  EXPECT_NE(recorder.policies()[0].evaluation.order, recorder.policies()[1].evaluation.order);
+}

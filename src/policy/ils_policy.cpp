@@ -65,7 +65,9 @@ void IlsPolicy::plan(const State& state) {
 }
 
 int IlsPolicy::choose(const State& state) {
-  if (replan_ || next_ >= tour_.size() || !DecisionProblem::is_waiting(state, tour_[next_])) plan(state);
+  if (replan_ || replan_every_decision_ || next_ >= tour_.size() || !DecisionProblem::is_waiting(state, tour_[next_])) {
+    plan(state);
+  }
   return tour_[next_++];
 }
 
@@ -97,13 +99,19 @@ const PolicyRegistrar kIls{
                             0, 1000000000),
       PolicyOption::real("time_limit_s", "2",
                          "wall-clock cap of one plan, s (0: none); a plan it cuts short depends on the machine",
-                         Bounds{0.0, 1e9})},
+                         Bounds{0.0, 1e9}),
+      PolicyOption::choice("replan", "false",
+                           "true: plan again from the current state at every decision; false: plan once, again after "
+                           "a failed visit",
+                           {"false", "true"})},
      [](const PolicyContext& c) {
        IlsSettings settings;
        settings.iterations = static_cast<int>(c.options.integer("iterations"));
        settings.restarts = static_cast<int>(c.options.integer("restarts"));
        settings.time_limit_s = c.options.real("time_limit_s");
-       return std::make_unique<IlsPolicy>(c.problem, c.learning.gamma, settings, c.rng);
+       auto ils = std::make_unique<IlsPolicy>(c.problem, c.learning.gamma, settings, c.rng);
+       ils->set_replan_every_decision(c.options.choice("replan") == "true");
+       return ils;
      }}};
 }  // namespace
 

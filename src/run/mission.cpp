@@ -48,6 +48,8 @@ void run_policies(const Scenario& scenario, const DecisionProblem& problem, std:
       run.record->interrupted = true;
       continue;
     }
+    training_world.restart_channel_draws();
+    evaluation_world.restart_channel_draws();
     if (scenario.mission.mode == Scenario::Mission::Mode::rounds) {
       // Training (offline, episodes from the initial state), then the mission's rounds in the simulation.
       train(problem, scenario.training.learning.gamma, scenario.training.schedule, *run.policy, training_world,

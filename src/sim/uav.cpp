@@ -27,6 +27,7 @@ class Uav::ObservedWorld final : public World {
   Visit fly_home(int location) override { return uav_.world_.fly_home(location); }
   void wait_s(double duration_s) override { uav_.world_.wait_s(duration_s); }
   NodeReading read_node(int node) override { return uav_.world_.read_node(node); }
+  void restart_channel_draws() override { uav_.world_.restart_channel_draws(); }
   Visit visit(const State& state, int node) override {
     Visit v = uav_.world_.visit(state, node);
     if (uav_.observer_ && v.failure == ServiceFailure::none) {

@@ -36,6 +36,9 @@ class IlsPolicy final : public Policy {
   std::vector<int> remaining_tour() const { return {tour_.begin() + static_cast<long>(next_), tour_.end()}; }
   /// The discounted return the last plan expected from its start.
   double planned_return() const { return planned_return_; }
+  /// [ils] replan = true: plan again from the current state at every decision (what the world did so far,
+  /// such as the random channel's upload times, feeds each plan), warm-started from the rest of the tour.
+  void set_replan_every_decision(bool replan) { replan_every_decision_ = replan; }
 
  private:
   void plan(const State& state);
@@ -47,6 +50,7 @@ class IlsPolicy final : public Policy {
   std::vector<int> tour_;  // 0-based nodes in planned order
   std::size_t next_ = 0;   // the next node of tour_ to visit
   bool replan_ = true;
+  bool replan_every_decision_ = false;
   double planned_return_ = 0.0;
   long plans_ = 0;
   long time_limited_plans_ = 0;

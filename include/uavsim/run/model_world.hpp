@@ -110,6 +110,7 @@ class ModelWorld final : public World {
   }
 
   void wait_s(double duration_s) override { clock_s_ += duration_s; }
+  void restart_channel_draws() override { upload_ = 0; }
   NodeReading read_node(int) override { return {}; }
 
   /// What is left in the UAV's battery.

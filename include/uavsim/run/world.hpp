@@ -78,6 +78,9 @@ class World {
   virtual void wait_s(double duration_s) = 0;
   /// What node `node` holds now: ground truth for the metrics.
   virtual NodeReading read_node(int node) = 0;
+  /// The random channel: the next upload gets the first draw again. Each policy's run starts here, so that
+  /// policies run one after another meet the same channel draws, upload by upload (common random numbers).
+  virtual void restart_channel_draws() {}
 };
 
 }  // namespace uavsim

@@ -50,6 +50,7 @@ class SimulatedWorld final : public World {
   Visit fly_home(int location) override;
   void wait_s(double duration_s) override;
   NodeReading read_node(int node) override;
+  void restart_channel_draws() override { upload_ = 0; }
 
   /// What is left in the UAV's battery.
   double battery_remaining_j() const { return battery_.remaining_j(); }
