@@ -242,6 +242,7 @@ class ModelCore {
 
   void reset() {
     world_->reset();
+    world_->restart_clock();  // every episode from 0: its rewards repeat to the bit (Gymnasium's determinism)
     snapshot_.started = true;
     snapshot_.episode_start_s = world_->now_s();
     snapshot_.actions.clear();

@@ -17,6 +17,9 @@
 
 #include <simgrid/s4u/Engine.hpp>
 
+#include <cstdio>
+#include <random>
+
 using namespace uavsim;
 
 namespace {
@@ -26,11 +29,12 @@ Scenario paper_scenario(const std::vector<std::string>& overrides) {
   return read_scenario(file, "paper-scenario1.ini", overrides);
 }
 
-/// The same scenario run in the engine-free model world.
-Recorder run_in_model(const Scenario& scenario, const DecisionProblem& problem) {
+/// The same scenario run in the engine-free model world, its clock starting at `clock_s`.
+Recorder run_in_model(const Scenario& scenario, const DecisionProblem& problem, double clock_s = 0.0) {
   Recorder recorder;
   auto runs = make_policy_runs(scenario, problem, recorder);
   ModelWorld world(problem, &scenario.faults);
+  world.wait_s(clock_s);
   run_policies(scenario, problem, runs, world);
   return recorder;
 }
@@ -129,6 +133,40 @@ TEST(Simulation, HoverLastsTheUploadExactly) {
     }
   }
   expect_same_records(simulated, run_in_model(scenario, simulation.problem()));
+}
+
+// Bit for bit, not within a tolerance: the model world measures each flight, swap and hover as a
+// difference of its clock, as the simulation measures them with SimGrid's, so the two round alike
+// (with d itself instead, 18 of 48 generated layouts differed in the last bits). Layouts drawn here,
+// with data to upload, battery swaps, and training episodes that carry the clock far from 0.
+TEST(Simulation, BothWorldsAgreeBitForBitOnGeneratedLayouts) {
+  std::mt19937_64 random(20261222);
+  std::uniform_real_distribution<double> coordinate_m(0.0, 300.0);
+  std::uniform_int_distribution<int> priority(1, 4);
+  int with_swaps = 0;
+  for (int layout = 0; layout < 24; ++layout) {
+    std::vector<std::string> overrides = {"policy=greedy,double-q,q-learning", "training.episodes=60",
+                                          "training.epsilon_hold=10", "training.epsilon_zero=50",
+                                          "nodes.data_bytes=" + std::to_string(1000 * (1 + layout % 7)) + ".5",
+                                          "radio.latency_s=0.0037"};
+    if (layout % 3 == 0) overrides.insert(overrides.end(), {"uav.battery_j=50000", "uav.hover_timeout_s=5"});  // swaps
+    for (int i = 0; i < 10; ++i) {
+      char node[96];
+      std::snprintf(node, sizeof node, "nodes.node=%.17g %.17g %d", coordinate_m(random), coordinate_m(random),
+                    priority(random));
+      overrides.emplace_back(node);
+    }
+    const Scenario scenario = paper_scenario(overrides);
+    Simulation simulation(scenario, {});
+    // SimGrid's engine lives as long as the process (docs/module.md), its clock where the last test left it:
+    // the model world starts there too, for the clock differences to round alike.
+    const double start_s = simgrid::s4u::Engine::get_clock();
+    const Recorder simulated = simulation.run();
+    for (const LegRecord& leg : simulated.policies()[0].evaluation.legs) with_swaps += leg.battery_swaps;
+    SCOPED_TRACE("layout " + std::to_string(layout));
+    expect_same_records_within(simulated, run_in_model(scenario, simulation.problem(), start_s), 0.0);
+  }
+  EXPECT_GT(with_swaps, 0);  // the swaps' flights home and ground times were measured too
 }
 
 TEST(Simulation, NodesReportTheirDrainingBatteries) {

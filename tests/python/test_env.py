@@ -53,7 +53,14 @@ def test_each_reward_is_the_decision_problems_step(uavsim):
     for node in [2, 0, 5, 1, 3, 4]:
         predicted = problem.step(state, node)
         _, reward, _, _, info = env.step(node)
-        assert reward == predicted.revenue
+        # The world measures the leg on its clock, (t + d) - t, as the simulation does (docs/python.md): Eq. 5
+        # over those durations to the bit, and the decision problem's step but for the last bits.
+        t, leg = state.time_s, predicted.leg
+        flight_s = (t + leg.flight_s) - t
+        hover_s = ((t + flight_s) + leg.hover_s) - (t + flight_s)
+        energy_j = problem.flight_power_w * flight_s + problem.hover_power_w * hover_s
+        assert reward == problem.revenue(state, node, flight_s + hover_s, energy_j)
+        assert math.isclose(reward, predicted.revenue, rel_tol=1e-12)
         expected_next = problem.next_state(state, node)
         state = env.state
         assert list(state.priority) == list(expected_next.priority)

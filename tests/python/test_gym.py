@@ -4,6 +4,7 @@ package), atomic vector steps, and state that can be kept (pickle, deepcopy, get
 
 import copy
 import inspect
+import math
 import os
 import pickle
 import signal
@@ -467,25 +468,51 @@ class Recorder:
         return {"revenues": " ".join(x.hex() for x in self.revenues)}
 
 
-def test_the_engines_differ_by_the_simulated_clocks_rounding_alone(uavsim):
-    # Where the model engine's rewards and the simulation's part: the simulation measures a leg's flight and
-    # hover as differences of SimGrid's clock, (t + d) - t, which rounds unless t is 0; the model takes d.
-    # Eq. 5 over the clock's differences, worked out here, is the simulation's reward bit for bit.
-    for seed in range(12):
+def test_the_engines_agree_bit_for_bit(uavsim):
+    # The simulation measures a leg's flight and hover as differences of SimGrid's clock, (t + d) - t, which
+    # rounds unless t is 0; the model world measures them on a clock of its own the same way, so the two
+    # engines' rewards are equal to the bit. Eq. 5 over the clock's differences, worked out here for the
+    # paper's zero data, is the simulation's reward; with data, both engines' rewards are compared.
+    for seed in range(48):
         nodes = generated_layout(seed, 10)
-        run = uavsim.run(None, {"nodes.node": nodes, "training.episodes": 0}, policies={"recorder": Recorder})["runs"][0]
+        settings = {"nodes.node": nodes}
+        if seed % 2:
+            settings.update({"nodes.data_bytes": 1000 * seed + 0.5, "radio.latency_s": 0.0037})
+        run = uavsim.run(None, {**settings, "training.episodes": 0}, policies={"recorder": Recorder})["runs"][0]
         simulated = [float.fromhex(x) for x in run["policy_info"]["revenues"].split()]
         order = [i - 1 for i in run["evaluation"]["order"]]
-        env = uavsim.Env(None, {"nodes.node": nodes})
+        env = uavsim.Env(None, settings)
         env.reset()
         problem, state = env.problem, env.problem.initial_state()
         for node, reward in zip(order, simulated):
-            leg = problem.step(state, node).leg
-            t = state.time_s  # the simulation's clock: greedy's evaluation is its first episode, from 0
-            flight_s = (t + leg.flight_s) - t
-            hover_s = ((t + flight_s) + leg.hover_s) - (t + flight_s)
-            energy_j = problem.flight_power_w * flight_s + problem.hover_power_w * hover_s
-            assert problem.revenue(state, node, flight_s + hover_s, energy_j) == reward
-            model_reward = env.step(node)[1]
-            assert model_reward == pytest.approx(reward, rel=1e-12, abs=1e-9)
+            if seed % 2 == 0:
+                leg = problem.step(state, node).leg
+                t = state.time_s  # the simulation's clock: greedy's evaluation is its first episode, from 0
+                flight_s = (t + leg.flight_s) - t
+                hover_s = ((t + flight_s) + leg.hover_s) - (t + flight_s)
+                energy_j = problem.flight_power_w * flight_s + problem.hover_power_w * hover_s
+                assert problem.revenue(state, node, flight_s + hover_s, energy_j) == reward
+            assert env.step(node)[1] == reward, f"layout {seed}, node {node}"
             state = problem.next_state(state, node)
+
+
+def test_the_engines_agree_bit_for_bit_in_each_episode(uavsim):
+    # The model engine's every episode starts its clock at 0, as the simulation's first does, so its rewards
+    # repeat to the bit (Gymnasium's determinism); the simulation's clock goes on, so its later episodes
+    # agree but for the last bits. Random tours, with data to upload.
+    rng = np.random.default_rng(7)
+    for seed in range(4):
+        settings = {"nodes.node": generated_layout(100 + seed, 10), "nodes.data_bytes": 3000.5 + 1000 * seed}
+        with uavsim.Env(None, settings) as model, uavsim.Env(None, settings, engine="simulation") as simulation:
+            first_model_rewards = None
+            for episode in range(3):
+                model.reset()
+                simulation.reset()
+                tour = [int(node) for node in rng.permutation(10)] if episode < 2 else first_tour
+                rewards = [(model.step(node)[1], simulation.step(node)[1]) for node in tour]
+                if episode == 0:
+                    assert all(m == s for m, s in rewards), f"layout {seed}"
+                    first_tour, first_model_rewards = tour, [m for m, _ in rewards]
+                else:
+                    assert all(math.isclose(m, s, rel_tol=1e-12) for m, s in rewards), f"layout {seed}"
+            assert [m for m, _ in rewards] == first_model_rewards  # the first tour again: the same rewards

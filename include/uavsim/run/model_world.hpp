@@ -35,6 +35,9 @@ class ModelWorld final : public World {
     battery_.swap();
   }
   double now_s() const override { return clock_s_; }
+  /// The clock back to 0 (after reset(): the episode starts at 0), so that an episode's numbers repeat to
+  /// the bit from episode to episode (the random channel's draws go on).
+  void restart_clock() { clock_s_ = episode_start_s_ = 0.0; }
 
   Visit visit(const State& state, int node) override {
     Visit v;
@@ -42,19 +45,20 @@ class ModelWorld final : public World {
     if (problem_.needs_swap_before(state, node, battery_)) {
       const Leg home = problem_.home_leg(from_location);
       v.distance_m = home.distance_m;
-      v.flight_s = home.flight_s;
-      v.ground_s = problem_.uav_battery().swap_time_s;
+      v.flight_s = elapse_s(home.flight_s);
+      v.ground_s = elapse_s(problem_.uav_battery().swap_time_s);
       v.battery_swaps = 1;
       battery_.swap();  // the flight home drew on the old battery, which the previous step kept enough for
       from_location = 0;
     }
     const double leg_distance_m = problem_.distance_m(from_location, node);
-    const double leg_flight_s = leg_distance_m / problem_.speed_mps();
+    const double leg_flight_s = elapse_s(leg_distance_m / problem_.speed_mps());
     v.distance_m += leg_distance_m;
     v.flight_s += leg_flight_s;
     // What the node holds when the UAV arrives: the decision problem's service time at that instant.
     const double arrive_s = state.time_s + v.flight_s + v.ground_s;
     double upload_start_s = arrive_s;  // when the node's upload takes its buffer
+    bool lone_upload = false;          // one transfer at the link's rate, as SimGrid carries it
     if (problem_.shares_medium()) {
       // The nodes in range upload with it, as the decision problem's shared hover says (no faults: the
       // scenario reader refuses [faults] with the shared medium).
@@ -83,18 +87,20 @@ class ModelWorld final : public World {
       }
     } else {
       v.hover_s = problem_.service_time_s(state, node, arrive_s);
+      lone_upload = true;
     }
     v.uploaded_bytes = v.failure == ServiceFailure::none ? problem_.upload_bytes_at(state, node, upload_start_s) : 0.0;
     if (faults_ != nullptr) {
-      const UploadOutcome upload =
-          faults_->upload(node, clock_s_ - episode_start_s_ + v.flight_s + v.ground_s, v.hover_s, problem_.hover_timeout_s());
+      const UploadOutcome upload = faults_->upload(node, clock_s_ - episode_start_s_, v.hover_s, problem_.hover_timeout_s());
+      lone_upload = lone_upload && upload.hover_s == v.hover_s;  // a fault that delays it: the fault's time
       v.hover_s = upload.hover_s;
       v.failure = upload.failure;
       if (v.failure != ServiceFailure::none) v.uploaded_bytes = 0.0;
     }
+    const bool delivered_as_planned = lone_upload && v.failure == ServiceFailure::none;
+    v.hover_s = delivered_as_planned ? elapse_upload_s(problem_.node(node).service, v.uploaded_bytes) : elapse_s(v.hover_s);
     v.energy_j = problem_.energy_j(v.flight_s, v.hover_s);
     battery_.spend(problem_.energy_j(leg_flight_s, v.hover_s));
-    clock_s_ += v.elapsed_s();
     return v;
   }
 
@@ -102,14 +108,13 @@ class ModelWorld final : public World {
     const Leg home = problem_.home_leg(location);
     Visit v;
     v.distance_m = home.distance_m;
-    v.flight_s = home.flight_s;
-    v.energy_j = home.energy_j;
-    battery_.spend(home.energy_j);
-    clock_s_ += home.flight_s;
+    v.flight_s = elapse_s(home.flight_s);
+    v.energy_j = problem_.energy_j(v.flight_s, 0.0);
+    battery_.spend(v.energy_j);
     return v;
   }
 
-  void wait_s(double duration_s) override { clock_s_ += duration_s; }
+  void wait_s(double duration_s) override { elapse_s(duration_s); }
   void restart_channel_draws() override { upload_ = 0; }
   NodeReading read_node(int) override { return {}; }
 
@@ -120,6 +125,27 @@ class ModelWorld final : public World {
   void use_expected_channel() { random_channel_ = false; }
 
  private:
+  /// Advances the clock by `duration_s` and returns the time that passed as the clock measures it,
+  /// (t + d) - t: what the simulation measures of each flight, swap and hover with SimGrid's clock, so the
+  /// two worlds' durations, energies and rewards are equal to the bit (d itself differs in the last bits
+  /// unless t is 0).
+  double elapse_s(double duration_s) {
+    const double start_s = clock_s_;
+    clock_s_ += duration_s;
+    return clock_s_ - start_s;
+  }
+
+  /// Advances the clock over a lone upload of `bytes` and returns its duration as the simulation's clock
+  /// measures it: SimGrid ends the route's latency first, then carries the bytes at the link's bandwidth
+  /// in bytes per second, so its clock reads (t + latency) + bytes / (rate / 8). The duration is
+  /// model/radio.hpp's upload_time_s but for the last bits.
+  double elapse_upload_s(const NodeService& service, double bytes) {
+    const double start_s = clock_s_;
+    clock_s_ += service.latency_s;
+    if (bytes > 0.0) clock_s_ += bytes / (service.rate_bps / 8.0);
+    return clock_s_ - start_s;
+  }
+
   const DecisionProblem& problem_;
   const FaultPlan* faults_;  // null: no faults
   UavBattery battery_;
