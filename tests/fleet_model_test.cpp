@@ -8,11 +8,13 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numeric>
 #include <set>
 #include <stdexcept>
 
 #include "test_support.hpp"
+#include "uavsim/common/errors.hpp"
 #include "uavsim/model/channel.hpp"
 #include "uavsim/model/partition.hpp"
 #include "uavsim/model/shared_medium.hpp"
@@ -284,6 +286,50 @@ TEST(DecisionProblemRadio, WithoutRangeTheA2gServiceTimeIsDataOverTheRateBelow) 
   const DecisionProblem problem(config);
   EXPECT_FALSE(problem.shares_medium());
   EXPECT_NEAR(problem.service_time_s(problem.initial_state(), 0, 0.0), 250000.0 * 8 / 18114858.7735 + 0.01, 1e-12);
+}
+
+// ---- a fleet's problems share the tables of the nodes ----------------------------------------------------
+
+TEST(DecisionProblemFleet, AnotherUavsProblemHasItsOwnStartAndSharesTheNodes) {
+  // The nodes (100, 0), (200, 0), (100, 150); the second UAV's base (100, 75): 75, 125 (sqrt(100^2 + 75^2))
+  // and 75 m to them, and the same back; between the nodes, the first problem's (100, 150, sqrt(100^2 +
+  // 150^2) = 180.2776 m).
+  const DecisionProblem first(high_rise_line(120.0, 1e6));
+  const DecisionProblem second(first, Position{100.0, 75.0});
+  EXPECT_EQ(second.position_of(0), (Position{100.0, 75.0}));
+  EXPECT_EQ(first.position_of(0), (Position{0.0, 0.0}));
+  EXPECT_DOUBLE_EQ(second.distance_m(0, 0), 75.0);
+  EXPECT_DOUBLE_EQ(second.distance_m(0, 1), 125.0);
+  EXPECT_DOUBLE_EQ(second.distance_m(0, 2), 75.0);
+  EXPECT_DOUBLE_EQ(first.distance_m(0, 1), 200.0);
+  EXPECT_DOUBLE_EQ(second.distance_m(1, 1), 100.0);
+  EXPECT_DOUBLE_EQ(second.distance_m(1, 2), 150.0);
+  EXPECT_NEAR(second.distance_m(2, 2), std::hypot(100.0, 150.0), 1e-12);
+  EXPECT_DOUBLE_EQ(second.home_leg(2).distance_m, 125.0);
+  EXPECT_DOUBLE_EQ(second.home_leg(0).distance_m, 0.0);
+  EXPECT_DOUBLE_EQ(first.home_leg(2).distance_m, 200.0);
+  // Held once: the neighbours over the shared medium are the first problem's own (one list, not a copy).
+  ASSERT_EQ(second.in_range(0).size(), 1u);
+  EXPECT_EQ(second.in_range(0).data(), first.in_range(0).data());
+  // Everything else as a problem built from the same configuration with that start.
+  DecisionProblem::Config config = high_rise_line(120.0, 1e6);
+  config.start_m = {100.0, 75.0};
+  const DecisionProblem alone(config);
+  const State s = alone.initial_state();
+  for (int from = 0; from <= 3; ++from) {
+    for (int node = 0; node < 3; ++node) EXPECT_EQ(second.distance_m(from, node), alone.distance_m(from, node));
+  }
+  for (int node = 0; node < 3; ++node) {
+    EXPECT_EQ(second.step(s, node).revenue, alone.step(s, node).revenue);
+    EXPECT_EQ(second.energy_to_serve_and_return_j(s, node), alone.energy_to_serve_and_return_j(s, node));
+  }
+  EXPECT_EQ(second.initial_state().key, s.key);
+}
+
+TEST(DecisionProblemFleet, AnotherUavsBaseIsCheckedAsAStartIs) {
+  const DecisionProblem first(high_rise_line(120.0, 1e6));
+  EXPECT_THROW(DecisionProblem(first, Position{1e6, 0.0}), SettingError);  // no battery reaches the nodes
+  EXPECT_THROW(DecisionProblem(first, Position{std::numeric_limits<double>::infinity(), 0.0}), SettingError);
 }
 
 // ---- the model world with the shared medium ------------------------------------------------------------

@@ -257,6 +257,19 @@ held = sum(n["initial_bytes"] + n["generated_bytes"] for n in nodes)
 assert abs(uploaded - delivered) < 1e-6 * delivered, (uploaded, delivered)
 assert abs(held - (delivered + sum(n["lost_bytes"] + n["buffered_bytes"] for n in nodes))) < 1e-6 * held
 PY
+# What the UAVs of a fleet have in common is held once: 16 UAVs on 2000 nodes (greedy, partition mode) peak
+# at most 1.5x the memory of one UAV. Each UAV holding its own (n + 1) x n distances (32 MB at n = 2000),
+# 16 of them took 6x. The peak of each run is its own process's (a fresh python's children).
+"$uavsim" generate --nodes=2000 --cells=auto --seed=1 --output="$work/n2000.ini" || fail "generate exited $?"
+peak_kb() {
+  /usr/bin/python3 -c 'import resource, subprocess, sys
+subprocess.run(sys.argv[1:], check=True, stdout=subprocess.DEVNULL)
+print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)' "$uavsim" "$work/n2000.ini" --policy=greedy \
+    --fleet.mode=partition --uav.battery_j=1e12 "$@"
+}
+one=$(peak_kb --fleet.uavs=1) || fail "one UAV on 2000 nodes failed"
+sixteen=$(peak_kb --fleet.uavs=16) || fail "16 UAVs on 2000 nodes failed"
+((sixteen * 2 <= one * 3)) || fail "16 UAVs on 2000 nodes peaked at $sixteen kB, more than 1.5 x one UAV's $one kB"
 fi
 
 if section sweep; then

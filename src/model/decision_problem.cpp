@@ -59,28 +59,92 @@ DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
                        "the propulsion power P(V) = " + shortest_text(flight_power_w_) + " W, P(0) = " +
                            shortest_text(hover_power_w_) + " W is not finite with the rotor parameters of [uav]");
   }
-  distances_m_.resize(static_cast<std::size_t>(n + 1) * n);
-  for (int from = 0; from <= n; ++from) {
+  build_start_distances();
+  // Between the nodes: the same for every start, so built once and shared by a fleet's problems.
+  auto tables = std::make_shared<NodeTables>();
+  tables->distances_m.resize(static_cast<std::size_t>(n) * n);
+  for (int from = 1; from <= n; ++from) {
     for (int to = 0; to < n; ++to) {
       const double d_m = ::uavsim::distance_m(position_of(from), config_.nodes[to].position_m);
-      distances_m_[static_cast<std::size_t>(from) * n + to] = d_m;
-      auto leg = [&] {
-        return (from == 0 ? std::string("the start") : "node-" + std::to_string(from)) + " to node-" +
-               std::to_string(to + 1);
-      };
-      if (!std::isfinite(d_m)) {
-        throw SettingError("nodes.node", "node-" + std::to_string(to + 1), "the distance from " + leg() + " is not finite");
-      }
-      const double flight_s = d_m / config_.speed_mps;
-      const double energy = energy_j(flight_s, fixed_hover_s_[to]);
-      if (!std::isfinite(energy)) {
-        throw SettingError("uav.speed_mps", shortest_text(config_.speed_mps),
-                           "the leg from " + leg() + " takes " + shortest_text(flight_s) + " s and " +
-                               shortest_text(energy) + " J: they must be finite");
-      }
+      tables->distances_m[static_cast<std::size_t>(from - 1) * n + to] = d_m;
+      check_leg(from, to, d_m);
     }
   }
+  tables_ = tables;
+  node_distances_m_ = tables->distances_m.data();
 
+  build_home_legs();
+
+  // The shared medium: every node's neighbours within range, nearest first, at the channel's rate from above it.
+  if (!(config_.range_m >= 0.0) || !std::isfinite(config_.range_m)) {
+    throw SettingError("radio.range_m", shortest_text(config_.range_m), "must be finite and >= 0");
+  }
+  if (shares_medium()) {
+    const double receiver_bps = receiver_rate_bps();
+    if (!(receiver_bps > 0.0) || !std::isfinite(receiver_bps)) {
+      throw SettingError("radio.range_m", shortest_text(config_.range_m),
+                         "the receiver's rate (the channel's right below the UAV) is " + shortest_text(receiver_bps) +
+                             " bit/s: it must be finite and > 0");
+    }
+    tables->in_range.resize(n);
+    for (int a = 0; a < n; ++a) {
+      std::vector<RangeNeighbour>& around = tables->in_range[a];
+      for (int j = 0; j < n; ++j) {
+        const double d_m = ::uavsim::distance_m(config_.nodes[a].position_m, config_.nodes[j].position_m);
+        if (j == a || d_m > config_.range_m) continue;
+        around.push_back({j, d_m, config_.channel.rate_bps(d_m)});
+      }
+      std::sort(around.begin(), around.end(), [](const RangeNeighbour& x, const RangeNeighbour& y) {
+        return x.distance_m < y.distance_m || (x.distance_m == y.distance_m && x.node < y.node);
+      });
+    }
+  }
+  build_keys();
+}
+
+DecisionProblem::DecisionProblem(const DecisionProblem& same_nodes, Position start_m)
+    : config_(same_nodes.config_),
+      flight_power_w_(same_nodes.flight_power_w_),
+      hover_power_w_(same_nodes.hover_power_w_),
+      tables_(same_nodes.tables_),
+      node_distances_m_(same_nodes.node_distances_m_),
+      fixed_hover_s_(same_nodes.fixed_hover_s_),
+      time_dependent_(same_nodes.time_dependent_) {
+  config_.start_m = start_m;
+  // The nodes, the speed and the powers are same_nodes's, checked there; what depends on the start is not.
+  build_start_distances();
+  build_home_legs();
+  build_keys();
+}
+
+void DecisionProblem::check_leg(int from, int to, double d_m) const {
+  auto leg = [&] {
+    return (from == 0 ? std::string("the start") : "node-" + std::to_string(from)) + " to node-" + std::to_string(to + 1);
+  };
+  if (!std::isfinite(d_m)) {
+    throw SettingError("nodes.node", "node-" + std::to_string(to + 1), "the distance from " + leg() + " is not finite");
+  }
+  const double flight_s = d_m / config_.speed_mps;
+  const double energy = energy_j(flight_s, fixed_hover_s_[to]);
+  if (!std::isfinite(energy)) {
+    throw SettingError("uav.speed_mps", shortest_text(config_.speed_mps),
+                       "the leg from " + leg() + " takes " + shortest_text(flight_s) + " s and " +
+                           shortest_text(energy) + " J: they must be finite");
+  }
+}
+
+void DecisionProblem::build_start_distances() {
+  const int n = node_count();
+  start_distances_m_.resize(static_cast<std::size_t>(n));
+  for (int to = 0; to < n; ++to) {
+    const double d_m = ::uavsim::distance_m(config_.start_m, config_.nodes[to].position_m);
+    start_distances_m_[to] = d_m;
+    check_leg(0, to, d_m);
+  }
+}
+
+void DecisionProblem::build_home_legs() {
+  const int n = node_count();
   // The flight home from every location, once: the UAV weighs it before every step (a square root and a
   // division that the per-decision path would otherwise repeat).
   home_legs_.resize(static_cast<std::size_t>(n) + 1);
@@ -105,31 +169,10 @@ DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
                              " J above its reserve");
     }
   }
+}
 
-  // The shared medium: every node's neighbours within range, nearest first, at the channel's rate from above it.
-  if (!(config_.range_m >= 0.0) || !std::isfinite(config_.range_m)) {
-    throw SettingError("radio.range_m", shortest_text(config_.range_m), "must be finite and >= 0");
-  }
-  if (shares_medium()) {
-    const double receiver_bps = receiver_rate_bps();
-    if (!(receiver_bps > 0.0) || !std::isfinite(receiver_bps)) {
-      throw SettingError("radio.range_m", shortest_text(config_.range_m),
-                         "the receiver's rate (the channel's right below the UAV) is " + shortest_text(receiver_bps) +
-                             " bit/s: it must be finite and > 0");
-    }
-    in_range_.resize(n);
-    for (int a = 0; a < n; ++a) {
-      for (int j = 0; j < n; ++j) {
-        const double d_m = ::uavsim::distance_m(config_.nodes[a].position_m, config_.nodes[j].position_m);
-        if (j == a || d_m > config_.range_m) continue;
-        in_range_[a].push_back({j, d_m, config_.channel.rate_bps(d_m)});
-      }
-      std::sort(in_range_[a].begin(), in_range_[a].end(), [](const RangeNeighbour& x, const RangeNeighbour& y) {
-        return x.distance_m < y.distance_m || (x.distance_m == y.distance_m && x.node < y.node);
-      });
-    }
-  }
-
+void DecisionProblem::build_keys() {
+  const int n = node_count();
   keyed_ = n <= kMaxKeyedNodes;
   if (keyed_) {
     power_of_5_.resize(n);

@@ -56,9 +56,9 @@ Simulation::Simulation(const Scenario& scenario_in, const std::vector<std::strin
   DecisionProblem::Config config = problem_config(scenario, route_uplinks(hosts_));
   config.start_m = scenario.base_of(0);
   problem_ = std::make_unique<DecisionProblem>(config);
+  // The other UAVs' problems share the first's tables of the nodes (n x n distances): held once, not K times.
   for (int k = 1; k < scenario.fleet.uavs; ++k) {
-    config.start_m = scenario.base_of(k);
-    fleet_problems_.push_back(std::make_unique<DecisionProblem>(config));
+    fleet_problems_.push_back(std::make_unique<DecisionProblem>(*problem_, scenario.base_of(k)));
   }
   for (int i = 0; i < n; ++i) {
     const NodeParams params = node_params(scenario, i);

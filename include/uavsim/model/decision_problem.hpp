@@ -46,14 +46,18 @@
 // and every node of S leaves the waiting set. With range_m = 0 (the default) S is {a}: eq. 5 as above.
 //
 // Size: a problem holds any number of nodes; it keeps the (n + 1) x n distances (8 bytes each: 8 MB at
-// 1000 nodes). Only the tabular learners (a state key below 2^64: kMaxKeyedNodes) and the exact optimum
-// ((n + 1) 2^n values) have limits of their own.
+// 1000 nodes): n from its start, and the n x n between the nodes, which depend on the layout alone and
+// which the problems of a fleet's UAVs (the same nodes, each UAV's base its start) share, as they share the
+// shared medium's neighbour lists (DecisionProblem(const DecisionProblem&, Position)): K UAVs on n nodes
+// hold one n x n table, not K. Only the tabular learners (a state key below 2^64: kMaxKeyedNodes) and the
+// exact optimum ((n + 1) 2^n values) have limits of their own.
 
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "uavsim/model/channel.hpp"
@@ -196,6 +200,12 @@ class DecisionProblem {
   /// the distances. Throws InputError naming the bad value (SettingError "uav.hover_timeout_s" for a
   /// timeout too short).
   explicit DecisionProblem(Config config);
+  /// The problem of another UAV of a fleet: `same_nodes`'s configuration with the start (and base) at
+  /// `start_m`. It shares `same_nodes`'s tables of what depends on the nodes alone (the n x n distances
+  /// between them, the shared medium's neighbours), so that K UAVs hold them once; it checks what depends
+  /// on the start (distances from it finite, every node within reach of a full battery), as the other
+  /// constructor does.
+  DecisionProblem(const DecisionProblem& same_nodes, Position start_m);
 
   int node_count() const { return static_cast<int>(config_.nodes.size()); }  ///< n
   const NodeSite& node(int index) const { return config_.nodes[index]; }  ///< node `index`, 0-based
@@ -214,7 +224,9 @@ class DecisionProblem {
   }
   /// The straight-line distance from `from_location` to node `node`.
   double distance_m(int from_location, int node) const {
-    return distances_m_[static_cast<std::size_t>(from_location) * config_.nodes.size() + node];
+    return from_location == 0
+               ? start_distances_m_[node]
+               : node_distances_m_[static_cast<std::size_t>(from_location - 1) * config_.nodes.size() + node];
   }
 
   /// The UAV at its start, every node waiting with its scenario priority.
@@ -385,7 +397,8 @@ class DecisionProblem {
   /// The other nodes within range of node `node`, nearest first (ties: lowest index), with their rates from
   /// above it (empty without the shared medium).
   std::span<const RangeNeighbour> in_range(int node) const {
-    return in_range_.empty() ? std::span<const RangeNeighbour>() : std::span<const RangeNeighbour>(in_range_[node]);
+    return tables_->in_range.empty() ? std::span<const RangeNeighbour>()
+                                     : std::span<const RangeNeighbour>(tables_->in_range[node]);
   }
   /// The capacity of the UAV's receiver, bit/s: the channel's rate right below it.
   double receiver_rate_bps() const { return config_.channel.rate_below_bps(); }
@@ -429,17 +442,29 @@ class DecisionProblem {
     return l;
   }
 
+  // What depends on the nodes (and the speed, the radio) alone, not on the start: shared by the problems
+  // of a fleet's UAVs, read-only once built.
+  struct NodeTables {
+    std::vector<double> distances_m;  // n x n, row = from node
+    std::vector<std::vector<RangeNeighbour>> in_range;  // per node, with the shared medium
+  };
+  void check_leg(int from_location, int node, double distance_m) const;  // finite distance, time and energy
+  void build_start_distances();  // start_distances_m_, each checked
+  void build_home_legs();        // home_legs_, then the check that a full battery reaches every node
+  void build_keys();             // keyed_, power_of_5_, location_stride_
+
   Config config_;
   double flight_power_w_;
   double hover_power_w_;
-  std::vector<double> distances_m_;    // (n + 1) x n, row = from location
+  std::vector<double> start_distances_m_;  // n: from the start (location 0)
+  std::shared_ptr<const NodeTables> tables_;
+  const double* node_distances_m_ = nullptr;  // tables_->distances_m.data(): the hot path's one load
   std::vector<double> fixed_hover_s_;  // per node: the upload of its scenario data at time 0
   std::vector<Leg> home_legs_;         // n + 1: from each location to the base (weighed before every step)
   bool time_dependent_ = false;        // some node senses: service times depend on the arrival time
   bool keyed_;
   std::uint64_t location_stride_ = 0;     // 5^n
   std::vector<std::uint64_t> power_of_5_; // 5^i
-  std::vector<std::vector<RangeNeighbour>> in_range_;  // per node, with the shared medium
 };
 
 }  // namespace uavsim
