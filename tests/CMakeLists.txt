@@ -33,8 +33,9 @@ foreach(section basic determinism faults interrupt dynamics scale learned)
 endforeach()
 
 # The command at the edges (issue 27): special files, full disks (skipped without root), model files that
-# overflow, errors, SIGINT during a plan, node_off, a fleet's records and memory, the sweep's jobs.
-foreach(section files full-disk models errors interrupt node-off fleet sweep)
+# overflow, errors, SIGINT during a plan, node_off, a fleet's records and memory, a fleet's ils plans and
+# budget, the sweep's jobs.
+foreach(section files full-disk models errors interrupt node-off fleet fleet-ils sweep)
   add_test(NAME reliability.${section}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR} ${section})
 endforeach()

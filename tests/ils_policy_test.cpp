@@ -3,12 +3,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "test_support.hpp"
 #include "uavsim/common/errors.hpp"
 #include "uavsim/policy/greedy.hpp"
 #include "uavsim/policy/ils_policy.hpp"
 #include "uavsim/policy/optimal.hpp"
 #include "uavsim/policy/registry.hpp"
+#include "uavsim/run/claim_board.hpp"
 #include "uavsim/run/model_world.hpp"
 #include "uavsim/run/training.hpp"
 
@@ -145,5 +148,80 @@ TEST(IlsPolicy, ReplanningAtEveryDecisionPlansOnceADecision) {
     if (key == "plans") {
       EXPECT_EQ(value, "10");
     }
+  }
+}
+
+// The run's budget by hand: 2 s for 4 planners. A first plan shares what is left with the first plans still
+// to come (2 / 4, then (2 - 0.5) / 3 = 0.5, then (1.5 - 0.2) / 2 = 0.65), a later plan leaves them their
+// share too ((1.3 - 0.65) / (1 + 1) = 0.325 with one first plan to come), and once every planner has
+// planned a plan may take all that is left; when nothing is left, the floor of 1 ms.
+TEST(PlanningBudget, EachFirstPlanGetsItsShareAndLaterPlansWhatIsLeft) {
+  PlanningBudget budget(2.0, 4);
+  EXPECT_DOUBLE_EQ(budget.plan_limit_s(true), 0.5);
+  budget.spend(0.5, true);
+  EXPECT_DOUBLE_EQ(budget.plan_limit_s(true), 0.5);
+  budget.spend(0.2, true);
+  EXPECT_DOUBLE_EQ(budget.plan_limit_s(true), 0.65);
+  budget.spend(0.65, true);
+  EXPECT_DOUBLE_EQ(budget.plan_limit_s(false), 0.325);
+  budget.spend(0.325, false);
+  EXPECT_DOUBLE_EQ(budget.plan_limit_s(true), 0.325);
+  budget.spend(0.3, true);
+  EXPECT_NEAR(budget.plan_limit_s(false), 0.025, 1e-12);  // every first plan made: all that is left
+  budget.spend(0.1, false);
+  EXPECT_DOUBLE_EQ(budget.plan_limit_s(false), 0.001);
+  EXPECT_NEAR(budget.used_s(), 2.075, 1e-12);
+  EXPECT_DOUBLE_EQ(PlanningBudget(0.0, 4).plan_limit_s(true), 0.0);      // no budget: no limit
+  EXPECT_DOUBLE_EQ(PlanningBudget(0.0004, 1).plan_limit_s(true), 0.0004);  // the floor is never above the budget
+  PlanningBudget spent(0.0004, 1);
+  spent.spend(1.0, true);
+  EXPECT_DOUBLE_EQ(spent.plan_limit_s(false), 0.0004);
+}
+
+// Two UAVs of a shared pool, deciding in turn from their views of one claim board (no engine): the first
+// plans the 12 waiting nodes and keeps its share, the start of its tour, ceil(12 / 2) = 6 nodes; the
+// second finds 11 waiting, 6 of them not reserved (the first's 6 less the one it claimed are 5), which are
+// its share, ceil(11 / 2) = 6. The shares are disjoint, so neither takes a node of the other's tour, and
+// each serves its 6 with its one plan: every node once, one plan each.
+TEST(IlsPolicy, TwoUavsOfASharedPoolPlanTheirSharesOnce) {
+  Rng layouts(6);
+  const DecisionProblem p(test::random_grid_problem(layouts, 12));
+  Rng r0(1), r1(2);
+  IlsPolicy first(p, 0.95, IlsSettings{}, r0), second(p, 0.95, IlsSettings{}, r1);
+  IlsPolicy* fleet[] = {&first, &second};
+  IlsPolicy::join_fleet(fleet, true);
+  EXPECT_EQ(&first.budget(), &second.budget());
+  std::vector<int> priorities;
+  for (int i = 0; i < p.node_count(); ++i) priorities.push_back(p.node(i).priority);
+  ClaimBoard board(priorities, 2);
+  IlsPolicy* uav[] = {&first, &second};
+  int location[] = {0, 0};
+  std::vector<int> served[2];
+  for (IlsPolicy* ils : uav) ils->begin_episode({});
+  State view;
+  std::vector<int> shares[2];
+  for (int turn = 0; board.done_count() < p.node_count(); ++turn) {
+    const int u = turn % 2;
+    board.view(p, u, location[u], 0.0, view);
+    if (DecisionProblem::is_terminal(view)) continue;
+    const int node = uav[u]->choose(view);
+    board.claim(u, node);
+    board.finish(u, node);
+    if (turn < 2) {
+      shares[u] = uav[u]->remaining_tour();
+      shares[u].push_back(node);
+    }
+    served[u].push_back(node);
+    location[u] = node + 1;
+  }
+  ASSERT_EQ(shares[0].size(), 6u);
+  ASSERT_EQ(shares[1].size(), 6u);
+  for (int node : shares[1]) EXPECT_EQ(std::count(shares[0].begin(), shares[0].end(), node), 0) << node;
+  for (int u = 0; u < 2; ++u) {
+    std::vector<int> a = served[u], b = shares[u];
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    EXPECT_EQ(a, b) << "uav " << u;
+    EXPECT_EQ(uav[u]->info().at(0), (std::pair<std::string, std::string>{"plans", "1"})) << "uav " << u;
   }
 }

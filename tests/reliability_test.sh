@@ -2,7 +2,7 @@
 # The command at the edges (issue 27): outputs that are not regular files, output sets on a full disk,
 # model files that overflow, errors that name the right key, interruption during a plan, the sweep's jobs.
 # Usage: reliability_test.sh BUILD/uavsim SOURCE_DIR SECTION, SECTION one of files, full-disk, models,
-# errors, interrupt, node-off, fleet, sweep. full-disk exits 77 (skipped) where a tmpfs cannot be mounted.
+# errors, interrupt, node-off, fleet, fleet-ils, sweep. full-disk exits 77 (skipped) where a tmpfs cannot be mounted.
 set -uo pipefail
 uavsim=$1
 source_dir=$2
@@ -270,6 +270,43 @@ print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)' "$uavsim" "$work/
 one=$(peak_kb --fleet.uavs=1) || fail "one UAV on 2000 nodes failed"
 sixteen=$(peak_kb --fleet.uavs=16) || fail "16 UAVs on 2000 nodes failed"
 ((sixteen * 2 <= one * 3)) || fail "16 UAVs on 2000 nodes peaked at $sixteen kB, more than 1.5 x one UAV's $one kB"
+fi
+
+if section fleet-ils; then
+# A shared fleet with ils plans once per UAV per change of the pool that matters, and [ils] time_limit_s is
+# the whole run's planning budget. Each plan keeps 1/K of the nodes waiting (ceil(W / K)) and is followed
+# until it is served or the others took half of it, so between two plans of a UAV the pool loses at least
+# ceil(W / K) / 2 >= W / (2K) nodes: with no failed visit and no node given back, a UAV makes at most
+# 1 + floor(ln n / -ln(1 - 1/(2K))) plans, 19 for n = 200 and K = 2 (it made 40 when it planned again each
+# time its next node was taken, in 44 s).
+"$uavsim" generate --nodes=200 --cells=auto --seed=1 --output="$work/n200.ini" || fail "generate exited $?"
+"$uavsim" "$work/n200.ini" --policy=ils --fleet.uavs=2 --fleet.mode=shared --uav.battery_j=1e12 --quiet \
+  --output="$work/ils2" || fail "2 UAVs with ils exited $?"
+/usr/bin/python3 - "$work/ils2/summary.json" <<'PY' || fail "2 UAVs with ils: plans"
+import json, math, sys
+run = json.load(open(sys.argv[1]))["runs"][0]
+e = run["evaluation"]
+n, k = 200, 2
+bound = 1 + math.floor(math.log(n) / -math.log(1 - 1 / (2 * k)))
+assert bound == 19, bound
+assert int(run["policy_info"]["plans"]) <= bound, run["policy_info"]  # the first UAV's
+plans = [int(u["policy_info"]["plans"]) for u in e["uavs"]]
+assert len(plans) == k and all(1 <= p <= bound for p in plans), (plans, bound)
+assert e["served"] == n and not e["failures"], (e["served"], e["failures"])
+PY
+# 4 UAVs within a budget of 1 s: their decisions (the plans, and following the tours) take at most the
+# budget, with a second of margin for the plans' floors and a noisy machine (before: over 40 s); the run
+# far less than the minute the replanning took.
+start=$SECONDS
+"$uavsim" "$work/n200.ini" --policy=ils --fleet.uavs=4 --fleet.mode=shared --uav.battery_j=1e12 --quiet \
+  --ils.time_limit_s=1 --output="$work/ils4" || fail "4 UAVs with ils exited $?"
+((SECONDS - start <= 20)) || fail "4 UAVs with ils within a 1 s budget took $((SECONDS - start)) s"
+/usr/bin/python3 - "$work/ils4/summary.json" <<'PY' || fail "4 UAVs with ils: the budget"
+import json, sys
+e = json.load(open(sys.argv[1]))["runs"][0]["evaluation"]
+assert e["decisions_wall_s"] <= 2.0, e["decisions_wall_s"]
+assert e["served"] == 200, e["served"]
+PY
 fi
 
 if section sweep; then

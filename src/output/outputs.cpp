@@ -186,6 +186,11 @@ nlohmann::json uavs_json(const PolicyRecord& record) {
                           {"duration_s", u.totals.duration_s},
                           {"battery_swaps", u.totals.battery_swaps}};
     if (!u.part.empty()) uav["part"] = nodes_json(u.part);
+    if (!u.info.empty()) {
+      nlohmann::json info = nlohmann::json::object();
+      for (const auto& [key, value] : u.info) info[key] = value;
+      uav["policy_info"] = info;  // each UAV's own instance (the run's policy_info is the first UAV's)
+    }
     uavs.push_back(uav);
   }
   return uavs;

@@ -1,5 +1,7 @@
 #include "uavsim/policy/ils_policy.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <stdexcept>
 
 #include "uavsim/common/errors.hpp"
@@ -8,6 +10,24 @@
 
 namespace uavsim {
 
+namespace {
+// The least a plan may search: its first tour is always built, and a search this short costs little more.
+constexpr double kPlanFloor_s = 0.001;
+}  // namespace
+
+double PlanningBudget::plan_limit_s(bool first) const {
+  if (!(total_s_ > 0.0)) return 0.0;
+  const double left_s = std::max(0.0, total_s_ - used_s_);
+  // A first plan shares what is left with the first plans still to come; a later one leaves them their share.
+  const int sharers = std::max(1, first ? first_plans_left_ : first_plans_left_ + 1);
+  return std::max(std::min(kPlanFloor_s, total_s_), left_s / sharers);
+}
+
+void PlanningBudget::spend(double elapsed_s, bool first) {
+  used_s_ += elapsed_s;
+  if (first && first_plans_left_ > 0) --first_plans_left_;
+}
+
 IlsPolicy::IlsPolicy(const DecisionProblem& problem, double gamma, const IlsSettings& settings, Rng& rng)
     : problem_(problem), gamma_(gamma), settings_(settings), rng_(rng) {
   try {
@@ -15,19 +35,57 @@ IlsPolicy::IlsPolicy(const DecisionProblem& problem, double gamma, const IlsSett
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }
+  budget_ = std::make_shared<PlanningBudget>(settings_.time_limit_s, 1);
+}
+
+void IlsPolicy::join_fleet(std::span<IlsPolicy* const> fleet, bool shared_pool) {
+  if (fleet.empty()) return;
+  auto budget = std::make_shared<PlanningBudget>(fleet.front()->settings_.time_limit_s, 0);
+  auto reserved = std::make_shared<std::vector<int>>(static_cast<std::size_t>(fleet.front()->problem_.node_count()), -1);
+  const int k = static_cast<int>(fleet.size());
+  for (int u = 0; u < k; ++u) {
+    IlsPolicy& ils = *fleet[u];
+    ils.budget_ = budget;
+    budget->add_planner();
+    ils.in_fleet_ = shared_pool;
+    ils.fleet_index_ = u;
+    ils.fleet_size_ = k;
+    ils.reserved_ = reserved;
+  }
 }
 
 void IlsPolicy::begin_episode(const EpisodeContext&) {
   tour_.clear();
   next_ = 0;
   replan_ = true;
+  release_reservations();
+}
+
+void IlsPolicy::release_reservations() {
+  if (!reserved_) return;
+  for (int& r : *reserved_) {
+    if (r == fleet_index_) r = -1;
+  }
 }
 
 void IlsPolicy::plan(const State& state) {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = Clock::now();
+  const bool first = plans_ == 0;
   // The waiting nodes as the tour problem's 0..m-1, and the rest of the current tour as its warm start.
   std::vector<int> node_to_local(problem_.node_count(), -1);
   local_to_node_.clear();
+  // In a shared pool, the UAV plans over the waiting nodes that the other UAVs' plans have not reserved, if
+  // they are at least its share (1/K of the nodes waiting), else over every waiting node.
+  const int share_size = in_fleet_ ? (state.waiting_count + fleet_size_ - 1) / fleet_size_ : 0;
+  if (in_fleet_) release_reservations();
+  const bool share = in_fleet_ && [&] {
+    int free = 0;
+    for_each_waiting(state, [&](int node) { free += (*reserved_)[node] < 0 ? 1 : 0; });
+    return free >= share_size;
+  }();
   for_each_waiting(state, [&](int node) {
+    if (share && (*reserved_)[node] >= 0) return;
     node_to_local[node] = static_cast<int>(local_to_node_.size());
     local_to_node_.push_back(node);
   });
@@ -54,10 +112,25 @@ void IlsPolicy::plan(const State& state) {
       p.energy_j[static_cast<std::size_t>(from) * m + to] = leg.energy_j;
     }
   }
-  const IlsResult result = plan_ils(p, settings_, rng_, warm);
+  // This plan's share of the run's budget, less what building its problem took.
+  IlsSettings settings = settings_;
+  const double limit_s = budget_->plan_limit_s(first);
+  if (limit_s > 0.0) {
+    const double built_s = std::chrono::duration<double>(Clock::now() - start).count();
+    settings.time_limit_s = std::max(std::min(kPlanFloor_s, limit_s), limit_s - built_s);
+  }
+  const IlsResult result = plan_ils(p, settings, rng_, warm);
+  budget_->spend(std::chrono::duration<double>(Clock::now() - start).count(), first);
   tour_.clear();
   for (int local : result.order) tour_.push_back(local_to_node_[local]);
+  if (in_fleet_) {
+    // The UAV keeps the start of its tour, its share, and reserves it: the others plan around it.
+    if (tour_.size() > static_cast<std::size_t>(share_size)) tour_.resize(static_cast<std::size_t>(share_size));
+    for (int node : tour_) (*reserved_)[node] = fleet_index_;
+  }
   next_ = 0;
+  planned_ = tour_.size();
+  visited_ = 0;
   planned_return_ = result.discounted_return;
   ++plans_;
   time_limited_plans_ += result.time_limit_hit;
@@ -65,9 +138,18 @@ void IlsPolicy::plan(const State& state) {
 }
 
 int IlsPolicy::choose(const State& state) {
+  if (in_fleet_ && !replan_ && !replan_every_decision_) {
+    // The nodes the other UAVs took leave the tour; what remains of it is still a tour of what it covers.
+    while (next_ < tour_.size() && !DecisionProblem::is_waiting(state, tour_[next_])) ++next_;
+    std::size_t left = 0;
+    for (std::size_t k = next_; k < tour_.size(); ++k) left += DecisionProblem::is_waiting(state, tour_[k]) ? 1 : 0;
+    const std::size_t still_planned = planned_ - visited_;  // what the tour had left to visit, as planned
+    if (2 * left <= still_planned) replan_ = true;
+  }
   if (replan_ || replan_every_decision_ || next_ >= tour_.size() || !DecisionProblem::is_waiting(state, tour_[next_])) {
     plan(state);
   }
+  ++visited_;
   return tour_[next_++];
 }
 
@@ -98,7 +180,8 @@ const PolicyRegistrar kIls{
                             "from 63)",
                             0, 1000000000),
       PolicyOption::real("time_limit_s", "2",
-                         "wall-clock cap of one plan, s (0: none); a plan it cuts short depends on the machine",
+                         "wall-clock budget of the run's planning, s, shared by its plans (a fleet's UAVs' too; 0: "
+                         "none); a plan it cuts short depends on the machine",
                          Bounds{0.0, 1e9}),
       PolicyOption::choice("replan", "false",
                            "true: plan again from the current state at every decision; false: plan once, again after "

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "uavsim/model/partition.hpp"
+#include "uavsim/policy/ils_policy.hpp"
 
 namespace sg4 = simgrid::s4u;
 
@@ -37,6 +38,14 @@ Fleet::Fleet(const Scenario& scenario, std::vector<const DecisionProblem*> probl
       failures_(problems_.size()), finished_(problems_.size(), false) {
   const std::size_t k = problems_.size();
   if (hosts_.size() != k || runs_.size() != k) throw std::logic_error("a fleet needs a host and policies per UAV");
+  // A planning policy's UAVs plan within one budget of the run, each past the nodes the others take.
+  for (std::size_t p = 0; k > 1 && p < runs_[0]->size(); ++p) {
+    std::vector<IlsPolicy*> ils;
+    for (std::size_t u = 0; u < k; ++u) {
+      if (auto* policy = dynamic_cast<IlsPolicy*>((*runs_[u])[p].policy.get())) ils.push_back(policy);
+    }
+    if (ils.size() == k) IlsPolicy::join_fleet(ils, scenario.fleet.mode == Scenario::Fleet::Mode::shared);
+  }
   for (std::size_t u = 0; u < k; ++u) {
     // The first UAV's world resets the nodes and the faults; the others only their own battery.
     worlds_.push_back(std::make_unique<SimulatedWorld>(*problems_[u], nodes_, u == 0 ? faults_ : nullptr, static_cast<int>(u)));
@@ -208,6 +217,7 @@ void Fleet::run_policy(int uav, std::size_t p) {
     uav_record.totals = r.totals;
     uav_record.order = r.order;
     uav_record.collected_in_range = r.collected_in_range;
+    uav_record.info = (*runs_[u])[p].policy->info();
     for (int i = 0; i < static_cast<int>(owners_.size()); ++i) {
       if (owners_[i] == u) uav_record.part.push_back(i);
     }

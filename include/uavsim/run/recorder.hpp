@@ -114,6 +114,7 @@ struct UavRecord {
   std::vector<int> order;     ///< 0-based nodes it visited, in order
   std::vector<int> part;      ///< the partition mode: the nodes it was given (0-based); empty when shared
   int collected_in_range = 0; ///< nodes it collected over the shared medium
+  std::vector<std::pair<std::string, std::string>> info;  ///< its policy instance's info() (ils: its plans)
 };
 
 /// Everything recorded of one policy's run.
