@@ -267,9 +267,13 @@ subprocess.run(sys.argv[1:], check=True, stdout=subprocess.DEVNULL)
 print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)' "$uavsim" "$work/n2000.ini" --policy=greedy \
     --fleet.mode=partition --uav.battery_j=1e12 "$@"
 }
-one=$(peak_kb --fleet.uavs=1) || fail "one UAV on 2000 nodes failed"
-sixteen=$(peak_kb --fleet.uavs=16) || fail "16 UAVs on 2000 nodes failed"
-((sixteen * 2 <= one * 3)) || fail "16 UAVs on 2000 nodes peaked at $sixteen kB, more than 1.5 x one UAV's $one kB"
+if ldd "$uavsim" 2>/dev/null | grep -q libasan; then
+  echo "reliability fleet: peak memory not compared under AddressSanitizer (its shadow memory and quarantine)"
+else
+  one=$(peak_kb --fleet.uavs=1) || fail "one UAV on 2000 nodes failed"
+  sixteen=$(peak_kb --fleet.uavs=16) || fail "16 UAVs on 2000 nodes failed"
+  ((sixteen * 2 <= one * 3)) || fail "16 UAVs on 2000 nodes peaked at $sixteen kB, more than 1.5 x one UAV's $one kB"
+fi
 fi
 
 if section fleet-ils; then
@@ -277,8 +281,8 @@ if section fleet-ils; then
 # the whole run's planning budget. Each plan keeps 1/K of the nodes waiting (ceil(W / K)) and is followed
 # until it is served or the others took half of it, so between two plans of a UAV the pool loses at least
 # ceil(W / K) / 2 >= W / (2K) nodes: with no failed visit and no node given back, a UAV makes at most
-# 1 + floor(ln n / -ln(1 - 1/(2K))) plans, 19 for n = 200 and K = 2 (it made 40 when it planned again each
-# time its next node was taken, in 44 s).
+# 1 + floor(ln n / -ln(1 - 1/(2K))) plans, 19 for n = 200 and K = 2 (the first UAV made 40 and 47 in two
+# runs when it planned again each time its next node was taken, in some 44 s).
 "$uavsim" generate --nodes=200 --cells=auto --seed=1 --output="$work/n200.ini" || fail "generate exited $?"
 "$uavsim" "$work/n200.ini" --policy=ils --fleet.uavs=2 --fleet.mode=shared --uav.battery_j=1e12 --quiet \
   --output="$work/ils2" || fail "2 UAVs with ils exited $?"
@@ -294,17 +298,17 @@ plans = [int(u["policy_info"]["plans"]) for u in e["uavs"]]
 assert len(plans) == k and all(1 <= p <= bound for p in plans), (plans, bound)
 assert e["served"] == n and not e["failures"], (e["served"], e["failures"])
 PY
-# 4 UAVs within a budget of 1 s: their decisions (the plans, and following the tours) take at most the
-# budget, with a second of margin for the plans' floors and a noisy machine (before: over 40 s); the run
-# far less than the minute the replanning took.
+# 4 UAVs within a budget of 0.5 s (which their plans use up): their decisions (the plans, and following the
+# tours) take at most the budget, with a second of margin for the plans' floors and a noisy machine (before:
+# 0.5 s a plan, 17.9 s); the run far less than the minute the replanning took.
 start=$SECONDS
 "$uavsim" "$work/n200.ini" --policy=ils --fleet.uavs=4 --fleet.mode=shared --uav.battery_j=1e12 --quiet \
-  --ils.time_limit_s=1 --output="$work/ils4" || fail "4 UAVs with ils exited $?"
-((SECONDS - start <= 20)) || fail "4 UAVs with ils within a 1 s budget took $((SECONDS - start)) s"
+  --ils.time_limit_s=0.5 --output="$work/ils4" || fail "4 UAVs with ils exited $?"
+((SECONDS - start <= 20)) || fail "4 UAVs with ils within a 0.5 s budget took $((SECONDS - start)) s"
 /usr/bin/python3 - "$work/ils4/summary.json" <<'PY' || fail "4 UAVs with ils: the budget"
 import json, sys
 e = json.load(open(sys.argv[1]))["runs"][0]["evaluation"]
-assert e["decisions_wall_s"] <= 2.0, e["decisions_wall_s"]
+assert e["decisions_wall_s"] <= 1.5, e["decisions_wall_s"]
 assert e["served"] == 200, e["served"]
 PY
 fi
