@@ -20,6 +20,13 @@ set(UAVSIM_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for every 
 # The libFuzzer targets in fuzz/ (clang only; scripts/fuzz): the model and the input layer only, with
 # coverage, AddressSanitizer and UndefinedBehaviorSanitizer; no SimGrid layer, no executable, no tests.
 option(UAVSIM_FUZZ "Build the libFuzzer targets instead of the simulator" OFF)
+# The command's libraries and executable compiled as unity sources, a few files each (CMake's UNITY_BUILD):
+# a build from scratch parses the heavy headers (Eigen, SimGrid, nlohmann-json, Boost) a few times instead
+# of once per file, but a change recompiles its whole batch. For one-shot builds: scripts/run
+# (scripts/setup --command), the sanitizer and fuzz builds of CI. The tests, benchmarks and Python module are
+# never unity builds.
+option(UAVSIM_UNITY_BUILD "Compile the command's libraries as unity sources (faster from scratch)" OFF)
+set(CMAKE_UNITY_BUILD ${UAVSIM_UNITY_BUILD})
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SimGrid REQUIRED IMPORTED_TARGET simgrid>=3.32)
@@ -65,6 +72,9 @@ target_compile_options(uavsim_nn PRIVATE ${UAVSIM_NN_SIMD_FLAGS})
 # small products depends on addresses): results independent of the thread count (src/nn/set_q_network.cpp).
 target_compile_definitions(uavsim_nn PRIVATE EIGEN_MAX_ALIGN_BYTES=16 EIGEN_GEMM_TO_COEFFBASED_THRESHOLD=0)
 set_target_properties(uavsim_nn PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+# On its own in a unity build: its tape's Impl holds types of its anonymous namespace, which g++ takes for a
+# header's (-Wsubobject-linkage) once the file is included into a unity source.
+set_source_files_properties(src/nn/set_q_network.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # The engine-free model: geometry, energy, revenue, the decision problem, the policies (ddqn on uavsim_nn),
 # the tour planner (plan/: ils's iterated local search, on eq. 5 alone), the episode loop, the scenario as
@@ -102,6 +112,7 @@ target_include_directories(uavsim_io PRIVATE ${UAVSIM_GENERATED} ${CMAKE_CURRENT
 target_link_libraries(uavsim_io PUBLIC uavsim_model PRIVATE Boost::program_options nlohmann_json::nlohmann_json uavsim_warnings)
 
 if(UAVSIM_FUZZ)
+  set(CMAKE_UNITY_BUILD OFF)
   add_subdirectory(fuzz)
   return()
 endif()
@@ -134,6 +145,8 @@ target_link_libraries(uavsim PRIVATE uavsim_cli uavsim_sim uavsim_io uavsim_warn
 # Installation (headers, libraries, the command, the CMake package, pkg-config files) and the API reference.
 include(cmake/install.cmake)
 include(cmake/docs.cmake)
+
+set(CMAKE_UNITY_BUILD OFF)  # the command's libraries only (above)
 
 # The Python module (python/): BUILD/python/uavsim, installed into PREFIX/lib/python3/dist-packages/uavsim.
 if(UAVSIM_BUILD_PYTHON)

@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kUsage =
+constexpr const char* kGenerateUsage =
     "usage: uavsim generate [--nodes=N] [--cells=C|CXxCY|auto] [--cell-size-m=M] [--placement=cells|uniform]\n"
     "                       [--priorities=LOW-HIGH] [--same-priority] [--data-bytes=LOW-HIGH] [--seed=S]\n"
     "                       [--name=NAME] [--output=FILE] [--key=value ...]\n\n"
@@ -113,7 +113,7 @@ int generate_command(const std::vector<std::string>& args) {
   try {
     for (const std::string& a : args) {
       if (a == "--help") {
-        std::cout << kUsage << generate_options();
+        std::cout << kGenerateUsage << generate_options();
         return 0;
       }
     }

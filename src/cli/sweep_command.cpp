@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kUsage =
+constexpr const char* kSweepUsage =
     "usage: uavsim sweep [SCENARIO.ini ...] --output=DIR [--vary KEY=V1,V2,...]... [--case NAME:KEY=V[,KEY=V...]]...\n"
     "                    [--seeds=LIST] [--jobs=N] [--engine=parallel|slurm] [--submit] [--sbatch=OPTION]...\n"
     "                    [--gather-only] [--quiet] [--key=value ...]\n\n"
@@ -235,7 +235,7 @@ int sweep_command(const std::vector<std::string>& args) {
   try {
     for (const std::string& a : args) {
       if (a == "--help") {
-        std::cout << kUsage << sweep_options();
+        std::cout << kSweepUsage << sweep_options();
         return 0;
       }
     }

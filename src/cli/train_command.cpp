@@ -37,7 +37,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kUsage =
+constexpr const char* kTrainUsage =
     "usage: uavsim train --nodes=MIN-MAX [SCENARIO.ini] [--cells=auto|C] [--cell-size-m=M]\n"
     "                    [--placement=mixed|cells|uniform] [--priorities=LOW-HIGH] [--same-priority-share=F]\n"
     "                    [--data-bytes=LOW-HIGH] [--key=value ...] [--seed=S] [--init-model=FILE]\n"
@@ -188,7 +188,7 @@ int train_command(const std::vector<std::string>& args) {
   try {
     for (const std::string& a : args) {
       if (a == "--help") {
-        std::cout << kUsage << train_options();
+        std::cout << kTrainUsage << train_options();
         return 0;
       }
     }

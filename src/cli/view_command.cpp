@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kUsage =
+constexpr const char* kViewUsage =
     "usage: uavsim view OUTPUT_DIR [--html=FILE]\n\n"
     "Writes one self-contained HTML page (nothing fetched from the network) that replays the evaluation of\n"
     "the run whose --output directory is OUTPUT_DIR (the rounds, in the rounds mode), from its summary.json\n"
@@ -37,7 +37,7 @@ int view_command(const std::vector<std::string>& args) {
   try {
     for (const std::string& a : args) {
       if (a == "--help") {
-        std::cout << kUsage << view_options();
+        std::cout << kViewUsage << view_options();
         return 0;
       }
     }

@@ -20,25 +20,18 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
 #include "uavsim/plan/neighbourhoods.hpp"
 #include "uavsim/common/stop_request.hpp"
+#include "uavsim/common/text.hpp"
 
 namespace uavsim {
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::string number(double value) {
-  std::ostringstream text;
-  text.precision(17);
-  text << value;
-  return text.str();
-}
 
 [[noreturn]] void bad_setting(const std::string& key, const std::string& value, const std::string& problem) {
   throw std::invalid_argument(key + " = " + value + ": " + problem);
@@ -148,10 +141,10 @@ void check_ils_settings(const IlsSettings& settings) {
     bad_setting("ils.restarts", std::to_string(settings.restarts), "must be >= 0 (0: ceil(250 / n) clamped to 4..10)");
   }
   if (!(settings.time_limit_s >= 0.0) || !std::isfinite(settings.time_limit_s)) {
-    bad_setting("ils.time_limit_s", number(settings.time_limit_s), "must be finite and >= 0 (0: no limit)");
+    bad_setting("ils.time_limit_s", shortest_text(settings.time_limit_s), "must be finite and >= 0 (0: no limit)");
   }
   if (!(settings.alpha_max >= 0.0 && settings.alpha_max <= 1.0)) {
-    bad_setting("ils.alpha_max", number(settings.alpha_max), "must be in [0, 1]");
+    bad_setting("ils.alpha_max", shortest_text(settings.alpha_max), "must be in [0, 1]");
   }
 }
 
@@ -210,7 +203,7 @@ std::vector<int> greedy_order(const TourProblem& problem, double alpha, Rng& rng
 
 std::vector<int> construct_greedy(const TourProblem& problem, double alpha, Rng& rng) {
   check_tour_problem(problem);
-  if (!(alpha >= 0.0 && alpha <= 1.0)) bad_setting("construct_greedy alpha", number(alpha), "must be in [0, 1]");
+  if (!(alpha >= 0.0 && alpha <= 1.0)) bad_setting("construct_greedy alpha", shortest_text(alpha), "must be in [0, 1]");
   return greedy_order(problem, alpha, rng);
 }
 

@@ -10,20 +10,14 @@
 #include "uavsim/plan/tour_problem.hpp"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 #include <string>
+
+#include "uavsim/common/text.hpp"
 
 namespace uavsim {
 
 namespace {
-
-std::string number(double value) {
-  std::ostringstream text;
-  text.precision(17);
-  text << value;
-  return text.str();
-}
 
 [[noreturn]] void bad(const std::string& field, const std::string& value, const std::string& problem) {
   throw std::invalid_argument("tour problem: " + field + " = " + value + ": " + problem);
@@ -54,16 +48,16 @@ void check_tour_problem(const TourProblem& problem) {
   }
   for (std::size_t i = 0; i < problem.time_s.size(); ++i) {
     if (!std::isfinite(problem.time_s[i]))
-      bad("time_s[" + std::to_string(i) + "]", number(problem.time_s[i]), "must be finite");
+      bad("time_s[" + std::to_string(i) + "]", shortest_text(problem.time_s[i]), "must be finite");
     if (!std::isfinite(problem.energy_j[i])) {
-      bad("energy_j[" + std::to_string(i) + "]", number(problem.energy_j[i]), "must be finite");
+      bad("energy_j[" + std::to_string(i) + "]", shortest_text(problem.energy_j[i]), "must be finite");
     }
   }
   const RevenueWeights& w = problem.weights;
-  if (!std::isfinite(w.w1)) bad("weights.w1", number(w.w1), "must be finite");
-  if (!std::isfinite(w.w2)) bad("weights.w2", number(w.w2), "must be finite");
-  if (!std::isfinite(w.w3)) bad("weights.w3", number(w.w3), "must be finite");
-  if (!(problem.gamma >= 0.0 && problem.gamma <= 1.0)) bad("gamma", number(problem.gamma), "must be in [0, 1]");
+  if (!std::isfinite(w.w1)) bad("weights.w1", shortest_text(w.w1), "must be finite");
+  if (!std::isfinite(w.w2)) bad("weights.w2", shortest_text(w.w2), "must be finite");
+  if (!std::isfinite(w.w3)) bad("weights.w3", shortest_text(w.w3), "must be finite");
+  if (!(problem.gamma >= 0.0 && problem.gamma <= 1.0)) bad("gamma", shortest_text(problem.gamma), "must be in [0, 1]");
 }
 
 void check_tour_order(const TourProblem& problem, std::span<const int> order) {

@@ -69,8 +69,8 @@ void IlsPolicy::release_reservations() {
 }
 
 void IlsPolicy::plan(const State& state) {
-  using Clock = std::chrono::steady_clock;
-  const Clock::time_point start = Clock::now();
+  using WallClock = std::chrono::steady_clock;
+  const WallClock::time_point start = WallClock::now();
   const bool first = plans_ == 0;
   // The waiting nodes as the tour problem's 0..m-1, and the rest of the current tour as its warm start.
   std::vector<int> node_to_local(problem_.node_count(), -1);
@@ -116,11 +116,11 @@ void IlsPolicy::plan(const State& state) {
   IlsSettings settings = settings_;
   const double limit_s = budget_->plan_limit_s(first);
   if (limit_s > 0.0) {
-    const double built_s = std::chrono::duration<double>(Clock::now() - start).count();
+    const double built_s = std::chrono::duration<double>(WallClock::now() - start).count();
     settings.time_limit_s = std::max(std::min(kPlanFloor_s, limit_s), limit_s - built_s);
   }
   const IlsResult result = plan_ils(p, settings, rng_, warm);
-  budget_->spend(std::chrono::duration<double>(Clock::now() - start).count(), first);
+  budget_->spend(std::chrono::duration<double>(WallClock::now() - start).count(), first);
   tour_.clear();
   for (int local : result.order) tour_.push_back(local_to_node_[local]);
   if (in_fleet_) {
