@@ -461,6 +461,38 @@ rows = list(csv.DictReader(open(sys.argv[1])))
 assert rows and all(float(r["margin_loss"]) > 0 for r in rows), rows
 PY
 
+# Under the random channel, uavsim train's episodes draw the channel, each layout's from its own seed (not the
+# base scenario's, or every episode would meet the same draws). Its validation plays greedy on layouts it
+# generates with seeds of their own (the first: 5 nodes on cells, seed 0x5eed0000 + 5000, trainer.cpp), so
+# validation.csv's first greedy return must be the discounted return SimGrid gives greedy on that layout
+# (`uavsim generate` with the same seed) run with --seed= that seed: not the return the expected channel
+# predicts, and not the one with the base scenario's seed (1). 3 ms of latency, as the RandomChannel tests of
+# the simulation have: with none, the two engines' hovers under fading differ (by up to some 10%).
+random_channel=(--radio.model=a2g --uav.altitude_m=100 --radio.environment=high-rise --radio.los=random
+                --radio.shadowing_db=8 --radio.fading=rician --radio.latency_s=0.003 --nodes.data_bytes=5000000
+                --nodes.buffer_bytes=5000000)
+"$uavsim" train "${tiny[@]}" --seed=3 "${random_channel[@]}" --model-out="$work/m-random.json" \
+  --output="$work/train-random" 2>/dev/null || fail "train under the random channel exited $?"
+validation_seed=$((0x5eed0000 + 5000))
+"$uavsim" generate --nodes=5 --cells=auto --seed=$validation_seed --output="$work/validation-1.ini" ||
+  fail "generate the validation layout exited $?"
+for seed in $validation_seed 1; do
+  "$uavsim" "$work/validation-1.ini" --policy=greedy "${random_channel[@]}" --uav.battery_j=1e12 --seed=$seed --quiet \
+    --output="$work/validation-1-$seed" || fail "greedy on the validation layout (seed $seed) exited $?"
+done
+/usr/bin/python3 - "$work/train-random/validation.csv" "$work/validation-1-$validation_seed/summary.json" \
+  "$work/validation-1-1/summary.json" <<'PY' || fail "train under the random channel: the validation's draws"
+import csv, json, sys
+row = list(csv.DictReader(open(sys.argv[1])))[0]
+assert row["layout"] == "1" and row["nodes"] == "5", row
+trained = float(row["greedy_return"])
+own, base = (json.load(open(p))["runs"][0]["evaluation"] for p in sys.argv[2:4])
+assert abs(trained - own["discounted_return"]) <= 1e-9 * abs(trained), (trained, own["discounted_return"])
+# Both differ from it by far more than the engines' rounding: the draws are random and the layout's own.
+assert abs(trained - own["predicted_discounted_return"]) > 1e-4 * abs(trained), (trained, own["predicted_discounted_return"])
+assert abs(trained - base["discounted_return"]) > 1e-4 * abs(trained), (trained, base["discounted_return"])
+PY
+
 # Served: on the paper's scenario 1 (6 nodes, inside the 5-8 it was trained on), in a run and in the rounds mode.
 "$uavsim" "$source_dir/scenarios/paper-scenario1.ini" --policy=greedy,ddqn --ddqn.model="$work/m-a.json" \
   --output="$work/served" || fail "serving the model exited $?"
