@@ -387,6 +387,27 @@ TEST(Interference, TwoUavsOnTwoChannelsUploadAtTheSnrRate) {
   expect_two_uploads_at(2, hover_by_hand_s(false));
 }
 
+// The rate rises when the interferer ends: node 2 holds 2 MB, node 1 holds 1 MB. Both upload at the SINR
+// rate until node 1's upload ends at t1 = 8e6 / r_sinr; node 2's last 1 MB then goes at the SNR rate. The
+// routes have no latency, where SimGrid would keep a flow at its starting rate unless uavsim starts it
+// unbounded (SensorNode's put_unbounded): node 2 would take 2 t1.
+TEST(Interference, AnUploadSpeedsUpWhenTheInterfererEnds) {
+  const Scenario scenario = from_text(
+      "policy = greedy\n[fleet]\nuavs = 2\nbase = 0 0\nbase = 0 60\n[nodes]\nnode = 100 0 2\n"
+      "node = 100 60 2 data_bytes=2000000\n",
+      {"radio.model=a2g", "uav.altitude_m=100", "nodes.data_bytes=1000000", "nodes.buffer_bytes=4000000",
+       "radio.channels=1", "radio.latency_s=0"});
+  Simulation simulation(scenario, {});
+  const auto& legs = simulation.run().policies()[0].evaluation.legs;
+  ASSERT_EQ(legs.size(), 2u);
+  const double t1_s = hover_by_hand_s(true);
+  const double sinr_to_snr = hover_by_hand_s(false) / hover_by_hand_s(true);  // r_sinr / r_snr
+  for (const LegRecord& leg : legs) {
+    const double expected_s = leg.node == 0 ? t1_s : t1_s + t1_s * sinr_to_snr;
+    EXPECT_NEAR(leg.service_end_s - leg.arrive_s, expected_s, 1e-6 * expected_s) << "node " << leg.node + 1;
+  }
+}
+
 // Data is conserved under each of issue 25's features, with faults where the feature takes them: sensing
 // nodes, two UAVs in one pool.
 void expect_conserved_with(const std::vector<std::string>& feature, bool with_faults) {

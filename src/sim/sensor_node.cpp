@@ -91,9 +91,36 @@ void SensorNode::run() {
   }
 }
 
+namespace {
+
+/// Starts the upload of `bytes` over `mailbox` with no rate bound of its own, over a route through `link`
+/// whose bandwidth may rise during it. Debian's SimGrid 3.32 (CM02, TCP-gamma 0), as measured: over a route
+/// with latency a flow follows its link's bandwidth up and down; over a route without latency it follows it
+/// down but never above the bandwidth the link had when the flow started, however the link's bandwidth
+/// rises later (a better fading block, the UAV closing in, an interferer ending; seen: a 5 MB Rayleigh
+/// upload 9% longer than the block rule). The flow therefore starts while its link is at a ceiling far
+/// above any rate, and the link is set back at once, no simulated time passing: the link's own bandwidth
+/// is then the flow's only bound, as it is over a route with latency. This holds when the flow starts at put_async:
+/// the UAV waits for the upload before the node's actor, which its request woke, runs (SimulatedWorld::visit).
+/// The tests at latency 0 (RandomChannel.WithoutLatencyBothWorldsStillAgree,
+/// Interference.AnUploadSpeedsUpWhenTheInterfererEnds) fail if it does not.
+sg4::CommPtr put_unbounded(sg4::Mailbox* mailbox, void* payload, std::uint64_t bytes, sg4::Link* link) {
+  constexpr double kCeilingBytesPerS = 1e30;
+  const double bandwidth = link->get_bandwidth();
+  link->set_bandwidth(kCeilingBytesPerS);
+  const sg4::CommPtr comm = mailbox->put_async(payload, bytes);
+  // A simcall lets other actors run at this instant: one that set the link meanwhile (the co-channel
+  // medium) set what it should be now.
+  if (link->get_bandwidth() == kCeilingBytesPerS) link->set_bandwidth(bandwidth);
+  return comm;
+}
+
+}  // namespace
+
 void SensorNode::send(std::uint64_t bytes, const UploadLinkPlan& link, double start_s, double death_s) {
   if (link.link != nullptr) link.link->set_bandwidth(link.draws->block_rate_bps(link.channel, link.upload, 0) / 8.0);
-  if (link.link == nullptr || !link.channel.fading) {
+  const bool fading = link.link != nullptr && link.channel.fading;
+  if (!fading && link.changed_by_others == nullptr) {
     if (std::isinf(death_s)) {
       uplink_->put(&report_, bytes);
     } else {
@@ -101,8 +128,16 @@ void SensorNode::send(std::uint64_t bytes, const UploadLinkPlan& link, double st
     }
     return;
   }
+  const sg4::CommPtr comm = put_unbounded(uplink_, &report_, bytes, fading ? link.link : link.changed_by_others);
+  if (!fading) {  // the others set the bandwidth
+    if (std::isinf(death_s)) {
+      comm->wait();
+    } else {
+      comm->wait_for(death_s - start_s);  // as put's timeout: fails when the battery empties
+    }
+    return;
+  }
   // Block fading: a new bandwidth at each block's start; SimGrid carries the flow's progress across them.
-  const sg4::CommPtr comm = uplink_->put_async(&report_, bytes);
   const std::vector<sg4::CommPtr> comms{comm};
   const double block_s = link.draws->coherence_s();
   for (std::uint64_t block = 1;; ++block) {

@@ -100,7 +100,10 @@ Visit SimulatedWorld::visit(const State& state, int node) {
     ++upload_;
     v.upload_los = link.channel.los;
   }
-  if (co_channel_ != nullptr) co_channel_->start(node, channel_index_);
+  if (co_channel_ != nullptr) {
+    link.changed_by_others = radio_links_.at(node);  // the medium resets its rate as others start and end
+    co_channel_->start(node, channel_index_);
+  }
   sensor.request_upload(visit, link);
   try {
     const double timeout_s = problem_.hover_timeout_s();
@@ -148,7 +151,9 @@ void SimulatedWorld::fly_collecting(int node, double distance_m, Visit& v) {
   SensorNode& sensor = *nodes_[node];
   sg4::Link* link = radio_links_.at(node);
   const std::uint64_t visit = ++*visit_counter_;
-  sensor.request_upload(visit);
+  UploadLinkPlan rates;
+  rates.changed_by_others = link;  // by the UAV, step by step as it closes in
+  sensor.request_upload(visit, rates);
   UploadReport* report = nullptr;
   const sg4::CommPtr comm = sensor.uplink()->get_async<UploadReport>(&report);
   for_each_in_flight_step(channel, settings, distance_m, problem_.speed_mps(), [&](double, double end_s, double rate_bps) {

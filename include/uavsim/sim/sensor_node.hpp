@@ -45,6 +45,9 @@ struct UploadLinkPlan {
   const ChannelDraws* draws = nullptr;  ///< the UAV's draws (not owned)
   UploadChannel channel;                ///< this upload's, drawn by the UAV when it asked
   std::uint64_t upload = 0;             ///< its number among the UAV's uploads
+  /// The node's own link when others change its bandwidth during the upload (the UAV in flight, the
+  /// co-channel medium); null when nothing does. Block fading is `link` with a fading channel.
+  simgrid::s4u::Link* changed_by_others = nullptr;
 };
 
 /// A sensor node's actor: its buffer and battery, and an upload each time the UAV polls it.
