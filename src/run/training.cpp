@@ -28,14 +28,7 @@ void train_in(const EpisodeRunner& runner, const DecisionProblem& problem, const
       record.interrupted = true;
       break;
     }
-    EpisodeRow& row = record.episodes.emplace_back();
-    row.episode = episode;
-    row.epsilon = context.epsilon;
-    row.totals = result.totals;
-    row.order_begin = static_cast<std::uint32_t>(record.orders.size());
-    row.order_size = static_cast<std::uint32_t>(result.order.size());
-    record.orders.insert(record.orders.end(), result.order.begin(), result.order.end());
-    record.training_decisions += result.totals.decisions;
+    record.add_training_episode(episode, 0, context.epsilon, result.totals, result.order);
     if (monitor != nullptr) {
       monitor->on_episode(record.policy, episode, episodes);
       if (monitor->stop_requested()) {

@@ -154,16 +154,7 @@ void Fleet::run_policy(int uav, std::size_t p) {
       continue;
     }
     for (int u = 0; u < k; ++u) {
-      const FleetEpisodeResult& r = results_[u];
-      EpisodeRow& row = record.episodes.emplace_back();
-      row.episode = episode;
-      row.uav = u;
-      row.epsilon = context.epsilon;
-      row.totals = r.totals;
-      row.order_begin = static_cast<std::uint32_t>(record.orders.size());
-      row.order_size = static_cast<std::uint32_t>(r.order.size());
-      record.orders.insert(record.orders.end(), r.order.begin(), r.order.end());
-      record.training_decisions += r.totals.decisions;
+      record.add_training_episode(episode, u, context.epsilon, results_[u].totals, results_[u].order);
     }
     if (monitor_ != nullptr) {
       monitor_->on_episode(record.policy, episode, episodes);

@@ -137,6 +137,22 @@ struct PolicyRecord {
   std::span<const std::uint8_t> order_of(const EpisodeRow& row) const {
     return {orders.data() + row.order_begin, row.order_size};
   }
+
+  /// Records training episode `episode` (1-based) of UAV `uav`: its totals, and its service order appended
+  /// to `orders`. Returns its row.
+  EpisodeRow& add_training_episode(int episode, int uav, double epsilon, const EpisodeTotals& totals,
+                                   const std::vector<int>& order) {
+    EpisodeRow& row = episodes.emplace_back();
+    row.episode = episode;
+    row.uav = uav;
+    row.epsilon = epsilon;
+    row.totals = totals;
+    row.order_begin = static_cast<std::uint32_t>(orders.size());
+    row.order_size = static_cast<std::uint32_t>(order.size());
+    orders.insert(orders.end(), order.begin(), order.end());
+    training_decisions += totals.decisions;
+    return row;
+  }
 };
 
 /// The records of a run's policies, in the order they ran.
