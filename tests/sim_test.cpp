@@ -455,6 +455,14 @@ TEST(RandomChannel, WithFaultsBothWorldsStillAgree) {
   expect_agreeing_records(simulation.run(), run_in_model(scenario, simulation.problem()));
 }
 
+// Without a latency (the default), SimGrid 3.32 bounds a flow by its route's bandwidth when the transfer
+// starts; the blocks after the first must still raise the rate (SensorNode::send, docs/radio.md).
+TEST(RandomChannel, BothWorldsAgreeWithoutALatency) {
+  const Scenario scenario = random_channel_scenario({"radio.latency_s=0"});
+  Simulation simulation(scenario, {});
+  expect_agreeing_records(simulation.run(), run_in_model(scenario, simulation.problem()));
+}
+
 TEST(RandomChannel, AnUploadThatOutlastsTheTimeoutIsGivenUp) {
   // 16 Mbit over 200 kHz: with line of sight (53 dB, about 17.6 bit/s/Hz) some 4.5 s, without (21.5 dB,
   // about 7 bit/s/Hz) some 11 s; the expected time (about 5.5 s) fits an 8 s timeout, NLoS uploads do not.
@@ -485,12 +493,12 @@ TEST(RandomChannel, AnUploadThatOutlastsTheTimeoutIsGivenUp) {
 // flow progress must give the step rule's bytes and hover (the model world's, held to hand values in
 // tests/radio_test.cpp), for every policy's legs, whether the upload ends in flight or not: at 200 kHz (some
 // 3.5 Mbit/s) the 6 s within 30 m carry 30 kB whole, and 4 MB not.
-void expect_in_flight_step_rule(const std::string& data) {
+void expect_in_flight_step_rule(const std::string& data, const std::string& latency = "radio.latency_s=0.01") {
   {
     const Scenario scenario = paper_scenario({"policy=greedy,double-q", "training.episodes=40", "training.epsilon_hold=10",
                                               "training.epsilon_zero=30", data, "nodes.buffer_bytes=4000000",
                                               "radio.model=a2g", "radio.bandwidth_hz=200000", "radio.in_flight_range_m=30",
-                                              "radio.rate_step_s=0.25", "radio.latency_s=0.01"});
+                                              "radio.rate_step_s=0.25", latency});
     Simulation simulation(scenario, {});
     const Recorder simulated = simulation.run();
     const Recorder model = run_in_model(scenario, simulation.problem());
@@ -520,6 +528,12 @@ void expect_in_flight_step_rule(const std::string& data) {
 TEST(InFlight, SimulationFollowsTheStepRuleWhenTheUavHoversForTheRest) { expect_in_flight_step_rule("nodes.data_bytes=4000000"); }
 
 TEST(InFlight, SimulationFollowsTheStepRuleWhenUploadsEndInFlight) { expect_in_flight_step_rule("nodes.data_bytes=30000"); }
+
+// Without a latency (the default), SimGrid 3.32 bounds a flow by its route's bandwidth when the transfer
+// starts; the steps after the first must still raise the rate (SensorNode::send, docs/radio.md).
+TEST(InFlight, SimulationFollowsTheStepRuleWithoutALatency) {
+  expect_in_flight_step_rule("nodes.data_bytes=4000000", "radio.latency_s=0");
+}
 
 // Common random numbers: each policy's run starts the channel's draws again, so policies run one after
 // another meet the same draws upload by upload. Right above a node P_LoS is the same for every node, so the

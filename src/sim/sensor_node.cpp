@@ -92,8 +92,8 @@ void SensorNode::run() {
 }
 
 void SensorNode::send(std::uint64_t bytes, const UploadLinkPlan& link, double start_s, double death_s) {
-  if (link.link != nullptr) link.link->set_bandwidth(link.draws->block_rate_bps(link.channel, link.upload, 0) / 8.0);
   if (link.link == nullptr || !link.channel.fading) {
+    if (link.link != nullptr) link.link->set_bandwidth(link.draws->block_rate_bps(link.channel, link.upload, 0) / 8.0);
     if (std::isinf(death_s)) {
       uplink_->put(&report_, bytes);
     } else {
@@ -102,7 +102,14 @@ void SensorNode::send(std::uint64_t bytes, const UploadLinkPlan& link, double st
     return;
   }
   // Block fading: a new bandwidth at each block's start; SimGrid carries the flow's progress across them.
+  // SimGrid 3.32's CM02 bounds a transfer, when it starts, by its route's narrowest bandwidth at that moment,
+  // and without a latency the bound stays (with one and TCP-gamma 0 it is lifted): a transfer started at
+  // block 0's bandwidth would never go faster than block 0. So the link is wide open when the transfer starts
+  // (the UAV's receive is posted before it asks, so put_async starts it at once), then at block 0's rate,
+  // at the same instant: no bytes move at the open rate.
+  link.link->set_bandwidth(kOpenLinkBytesPerS);
   const sg4::CommPtr comm = uplink_->put_async(&report_, bytes);
+  link.link->set_bandwidth(link.draws->block_rate_bps(link.channel, link.upload, 0) / 8.0);
   const std::vector<sg4::CommPtr> comms{comm};
   const double block_s = link.draws->coherence_s();
   for (std::uint64_t block = 1;; ++block) {

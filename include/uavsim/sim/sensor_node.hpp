@@ -47,6 +47,11 @@ struct UploadLinkPlan {
   std::uint64_t upload = 0;             ///< its number among the UAV's uploads
 };
 
+/// The bandwidth a link has, for an instant, when a transfer whose rate changes starts on it (SimGrid 3.32
+/// bounds a transfer by its route's bandwidth at its start: SensorNode::send), bytes/s: 8e30 bit/s, far
+/// above any rate the channel gives, and far below overflow.
+inline constexpr double kOpenLinkBytesPerS = 1e30;
+
 /// A sensor node's actor: its buffer and battery, and an upload each time the UAV polls it.
 class SensorNode {
  public:
