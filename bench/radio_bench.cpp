@@ -1,16 +1,15 @@
 // The random channel's cost in the simulation (scripts/bench --radio): uavsim training double-q in SimGrid
 // under Rayleigh block fading (the node's link changes bandwidth every coherence_s), against a bare SimGrid
-// program that makes the same activities: as many uploads of the same bytes, each over the same number of
-// bandwidth changes, with a flight (sleep) between them. One SimGrid engine per process, so each mode is
-// its own run of this binary:
+// program that makes the same activities: as many uploads, over as many bandwidth changes in all, with a
+// flight (sleep) between them. One SimGrid engine per process, so each mode is its own run of this binary:
 //
-//   bench_radio --mode=uavsim [--episodes=N] [--coherence_s=C]   prints: uploads U blocks K wall_s W
-//   bench_radio --mode=floor --uploads=U --blocks=K               prints: wall_s W changes C
+//   bench_radio --mode=uavsim [--episodes=N] [--coherence_s=C]   prints: uploads U changes K wall_s W
+//   bench_radio --mode=floor --uploads=U --changes=K              prints: uploads U changes K wall_s W
 //
-// K is the uploads' bandwidth changes in all (from uavsim's measured hover time over the block length). The
-// floor prints the changes it made as well: SimGrid keeps its first upload at its first block's bandwidth
-// (seen here, not understood), so it makes more changes than asked, and scripts/bench compares the cost per
-// bandwidth change rather than the totals.
+// Both count the bandwidth changes SimGrid saw (s4u::Link::on_bandwidth_change), so scripts/bench checks
+// that the floor made uavsim's and compares the totals. Both start each upload as SensorNode::send does:
+// SimGrid 3.32 bounds a transfer by its route's bandwidth when it starts (with no latency, for good), so the
+// link is wide open at that instant and set to the first block's rate right after (two changes).
 
 #include <simgrid/s4u.hpp>
 
@@ -23,6 +22,7 @@
 #include <vector>
 
 #include "uavsim/scenario/scenario_reader.hpp"
+#include "uavsim/sim/sensor_node.hpp"
 #include "uavsim/sim/simulation.hpp"
 
 namespace sg4 = simgrid::s4u;
@@ -42,6 +42,12 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+long changes = 0;  // every bandwidth change of every link, as SimGrid signals it
+
+void count_changes() {
+  sg4::Link::on_bandwidth_change_cb([](const sg4::Link&) { ++changes; });
+}
+
 int run_uavsim(int episodes, double coherence_s) {
   std::ifstream file(UAVSIM_SOURCE_DIR "/scenarios/paper-scenario1.ini");
   const uavsim::Scenario scenario = uavsim::read_scenario(
@@ -50,26 +56,24 @@ int run_uavsim(int episodes, double coherence_s) {
        "training.epsilon_zero=" + std::to_string(episodes), "nodes.data_bytes=200000", "radio.model=a2g",
        "radio.bandwidth_hz=200000", "radio.fading=rayleigh", "radio.coherence_s=" + std::to_string(coherence_s)});
   uavsim::Simulation simulation(scenario, {"--log=root.thres:critical"});
+  count_changes();
   const auto start = std::chrono::steady_clock::now();
   const uavsim::Recorder& recorder = simulation.run();
   const double wall_s = seconds_since(start);
   const uavsim::PolicyRecord& record = recorder.policies().front();
-  double hover_s = 0.0;
   long uploads = 0;
-  auto add = [&](const uavsim::EpisodeTotals& t) {
-    hover_s += t.duration_s - t.distance_m / scenario.uav.speed_mps;
-    uploads += t.decisions;
-  };
-  for (const uavsim::EpisodeRow& row : record.episodes) add(row.totals);
-  add(record.evaluation.totals);
-  std::printf("uploads %ld blocks %ld wall_s %.6f\n", uploads, std::lround(hover_s / coherence_s), wall_s);
+  for (const uavsim::EpisodeRow& row : record.episodes) uploads += row.totals.decisions;
+  uploads += record.evaluation.totals.decisions;
+  std::printf("uploads %ld changes %ld wall_s %.6f\n", uploads, changes, wall_s);
   return 0;
 }
 
-int run_floor(int argc, char** argv, long uploads, long blocks) {
-  (void)argc;
+// Upload u of U makes its share of the K changes (K / U, one more for the first K mod U): the open link and
+// the first block's rate at its start, then one at each later block's start; its bytes are what its blocks
+// carry, less half of the last block's, so that it ends inside its last block.
+int run_floor(char* argv0, long uploads, long changes_asked) {
   // uavsim's network configuration (Simulation::default_simgrid_args), given as uavsim gives it.
-  std::vector<std::string> args{argv[0], "--cfg=network/model:CM02", "--cfg=network/crosstraffic:0",
+  std::vector<std::string> args{argv0, "--cfg=network/model:CM02", "--cfg=network/crosstraffic:0",
                                 "--cfg=network/TCP-gamma:0", "--log=root.thres:critical"};
   std::vector<char*> raw;
   for (std::string& a : args) raw.push_back(a.data());
@@ -82,29 +86,35 @@ int run_floor(int argc, char** argv, long uploads, long blocks) {
   sg4::Link* link = zone->create_link("radio", 1e5)->seal();
   zone->add_route(node->get_netpoint(), nullptr, nullptr, nullptr, {sg4::LinkInRoute(link)}, true);
   zone->seal();
+  count_changes();
   sg4::Mailbox* uplink = sg4::Mailbox::by_name("uplink");
   sg4::SemaphorePtr poll = sg4::Semaphore::create(0);
   const double coherence_s = 0.01;
-  const long per_upload = std::max(1L, blocks / std::max(1L, uploads));
-  const std::uint64_t bytes = 200000;
+  const double mean_bytes_per_s = 2.5e5;
   static int payload = 0;
-  long changes = 0;
   // The node: on each poll, an upload whose bandwidth changes every block, as SensorNode::send does.
   sg4::Actor::create("node", node, [&] {
     sg4::Actor::self()->daemonize();
     std::mt19937_64 engine64(1);
     std::exponential_distribution<double> gain(1.0);
-    const double mean_bytes_per_s = static_cast<double>(bytes) / (static_cast<double>(per_upload) * coherence_s);
-    for (;;) {
+    std::vector<double> block_bytes_per_s;
+    for (long u = 0;; ++u) {
       poll->acquire();
+      const long blocks = std::max(1L, changes_asked / uploads + (u < changes_asked % uploads ? 1 : 0) - 1);
+      block_bytes_per_s.clear();
+      double bytes = 0.0;
+      for (long b = 0; b < blocks; ++b) {
+        block_bytes_per_s.push_back(mean_bytes_per_s * (0.05 + gain(engine64)));  // not too slow a block
+        bytes += block_bytes_per_s.back() * coherence_s * (b + 1 < blocks ? 1.0 : 0.5);
+      }
       const double start_s = sg4::Engine::get_clock();
-      link->set_bandwidth(mean_bytes_per_s * gain(engine64));
-      const sg4::CommPtr comm = uplink->put_async(&payload, bytes);
+      link->set_bandwidth(uavsim::kOpenLinkBytesPerS);
+      const sg4::CommPtr comm = uplink->put_async(&payload, static_cast<std::uint64_t>(bytes));
+      link->set_bandwidth(block_bytes_per_s[0]);
       const std::vector<sg4::CommPtr> comms{comm};
       for (long block = 1;; ++block) {
         if (sg4::Comm::wait_any_for(comms, start_s + static_cast<double>(block) * coherence_s - sg4::Engine::get_clock()) == 0) break;
-        link->set_bandwidth(mean_bytes_per_s * gain(engine64));
-        ++changes;
+        link->set_bandwidth(block_bytes_per_s.at(static_cast<std::size_t>(block)));
       }
     }
   });
@@ -117,7 +127,7 @@ int run_floor(int argc, char** argv, long uploads, long blocks) {
   });
   const auto start = std::chrono::steady_clock::now();
   engine.run();
-  std::printf("wall_s %.6f changes %ld\n", seconds_since(start), changes);
+  std::printf("uploads %ld changes %ld wall_s %.6f\n", uploads, changes, seconds_since(start));
   return 0;
 }
 
@@ -127,8 +137,13 @@ int main(int argc, char** argv) {
   const std::string mode = flag(argc, argv, "mode", "");
   if (mode == "uavsim") return run_uavsim(std::stoi(flag(argc, argv, "episodes", "300")), std::stod(flag(argc, argv, "coherence_s", "0.01")));
   if (mode == "floor") {
-    return run_floor(argc, argv, std::stol(flag(argc, argv, "uploads", "0")), std::stol(flag(argc, argv, "blocks", "0")));
+    const long uploads = std::stol(flag(argc, argv, "uploads", "0")), asked = std::stol(flag(argc, argv, "changes", "0"));
+    if (uploads < 1 || asked < 2 * uploads) {
+      std::fprintf(stderr, "bench_radio: --uploads must be >= 1 and --changes >= 2 x uploads\n");
+      return 2;
+    }
+    return run_floor(argv[0], uploads, asked);
   }
-  std::fprintf(stderr, "usage: bench_radio --mode=uavsim [--episodes=N] | --mode=floor --uploads=U --blocks=K\n");
+  std::fprintf(stderr, "usage: bench_radio --mode=uavsim [--episodes=N] | --mode=floor --uploads=U --changes=K\n");
   return 2;
 }
