@@ -387,6 +387,25 @@ TEST(Interference, TwoUavsOnTwoChannelsUploadAtTheSnrRate) {
   expect_two_uploads_at(2, hover_by_hand_s(false));
 }
 
+// The rates are recomputed when an upload ends: node 1 holds 1 MB, node 2 holds 2 MB, so both upload at the
+// SINR rate until node 1's upload ends at t1 = 8e6 / r_sinr, and node 2's rest goes at the SNR rate, by hand:
+// t1 + (16e6 - r_sinr t1) / r_snr = t1 + 8e6 / r_snr.
+TEST(Interference, AnUploadLeftAloneGoesOnAtTheSnrRate) {
+  const Scenario scenario = from_text(
+      "policy = greedy\n[fleet]\nuavs = 2\nbase = 0 0\nbase = 0 60\n[nodes]\nnode = 100 0 2\n"
+      "node = 100 60 2 data_bytes=2000000 buffer_bytes=2000000\n",
+      {"radio.model=a2g", "uav.altitude_m=100", "nodes.data_bytes=1000000", "radio.channels=1"});
+  Simulation simulation(scenario, {});
+  const Recorder& recorder = simulation.run();
+  const auto& legs = recorder.policies()[0].evaluation.legs;
+  ASSERT_EQ(legs.size(), 2u);
+  const double t1_s = hover_by_hand_s(true);  // 8 Mbit at the SINR rate
+  const double expected_s[2] = {t1_s, t1_s + hover_by_hand_s(false)};
+  for (const LegRecord& leg : legs) {
+    EXPECT_NEAR(leg.service_end_s - leg.arrive_s, expected_s[leg.node], 1e-6 * expected_s[leg.node]) << "node " << leg.node + 1;
+  }
+}
+
 // Data is conserved under each of issue 25's features, with faults where the feature takes them: sensing
 // nodes, two UAVs in one pool.
 void expect_conserved_with(const std::vector<std::string>& feature, bool with_faults) {

@@ -51,7 +51,9 @@ Fleet::Fleet(const Scenario& scenario, std::vector<const DecisionProblem*> probl
     worlds_.push_back(std::make_unique<SimulatedWorld>(*problems_[u], nodes_, u == 0 ? faults_ : nullptr, static_cast<int>(u)));
     SimulatedWorld& world = *worlds_.back();
     world.share_visit_counter(&visits_);
-    if (problems_[u]->config().channel.random() || problems_[u]->collects_in_flight()) world.set_radio_links(radios);
+    if (problems_[u]->config().channel.random() || problems_[u]->collects_in_flight() || scenario.radio.channels > 0) {
+      world.set_radio_links(radios);  // the node's upload opens its link as its transfer starts (SensorNode::send)
+    }
     if (scenario.radio.channels > 0) {
       if (!co_channel_) {
         std::vector<Position> nodes_m;

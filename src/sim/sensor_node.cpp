@@ -1,5 +1,7 @@
 #include "uavsim/sim/sensor_node.hpp"
 
+#include "uavsim/sim/co_channel_medium.hpp"
+
 #include <simgrid/Exception.hpp>
 #include <simgrid/s4u.hpp>
 
@@ -92,7 +94,9 @@ void SensorNode::run() {
 }
 
 void SensorNode::send(std::uint64_t bytes, const UploadLinkPlan& link, double start_s, double death_s) {
-  if (link.link == nullptr || !link.channel.fading) {
+  const bool fading = link.draws != nullptr && link.channel.fading;
+  if (link.medium == nullptr && !fading) {
+    // The rate holds through the upload: the mean channel, or the random channel without fading.
     if (link.link != nullptr) link.link->set_bandwidth(link.draws->block_rate_bps(link.channel, link.upload, 0) / 8.0);
     if (std::isinf(death_s)) {
       uplink_->put(&report_, bytes);
@@ -101,14 +105,24 @@ void SensorNode::send(std::uint64_t bytes, const UploadLinkPlan& link, double st
     }
     return;
   }
-  // Block fading: a new bandwidth at each block's start; SimGrid carries the flow's progress across them.
-  // SimGrid 3.32's CM02 bounds a transfer, when it starts, by its route's narrowest bandwidth at that moment,
-  // and without a latency the bound stays (with one and TCP-gamma 0 it is lifted): a transfer started at
-  // block 0's bandwidth would never go faster than block 0. So the link is wide open when the transfer starts
-  // (the UAV's receive is posted before it asks, so put_async starts it at once), then at block 0's rate,
-  // at the same instant: no bytes move at the open rate.
+  // The rate changes during the upload (fading blocks, or an interferer starting or ending); SimGrid carries
+  // the flow's progress across the changes. SimGrid 3.32's CM02 bounds a transfer, when it starts, by its
+  // route's narrowest bandwidth at that moment, and without a latency the bound stays (with one and TCP-gamma
+  // 0 it is lifted): a transfer started at its first rate would never go faster. So the link is wide open
+  // when the transfer starts (the UAV's receive is posted before it asks, so put_async starts it at once),
+  // then at its rate, at the same instant: no bytes move at the open rate.
   link.link->set_bandwidth(kOpenLinkBytesPerS);
   const sg4::CommPtr comm = uplink_->put_async(&report_, bytes);
+  if (!fading) {
+    link.medium->apply();
+    if (std::isinf(death_s)) {
+      comm->wait();
+    } else {
+      comm->wait_for(death_s - sg4::Engine::get_clock());  // as put's timeout: fails when the battery empties
+    }
+    return;
+  }
+  // Block fading: a new bandwidth at each block's start.
   link.link->set_bandwidth(link.draws->block_rate_bps(link.channel, link.upload, 0) / 8.0);
   const std::vector<sg4::CommPtr> comms{comm};
   const double block_s = link.draws->coherence_s();

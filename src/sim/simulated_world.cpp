@@ -100,7 +100,11 @@ Visit SimulatedWorld::visit(const State& state, int node) {
     ++upload_;
     v.upload_los = link.channel.los;
   }
-  if (co_channel_ != nullptr) co_channel_->start(node, channel_index_);
+  if (co_channel_ != nullptr) {
+    co_channel_->start(node, channel_index_);
+    link.link = radio_links_.at(node);  // no random channel with interference (the scenario reader)
+    link.medium = co_channel_;
+  }
   sensor.request_upload(visit, link);
   try {
     const double timeout_s = problem_.hover_timeout_s();

@@ -22,9 +22,11 @@ class CoChannelMedium {
   void start(int node, int channel_index);
   /// Node `node`'s upload ended (or the UAV gave up on it): the others' rates are recomputed.
   void end(int node);
+  /// Sets every upload's rate again: a node calls it once its transfer started on its opened link
+  /// (SensorNode::send), so that a rate that rises later (an interferer ended) is not capped by SimGrid.
+  void apply();
 
  private:
-  void apply();
 
   Channel channel_;
   std::vector<simgrid::s4u::Link*> links_;

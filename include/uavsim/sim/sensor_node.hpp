@@ -37,14 +37,19 @@ struct UploadReport {
   double bytes = 0.0;         ///< data in the upload
 };
 
+class CoChannelMedium;
+
 /// How the node's link changes during one upload under the random channel (model/random_channel.hpp): the
 /// node's transmitter sets its link's bandwidth to each block's rate, from the upload's start. Without a
-/// link, the link keeps the bandwidth it has (the mean channel).
+/// link, the link keeps the bandwidth it has (the mean channel); with a medium, the medium sets it.
 struct UploadLinkPlan {
   simgrid::s4u::Link* link = nullptr;  ///< the node's own link
   const ChannelDraws* draws = nullptr;  ///< the UAV's draws (not owned)
   UploadChannel channel;                ///< this upload's, drawn by the UAV when it asked
   std::uint64_t upload = 0;             ///< its number among the UAV's uploads
+  /// Interference ([radio] channels): the medium that sets this upload's rate as the others start and end
+  /// (then `link` is the node's link and `draws` null).
+  CoChannelMedium* medium = nullptr;
 };
 
 /// The bandwidth a link has, for an instant, when a transfer whose rate changes starts on it (SimGrid 3.32
