@@ -98,7 +98,7 @@ Visit SimulatedWorld::visit(const State& state, int node) {
   if (problem_.config().channel.random()) {
     link = {radio_links_.at(node), &draws_, draws_.draw(upload_, 0.0), upload_};
     ++upload_;
-    v.upload_los = link.channel.los;
+    v.upload_los = static_cast<std::int8_t>(link.channel.los);
   }
   if (co_channel_ != nullptr) {
     co_channel_->start(node, channel_index_);

@@ -78,7 +78,7 @@ class ModelWorld final : public World {
       // The upload's own channel, drawn as the simulation draws it (the world's uploads counted alike); one
       // that would outlast the hover timeout is given up there.
       const UploadChannel link = draws_.draw(upload_, 0.0);
-      v.upload_los = link.los;
+      v.upload_los = static_cast<std::int8_t>(link.los);
       v.hover_s = draws_.delivery_time_s(link, upload_++, problem_.upload_bytes_at(state, node, arrive_s),
                                          problem_.node(node).service.latency_s, problem_.hover_timeout_s());
       if (faults_ == nullptr && std::isinf(v.hover_s)) {

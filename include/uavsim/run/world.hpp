@@ -4,6 +4,7 @@
 // episode loop, the learners and the outputs are one code for both.
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -22,11 +23,12 @@ struct Visit {
   double reported_residual_j = std::numeric_limits<double>::quiet_NaN();  ///< the node's report (NaN: none)
   double uploaded_bytes = 0.0;  ///< data the node uploaded in the hover (the model world: what the service model predicts)
   ServiceFailure failure = ServiceFailure::none;  ///< why the upload failed; none: the node was served
-  int battery_swaps = 0;  ///< 1 if the UAV flew home first to swap its battery (the leg would have stranded it)
+  // The two small counts share the 4 bytes after `failure` (see the size check below).
+  std::int16_t battery_swaps = 0;  ///< 1 if the UAV flew home first to swap its battery (the leg would have stranded it)
+  std::int8_t upload_los = -1;  ///< the random channel (radio.los = random): 1 if the upload had line of sight, 0 if not; -1: the mean
   /// The shared medium (radio.range_m): the other nodes whose uploads the UAV took during the hover.
   std::vector<RangeCollection> range;
   double target_upload_s = 0.0;  ///< with `range`: from the arrival to the end of the node's own upload
-  int upload_los = -1;  ///< the random channel (radio.los = random): 1 if the upload had line of sight, 0 if not; -1: the mean
   /// Collection in flight (radio.in_flight_range_m): how long before the arrival the node's upload started,
   /// what it carried before the arrival, and, if it ended in flight, when (from the arrival, <= 0).
   double upload_lead_s = 0.0;
@@ -39,6 +41,10 @@ struct Visit {
   /// stayed for uploads in range after it.
   double target_end_s() const { return range.empty() ? hover_s : target_upload_s; }
 };
+// Every decision builds a Visit, and GCC (-O3, generic tuning) zeroes it with `rep stosq`, which on the
+// project's AMD EPYC costs some 4 ns up to 15 quadwords and 13 ns from 16 on: at 128 bytes (98dcbdf's four
+// fields) training in the model world ran 1.2 times slower (docs/radio.md, "Speed"). Keep it within 120.
+static_assert(sizeof(void*) != 8 || sizeof(Visit) <= 120, "Visit grew past 15 quadwords: see the comment above");
 
 /// What a node holds at some instant: the world's ground truth, for the metrics (the UAV knows only what
 /// the nodes report). Its data is conserved: what it held at the start and generated since is what it
