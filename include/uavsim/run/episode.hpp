@@ -20,6 +20,12 @@ class ModelWorld;
 
 /// What one step of an episode did: the world's visit and the revenue computed from what it measured.
 struct StepResult {
+  /// The step of the Visit `make_visit()` returns, built in place (it holds a vector). A constructor, not an
+  /// aggregate's braces: for those GCC zeroes the whole result first (17 quadwords, `rep stosq`, which costs
+  /// three times as much from 16 quadwords on: docs/radio.md, "Speed"), then lets the world write its Visit.
+  template <class MakeVisit>
+  explicit StepResult(MakeVisit&& make_visit) : visit(make_visit()) {}
+
   Visit visit;           ///< flight, hover, energy and whether the node was served, as the world measured them
   double revenue = 0.0;  ///< R of the step (eq. 5), from the measured time and energy
   ServiceEnd end = ServiceEnd::served;  ///< served, or failed (the upload failed or timed out)
@@ -32,7 +38,7 @@ struct StepResult {
 /// every loop and of the Python module's environments (python/), so that none computes a step of its own.
 template <class AnyWorld>
 inline StepResult take_step(const DecisionProblem& problem, AnyWorld& world, const State& state, int node, State& next) {
-  StepResult step{world.visit(state, node)};  // the visit built in place (it holds a vector)
+  StepResult step([&] { return world.visit(state, node); });
   const double elapsed_s = step.visit.elapsed_s();
   step.end = step.visit.failure == ServiceFailure::none ? ServiceEnd::served : ServiceEnd::failed;
   if (step.visit.range.empty()) {
