@@ -105,13 +105,12 @@ namespace {
 /// The tests at latency 0 (RandomChannel.WithoutLatencyBothWorldsStillAgree,
 /// Interference.AnUploadSpeedsUpWhenTheInterfererEnds) fail if it does not.
 sg4::CommPtr put_unbounded(sg4::Mailbox* mailbox, void* payload, std::uint64_t bytes, sg4::Link* link) {
-  constexpr double kCeilingBytesPerS = 1e30;
   const double bandwidth = link->get_bandwidth();
-  link->set_bandwidth(kCeilingBytesPerS);
+  link->set_bandwidth(kOpenLinkBytesPerS);
   const sg4::CommPtr comm = mailbox->put_async(payload, bytes);
   // A simcall lets other actors run at this instant: one that set the link meanwhile (the co-channel
   // medium) set what it should be now.
-  if (link->get_bandwidth() == kCeilingBytesPerS) link->set_bandwidth(bandwidth);
+  if (link->get_bandwidth() == kOpenLinkBytesPerS) link->set_bandwidth(bandwidth);
   return comm;
 }
 

@@ -50,6 +50,11 @@ struct UploadLinkPlan {
   simgrid::s4u::Link* changed_by_others = nullptr;
 };
 
+/// The bandwidth a link has, for an instant, when a transfer whose rate may rise starts on it (over a route
+/// without latency SimGrid 3.32 never lets a flow above its link's bandwidth at its start: SensorNode's
+/// put_unbounded), bytes/s: 8e30 bit/s, far above any rate the channel gives, and far below overflow.
+inline constexpr double kOpenLinkBytesPerS = 1e30;
+
 /// A sensor node's actor: its buffer and battery, and an upload each time the UAV polls it.
 class SensorNode {
  public:
