@@ -4,7 +4,8 @@
 # no data to upload the two engines train on the same numbers, so they must give the same training
 # episodes and the same evaluation (orders exactly, numbers to 1e-9), and say which engine trained. And
 # with data that the nodes sense while they wait (the model's service time follows what each node holds
-# on the UAV's arrival, the simulation's node uploads its buffer): the same again, on a shorter schedule.
+# on the UAV's arrival, the simulation's node uploads its buffer): the same again, on a shorter schedule;
+# and under the random channel, whose draws both engines share.
 # Both engines share the cost code, so their agreement alone would not catch a mistake in it: each is also
 # held to values worked out by hand from the paper's formulas on a three-node layout (below).
 # Usage: training_engine_test.sh BUILD/uavsim SOURCE_DIR
@@ -23,6 +24,7 @@ runs=(
   "dql2|$source_dir/scenarios/paper-scenario2.ini --revenue.w2=750"
   "dql3|$source_dir/scenarios/paper-scenario2.ini --revenue.w3=100"
   "sensing|$source_dir/scenarios/paper-scenario1.ini --nodes.data_bytes=20000 --nodes.generation_bps=8000 --training.episodes=2000 --training.epsilon_hold=250 --training.epsilon_zero=1600"
+  "random|$source_dir/scenarios/paper-scenario1.ini --nodes.data_bytes=200000 --radio.model=a2g --radio.bandwidth_hz=200000 --radio.los=random --radio.shadowing_db=6 --radio.fading=rician --radio.coherence_s=0.01 --training.episodes=2000 --training.epsilon_hold=250 --training.epsilon_zero=1600"
 )
 for entry in "${runs[@]}"; do
   name=${entry%%|*}
@@ -31,9 +33,14 @@ for entry in "${runs[@]}"; do
     "$uavsim" "${args[@]}" --policy=greedy,double-q --training.engine=$engine --output="$work/$name-$engine" ||
       fail "$name engine=$engine exited $?"
   done
-  /usr/bin/python3 - "$work/$name-simulation" "$work/$name-model" <<'PY' || fail "$name: the engines differ"
+  /usr/bin/python3 - "$work/$name-simulation" "$work/$name-model" "$name" <<'PY' || fail "$name: the engines differ"
 import csv, json, math, sys
-sim_dir, model_dir = sys.argv[1:3]
+sim_dir, model_dir, name = sys.argv[1:4]
+# Under the random channel (issue 25: random LoS, shadowing, Rician block fading, at the default latency 0)
+# both engines draw the same channel upload by upload, so the training episodes agree as above; the
+# evaluation does not draw alike: in the simulation it follows the training's uploads, after the model
+# engine's training none (docs/fleet.md), so only greedy's (no training) and the orders are compared.
+random_channel = name == "random"
 sim, model = (json.load(open(d + "/summary.json")) for d in (sim_dir, model_dir))
 def close(a, b):
     return math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-9)
@@ -43,6 +50,8 @@ for s, m in zip(sim["runs"], model["runs"], strict=True):
     assert s["episodes"] == m["episodes"] and s["training"]["decisions"] == m["training"]["decisions"]
     se, me = s["evaluation"], m["evaluation"]
     assert se["order"] == me["order"], (s["policy"], se["order"], me["order"])
+    if random_channel and s["episodes"] > 0:
+        continue
     for key in ("revenue", "discounted_return", "energy_j", "distance_m", "duration_s"):
         assert close(se[key], me[key]), (s["policy"], key, se[key], me[key])
     for a, b in zip(se["service_delay_s"], me["service_delay_s"], strict=True):
