@@ -137,7 +137,7 @@ TEST(Simulation, HoverLastsTheUploadExactly) {
 
 // Bit for bit, not within a tolerance: the model world measures each flight, swap and hover as a
 // difference of its clock, as the simulation measures them with SimGrid's, so the two round alike
-// (with d itself instead, 18 of 48 generated layouts differed in the last bits). Layouts drawn here,
+// (with d itself instead, 9283 of this test's comparisons failed). Layouts drawn here,
 // with data to upload, battery swaps, and training episodes that carry the clock far from 0.
 TEST(Simulation, BothWorldsAgreeBitForBitOnGeneratedLayouts) {
   std::mt19937_64 random(20261222);

@@ -21,8 +21,8 @@ class ModelWorld;
 /// What one step of an episode did: the world's visit and the revenue computed from what it measured.
 struct StepResult {
   /// The step of the Visit `make_visit()` returns, built in place (it holds a vector). A constructor, not an
-  /// aggregate's braces: for those GCC zeroes the whole result first (17 quadwords, `rep stosq`, which costs
-  /// three times as much from 16 quadwords on: docs/radio.md, "Speed"), then lets the world write its Visit.
+  /// aggregate's braces: for those GCC zeroes the whole result first (`rep stosq`, dearer from 16 quadwords
+  /// on: docs/radio.md, "Speed"), then lets the world write its Visit.
   template <class MakeVisit>
   explicit StepResult(MakeVisit&& make_visit) : visit(make_visit()) {}
   StepResult() = default;  ///< an empty step (a step kept across calls: python/bindings.cpp)

@@ -7,7 +7,8 @@
 // nothing of their batteries or buffers). With the shared medium, a visit also collects the nodes in range
 // that the decision problem's shared hover takes. With the random channel ([radio] los, shadowing_db,
 // fading), each upload draws its link as the simulation's does (model/random_channel.hpp): the n-th upload
-// of this world gets the n-th draw.
+// of this world gets the n-th draw. Its clock measures each flight, swap and hover as the simulation's
+// measures them, (t + d) - t, so that the two worlds' records are equal to the bit (elapse_s below).
 
 #include <cmath>
 #include <cstdint>
@@ -21,7 +22,7 @@
 
 namespace uavsim {
 
-/// The analytic world: each visit is DecisionProblem::leg; the clock advances by its duration.
+/// The analytic world: each visit is DecisionProblem::leg, measured on the world's clock.
 class ModelWorld final : public World {
  public:
   /// The world of `problem`, its clock at 0. Given `faults` (not empty), visits meet them (not owned).
@@ -92,13 +93,13 @@ class ModelWorld final : public World {
     v.uploaded_bytes = v.failure == ServiceFailure::none ? problem_.upload_bytes_at(state, node, upload_start_s) : 0.0;
     if (faults_ != nullptr) {
       const UploadOutcome upload = faults_->upload(node, clock_s_ - episode_start_s_, v.hover_s, problem_.hover_timeout_s());
-      lone_upload = lone_upload && upload.hover_s == v.hover_s;  // a fault that delays it: the fault's time
+      // A fault that delays or fails the upload: the hover is the fault's.
+      lone_upload = lone_upload && upload.hover_s == v.hover_s && upload.failure == ServiceFailure::none;
       v.hover_s = upload.hover_s;
       v.failure = upload.failure;
       if (v.failure != ServiceFailure::none) v.uploaded_bytes = 0.0;
     }
-    const bool delivered_as_planned = lone_upload && v.failure == ServiceFailure::none;
-    v.hover_s = delivered_as_planned ? elapse_upload_s(problem_.node(node).service, v.uploaded_bytes) : elapse_s(v.hover_s);
+    v.hover_s = lone_upload ? elapse_upload_s(problem_.node(node).service, v.uploaded_bytes) : elapse_s(v.hover_s);
     v.energy_j = problem_.energy_j(v.flight_s, v.hover_s);
     battery_.spend(problem_.energy_j(leg_flight_s, v.hover_s));
     return v;

@@ -41,9 +41,8 @@ struct Visit {
   /// stayed for uploads in range after it.
   double target_end_s() const { return range.empty() ? hover_s : target_upload_s; }
 };
-// Every decision builds a Visit, and GCC (-O3, generic tuning) zeroes it with `rep stosq`, which on the
-// project's AMD EPYC costs some 4 ns up to 15 quadwords and 13 ns from 16 on: at 128 bytes (98dcbdf's four
-// fields) training in the model world ran 1.2 times slower (docs/radio.md, "Speed"). Keep it within 120.
+// Every decision builds a Visit, and GCC zeroes it with `rep stosq`, which costs markedly more from 16
+// quadwords on on the machines measured (docs/radio.md, "Speed", has the timings): keep it within 120 bytes.
 static_assert(sizeof(void*) != 8 || sizeof(Visit) <= 120, "Visit grew past 15 quadwords: see the comment above");
 
 /// What a node holds at some instant: the world's ground truth, for the metrics (the UAV knows only what
