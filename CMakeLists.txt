@@ -107,7 +107,8 @@ target_compile_definitions(uavsim_model PRIVATE UAVSIM_SOURCE_MODELS_DIR="${PROJ
 # (src/cli/command_line.cpp) are here too, not in uavsim_cli: scenario_reader.hpp declares them for library
 # users, and the sweep's check of its runs (uavsim_study) and the fuzz build (no uavsim_cli) call them.
 add_library(uavsim_io SHARED src/scenario/values.cpp src/scenario/settings_schema.cpp src/scenario/scenario_reader.cpp
-  src/cli/command_line.cpp src/output/outputs.cpp src/output/atomic_file.cpp src/persistence/policy_file.cpp)
+  src/cli/command_line.cpp src/output/outputs.cpp src/output/training_outputs.cpp src/output/atomic_file.cpp
+  src/persistence/policy_file.cpp)
 target_include_directories(uavsim_io PRIVATE ${UAVSIM_GENERATED} ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(uavsim_io PUBLIC uavsim_model PRIVATE Boost::program_options nlohmann_json::nlohmann_json uavsim_warnings)
 
@@ -119,8 +120,9 @@ endif()
 
 # The SimGrid layer: platform, sensor-node actors, the UAV's simulated world.
 add_library(uavsim_sim SHARED src/sim/platform.cpp src/sim/sensor_node.cpp src/sim/fault_injector.cpp
-  src/sim/simulated_world.cpp src/sim/uav.cpp src/sim/fleet.cpp src/sim/simulation.cpp src/sim/co_channel_medium.cpp)
-target_link_libraries(uavsim_sim PUBLIC uavsim_model PkgConfig::SimGrid PRIVATE uavsim_warnings)
+  src/sim/simulated_world.cpp src/sim/uav.cpp src/sim/fleet.cpp src/sim/simulation.cpp src/sim/co_channel_medium.cpp
+  src/sim/command_run.cpp)
+target_link_libraries(uavsim_sim PUBLIC uavsim_io PkgConfig::SimGrid PRIVATE uavsim_warnings)
 target_precompile_headers(uavsim_sim PRIVATE <simgrid/s4u.hpp>)
 
 # Studies: sweeps over settings and seeds (GNU parallel, Slurm), the gathering of their results with

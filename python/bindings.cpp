@@ -35,6 +35,7 @@
 #include "uavsim/run/episode.hpp"
 #include "uavsim/run/model_world.hpp"
 #include "uavsim/scenario/scenario_reader.hpp"
+#include "uavsim/sim/command_run.hpp"
 #include "uavsim/sim/simulation.hpp"
 #include "uavsim/version.hpp"
 
@@ -701,24 +702,15 @@ py::dict run_simulation(const std::vector<std::string>& args, const py::list& po
     if (options.help || options.version || options.list_policies) {
       throw InputError("run(): --help, --version and --policy=help are the command's, not a run's");
     }
-    Simulation simulation(invocation.scenario, options.simgrid_args);
-    std::optional<PolicyLoad> policy_in;
-    if (!options.policy_in.empty()) {
-      policy_in = load_policies(options.policy_in, invocation.scenario, simulation.policy_runs(),
-                                options.policy_in_transfer ? PolicyLoadCheck::transfer : PolicyLoadCheck::strict);
-    }
-    const Recorder* recorder = nullptr;
+    CommandRun run(invocation);
     {
       py::gil_scoped_release release;  // Python policies take it back for each call
-      recorder = &simulation.run();
+      run.run();
     }
     py::dict result;
-    result["summary"] = summary_json(invocation.scenario, *recorder, policy_in ? &*policy_in : nullptr);
-    result["table"] = comparison_table(invocation.scenario, *recorder);
-    if (!options.output_dir.empty()) {
-      write_outputs(options.output_dir, invocation.scenario, *recorder, policy_in ? &*policy_in : nullptr);
-    }
-    if (!options.policy_out.empty()) save_policies(options.policy_out, invocation.scenario, simulation.policy_runs());
+    result["summary"] = summary_json(invocation.scenario, run.recorder(), run.policy_in());
+    result["table"] = comparison_table(invocation.scenario, run.recorder());
+    run.write_outputs();
     return result;
   } catch (const SettingError& e) {
     throw InputError(invocation.sources.describe(e));

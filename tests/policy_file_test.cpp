@@ -78,17 +78,14 @@ TEST(PolicyFile, RoundTripGivesIdenticalDecisions) {
     EXPECT_EQ(decisions_on_every_state(loaded.runs[r], loaded.problem),
               decisions_on_every_state(original.runs[r], original.problem))
         << original.runs[r].record->policy;
-    for (const auto& [name, table] : original.runs[r].policy->learned_tables()) {
-      const auto other = loaded.runs[r].policy->learned_tables();
-      const QTable* copy = nullptr;
-      for (const auto& [other_name, other_table] : other) {
-        if (other_name == name) copy = other_table;
-      }
-      ASSERT_NE(copy, nullptr);
-      table->for_each_row([&](std::uint64_t key, const double* values) {
-        const double* restored = copy->find(key);
-        for (int a = 0; a < table->width(); ++a) EXPECT_EQ(restored ? restored[a] : 0.0, values[a]);
-      });
+    // Every learned row restored, and no other (rows not listed are zeros).
+    const std::vector<LearnedTable> saved = original.runs[r].policy->learned();
+    const std::vector<LearnedTable> restored = loaded.runs[r].policy->learned();
+    ASSERT_EQ(restored.size(), saved.size());
+    for (std::size_t t = 0; t < saved.size(); ++t) {
+      EXPECT_EQ(restored[t].name, saved[t].name);
+      EXPECT_FALSE(saved[t].rows.empty());
+      EXPECT_EQ(restored[t].rows, saved[t].rows);
     }
   }
   // Saving what was loaded gives the same file.
@@ -166,12 +163,9 @@ std::string load_error(const std::string& path, Trained& t, PolicyLoadCheck chec
 std::map<std::string, std::map<std::uint64_t, std::vector<double>>> all_rows(std::vector<PolicyRun>& runs) {
   std::map<std::string, std::map<std::uint64_t, std::vector<double>>> rows;
   for (PolicyRun& run : runs) {
-    for (const auto& [name, table] : run.policy->learned_tables()) {
-      auto& out = rows[run.record->policy + "/" + name];
-      table->for_each_row([&](std::uint64_t key, const double* values) {
-        std::vector<double> row(values, values + table->width());
-        if (std::any_of(row.begin(), row.end(), [](double v) { return v != 0.0; })) out[key] = row;
-      });
+    for (const LearnedTable& table : run.policy->learned()) {
+      auto& out = rows[run.record->policy + "/" + table.name];
+      for (const auto& [key, values] : table.rows) out[key] = values;
     }
   }
   return rows;

@@ -1,8 +1,5 @@
 #include "commands.hpp"
 
-#include <unistd.h>
-
-#include <cerrno>
 #include <cstdlib>
 #include <cstring>
 
@@ -22,40 +19,6 @@ std::optional<int> run_subcommand(int argc, char** argv) {
   if (std::strcmp(argv[1], "train") == 0) return train_command(rest);
   if (std::strcmp(argv[1], "view") == 0) return view_command(rest);
   return std::nullopt;
-}
-
-namespace {
-
-/// Whether an entry can be created in the existing directory `dir`: one is made and removed at once (access()
-/// would let root through on /proc, where nothing can be created); its error otherwise.
-std::string creation_error(const std::filesystem::path& dir) {
-  std::string probe = (dir / ".uavsim-probe-XXXXXX").string();
-  if (::mkdtemp(probe.data()) == nullptr) return std::strerror(errno);
-  ::rmdir(probe.c_str());
-  return "";
-}
-
-}  // namespace
-
-void check_output_dir(const std::filesystem::path& dir, const std::string& option,
-                      const std::vector<std::string>& files) {
-  std::filesystem::path existing = std::filesystem::absolute(dir).lexically_normal();
-  std::error_code ec;
-  while (!std::filesystem::exists(existing, ec) && existing.has_relative_path()) existing = existing.parent_path();
-  if (!std::filesystem::is_directory(existing, ec)) {
-    throw InputError(option + ": " + existing.string() + " is not a writable directory");  // as python/uavsim says
-  }
-  if (const std::string error = creation_error(existing); !error.empty()) {
-    throw InputError(option + ": " + existing.string() + " is not a writable directory (" + error + ")");
-  }
-  for (const std::string& file : files) check_replaceable_file(dir / file, option);
-}
-
-void check_output_file(const std::filesystem::path& path, const std::string& option) {
-  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  std::error_code ec;
-  if (!std::filesystem::exists(dir, ec)) throw InputError(option + ": the directory " + dir.string() + " does not exist");
-  check_output_dir(dir, option, {path.filename().string()});
 }
 
 SubcommandLine parse_subcommand_line(const std::vector<std::string>& args, const po::options_description& options,

@@ -9,21 +9,12 @@
 #include <string>
 #include <vector>
 
+#include "uavsim/output/atomic_file.hpp"  // check_output_dir, check_output_file
+
 namespace uavsim {
 
 /// If argv[1] names a subcommand, runs it with the rest of the arguments and returns its exit status.
 std::optional<int> run_subcommand(int argc, char** argv);
-
-/// Fails early (InputError naming `option`), before long work, if nothing could be written into `dir` (which
-/// may not exist yet) at the end: `dir` or its nearest existing ancestor is not a directory in which a file
-/// or a directory can be created (tried, and removed at once), or one of `files` (names under `dir`, such as
-/// "summary.json" or "checkpoints/best.json") exists and is not a regular file (check_replaceable_file).
-void check_output_dir(const std::filesystem::path& dir, const std::string& option,
-                      const std::vector<std::string>& files = {});
-
-/// The same for an output file `path`: its directory must exist (it is not created) and take new files,
-/// and `path`, if it exists, must be a regular file.
-void check_output_file(const std::filesystem::path& path, const std::string& option);
 
 /// A subcommand's own options, and the --key=value arguments it does not know (scenario keys, --cfg=...),
 /// which it passes on. InputError on a malformed command line.

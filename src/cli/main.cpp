@@ -11,11 +11,10 @@
 #include "uavsim/common/errors.hpp"
 #include "uavsim/common/text.hpp"
 #include "uavsim/output/outputs.hpp"
-#include "uavsim/persistence/policy_file.hpp"
 #include "uavsim/policy/plugin.hpp"
 #include "uavsim/run/monitor_chain.hpp"
 #include "uavsim/scenario/scenario_reader.hpp"
-#include "uavsim/sim/simulation.hpp"
+#include "uavsim/sim/command_run.hpp"
 #include "uavsim/version.hpp"
 #include "plugins.hpp"
 #include "replay_page.hpp"
@@ -71,45 +70,25 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (view && options.output_dir.empty()) throw uavsim::InputError("command line: --view needs --output=DIR");
-    if (!options.output_dir.empty()) {
-      uavsim::check_output_dir(options.output_dir, "--output=" + options.output_dir,
-                               uavsim::output_file_names(invocation.scenario));
-    }
-    if (!options.policy_out.empty()) uavsim::check_output_file(options.policy_out, "--policy-out=" + options.policy_out);
-
+    uavsim::CommandRun run(invocation);
     if (!options.quiet) note_data_over_buffer(invocation.scenario);
-    uavsim::Simulation simulation(invocation.scenario, options.simgrid_args);
-    std::optional<uavsim::PolicyLoad> policy_in;
-    if (!options.policy_in.empty()) {
-      policy_in = uavsim::load_policies(options.policy_in, invocation.scenario, simulation.policy_runs(),
-                                        options.policy_in_transfer ? uavsim::PolicyLoadCheck::transfer
-                                                                   : uavsim::PolicyLoadCheck::strict);
-      // A transfer is the user's choice, but a table on stdout would not show it: say what differs.
-      if (!options.quiet && (!policy_in->settings_recorded || !policy_in->differences.empty())) {
-        std::string what = policy_in->settings_recorded ? "saved under other settings: " : "format version 1 records no settings";
-        for (std::size_t i = 0; i < policy_in->differences.size(); ++i) {
-          what += (i == 0 ? "" : ", ") + policy_in->differences[i].key;
-        }
-        std::cerr << "uavsim: --policy-in=" << options.policy_in << " loaded as a transfer (" << what << ")\n";
+    // A transfer is the user's choice, but a table on stdout would not show it: say what differs.
+    const uavsim::PolicyLoad* policy_in = run.policy_in();
+    if (policy_in != nullptr && !options.quiet && (!policy_in->settings_recorded || !policy_in->differences.empty())) {
+      std::string what = policy_in->settings_recorded ? "saved under other settings: " : "format version 1 records no settings";
+      for (std::size_t i = 0; i < policy_in->differences.size(); ++i) {
+        what += (i == 0 ? "" : ", ") + policy_in->differences[i].key;
       }
+      std::cerr << "uavsim: --policy-in=" << options.policy_in << " loaded as a transfer (" << what << ")\n";
     }
     uavsim::MonitorChain monitors;
     uavsim::TrainingProgress progress(std::cerr);
     if (uavsim::progress_wanted(options.quiet)) monitors.add(progress);
     uavsim::InterruptMonitor interrupt;  // after the engine, whose own SIGINT handler would exit at once
     monitors.add(interrupt);
-    const uavsim::Recorder recorder = simulation.run(&monitors);
-    // The outputs and the policy file are one set: a full disk leaves none of them.
-    std::vector<uavsim::OutputFile> files;
-    if (options.output_dir.empty()) {
-      std::cout << uavsim::comparison_table(invocation.scenario, recorder);
-    } else {
-      files = uavsim::output_files(options.output_dir, invocation.scenario, recorder, policy_in ? &*policy_in : nullptr);
-    }
-    if (!options.policy_out.empty()) {
-      files.push_back({options.policy_out, uavsim::policy_file_text(invocation.scenario, simulation.policy_runs())});
-    }
-    uavsim::write_files_atomically(files);
+    const uavsim::Recorder& recorder = run.run(&monitors);  // not a copy: a long training's records are large
+    if (options.output_dir.empty()) std::cout << uavsim::comparison_table(invocation.scenario, recorder);
+    run.write_outputs();
     // The replay page reads the outputs just written (uavsim view).
     if (view && !options.output_dir.empty()) {
       uavsim::write_replay_page(options.output_dir, std::filesystem::path(options.output_dir) / "replay.html");

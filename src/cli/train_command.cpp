@@ -14,7 +14,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "commands.hpp"
@@ -25,6 +24,7 @@
 #include "uavsim/common/errors.hpp"
 #include "uavsim/common/text.hpp"
 #include "uavsim/output/atomic_file.hpp"
+#include "uavsim/output/training_outputs.hpp"
 #include "uavsim/policy/ddqn/ddqn_policy.hpp"
 #include "uavsim/policy/ddqn/trainer.hpp"
 #include "uavsim/run/monitor_chain.hpp"
@@ -176,10 +176,118 @@ class WrittenDuringTraining {
   bool kept_ = false;
 };
 
-std::string csv_number(double v) { return std::isnan(v) ? "nan" : shortest_text(v); }
-/// A field of training.csv: empty where there is no value (NaN: no update yet, so no loss; no episode of the
-/// network's own, so no mean return), as a CSV reader takes a missing value.
-std::string curve_field(double v) { return std::isnan(v) ? std::string() : shortest_text(v); }
+/// --model-out and --output, checked before training, which may take hours: the model's directory must
+/// exist (it is not created), and --output must be able to take every file of the set.
+void check_train_outputs(const std::string& model_out, const std::string& output) {
+  if (model_out.empty()) throw InputError("--model-out needs a file name");
+  check_output_file(model_out, "--model-out=" + model_out);
+  if (output.empty()) return;
+  check_output_dir(output, "--output=" + output,
+                   {"training.csv", "validation.csv", "summary.json", "checkpoints/best.json", "checkpoints/last.json"});
+  if (fs::exists(fs::path(output) / "checkpoints") && !fs::is_directory(fs::path(output) / "checkpoints")) {
+    throw InputError("--output=" + output + ": " + (fs::path(output) / "checkpoints").string() +
+                     " exists and is not a directory");
+  }
+}
+
+/// The base scenario (the positional file, or the embedded paper scenario 1) with the command line's
+/// scenario keys.
+Scenario read_base_scenario(const SubcommandLine& line, SettingSources& sources) {
+  std::vector<std::string> overrides;
+  for (const std::string& arg : line.pass_through) overrides.push_back(arg.substr(2));
+  if (line.options.count("scenario")) {
+    const std::string path = line.options["scenario"].as<std::string>();
+    std::ifstream file(path);
+    if (!file) throw InputError(path + ": cannot read scenario file");
+    return read_scenario(file, path, overrides, &sources);
+  }
+  std::istringstream text(default_scenario_text());
+  return read_scenario(text, "the embedded paper scenario 1", overrides, &sources);
+}
+
+/// --placement: mixed (default), cells or uniform.
+Placement placement_option(const po::variables_map& vm) {
+  const std::string placement = vm.count("placement") ? vm["placement"].as<std::string>() : "mixed";
+  if (placement == "mixed") return Placement::mixed;
+  if (placement == "cells") return Placement::cells;
+  if (placement == "uniform") return Placement::uniform;
+  throw InputError("--placement=" + placement + ": must be mixed, cells or uniform");
+}
+
+/// The layouts' generator, from the layout options (--cells, --cell-size-m, --priorities, --data-bytes,
+/// --same-priority-share): a layout of n nodes from a seed, on the cells or anywhere, over `base`. The
+/// rounds mode's options are noted in the plan's training notes when given (their defaults, a share of 0
+/// and the scenario's data, are not, so that the models trained before them read the same).
+void set_layouts(const po::variables_map& vm, const Scenario& base, DdqnTrainingPlan& plan) {
+  GeneratorSpec spec;
+  const std::string cells = vm.count("cells") ? vm["cells"].as<std::string>() : "auto";
+  const int fixed_cells = cells == "auto" ? 0 : number<int>("cells", cells);
+  if (vm.count("cell-size-m")) spec.cell_size_m = number<double>("cell-size-m", vm["cell-size-m"].as<std::string>());
+  for (const char* option : {"same-priority-share", "data-bytes"}) {
+    std::string key = option;
+    std::replace(key.begin(), key.end(), '-', '_');  // the model file's keys are snake_case
+    if (vm.count(option)) plan.training_notes[key] = vm[option].as<std::string>();
+  }
+  if (vm.count("priorities")) set_priorities(spec, vm["priorities"].as<std::string>());
+  if (vm.count("data-bytes")) set_data_bytes(spec, vm["data-bytes"].as<std::string>());
+  if (vm.count("same-priority-share")) {
+    spec.same_priority_share = number<double>("same-priority-share", vm["same-priority-share"].as<std::string>());
+  }
+  plan.layout = [base, spec, fixed_cells](int nodes, std::uint64_t seed, bool on_cells) {
+    GeneratorSpec s = spec;
+    s.nodes = nodes;
+    s.cells_x = s.cells_y = fixed_cells > 0 ? fixed_cells : cells_per_side_for(nodes);
+    s.placement = on_cells ? Placement::cells : Placement::uniform;
+    s.seed = seed;
+    Scenario scenario = base;
+    scenario.nodes = generate_nodes(s);
+    // Each layout's episode gets a world of its own: under the random channel its draws come from the
+    // layout's seed, so that episodes do not all meet the same channel (the mean channel draws nothing).
+    scenario.seed = seed;
+    return problem_config(scenario);
+  };
+  // Every layout is checked once before training: the generator's and the decision problem's errors.
+  for (int n : {plan.min_nodes, plan.max_nodes}) {
+    const DecisionProblem check(plan.layout(n, 1, true));
+    (void)check;
+  }
+}
+
+/// What uavsim train trains: the base scenario's [ddqn] keys and gamma, then its own flags.
+DdqnTrainingPlan training_plan(const po::variables_map& vm, const Scenario& base, const SettingSources& sources) {
+  refuse_untrainable(base);
+  DdqnTrainingPlan plan;
+  set_ddqn_plan(base.policy_options.at("ddqn"), base.training.learning.gamma, plan);
+  std::tie(plan.min_nodes, plan.max_nodes) = range("nodes", vm["nodes"].as<std::string>());
+  if (plan.min_nodes < 2 || plan.max_nodes < plan.min_nodes) {
+    throw InputError("--nodes=" + vm["nodes"].as<std::string>() + ": must be MIN-MAX with 2 <= MIN <= MAX");
+  }
+  if (vm.count("init-model")) start_from_model(vm["init-model"].as<std::string>(), sources, plan);
+  if (vm.count("seed")) plan.seed = number<std::uint64_t>("seed", vm["seed"].as<std::string>());
+  if (vm.count("time-limit-s")) {
+    plan.time_limit_s = number<double>("time-limit-s", vm["time-limit-s"].as<std::string>());
+    if (!(plan.time_limit_s > 0.0)) throw InputError("--time-limit-s=" + vm["time-limit-s"].as<std::string>() + ": must be > 0");
+  }
+  plan.placement = placement_option(vm);
+  set_layouts(vm, base, plan);
+  return plan;
+}
+
+/// The trained model on each validation layout, beside the trainer's references (validation.csv).
+std::vector<DdqnValidationRow> validation_rows(const DdqnTrainer& trainer, const DdqnModel& model, double gamma) {
+  const DdqnValidation& v = trainer.validation();
+  nn::SetQNetwork<float> network(model.network);
+  network.set_parameters(model.parameters);
+  std::vector<DdqnValidationRow> rows;
+  for (std::size_t i = 0; i < v.layouts.size(); ++i) {
+    const DecisionProblem& problem = v.layouts[i]->problem;
+    Rng unused(0);
+    DdqnPolicy policy(problem, std::make_unique<nn::SetQNetwork<float>>(network), unused, gamma);
+    rows.push_back({problem.node_count(), v.reference_return[i], v.greedy_return[i],
+                    greedy_episode_return(policy, problem, gamma)});
+  }
+  return rows;
+}
 
 }  // namespace
 
@@ -199,90 +307,10 @@ int train_command(const std::vector<std::string>& args) {
     if (!vm.count("nodes")) throw InputError("--nodes=MIN-MAX is required");
     if (!vm.count("model-out")) throw InputError("--model-out=FILE is required");
     const std::string model_out = vm["model-out"].as<std::string>();
-    if (model_out.empty()) throw InputError("--model-out needs a file name");
-    // Checked before training, which may take hours: the model's directory must exist (it is not created).
-    check_output_file(model_out, "--model-out=" + model_out);
     const std::string output = vm.count("output") ? vm["output"].as<std::string>() : std::string();
-    if (!output.empty()) {
-      check_output_dir(output, "--output=" + output,
-                       {"training.csv", "validation.csv", "summary.json", "checkpoints/best.json", "checkpoints/last.json"});
-      if (fs::exists(fs::path(output) / "checkpoints") && !fs::is_directory(fs::path(output) / "checkpoints")) {
-        throw InputError("--output=" + output + ": " + (fs::path(output) / "checkpoints").string() +
-                         " exists and is not a directory");
-      }
-    }
-
-    // The base scenario, with the command line's scenario keys.
-    std::vector<std::string> overrides;
-    for (const std::string& arg : line.pass_through) overrides.push_back(arg.substr(2));
-    Scenario base;
-    if (vm.count("scenario")) {
-      const std::string path = vm["scenario"].as<std::string>();
-      std::ifstream file(path);
-      if (!file) throw InputError(path + ": cannot read scenario file");
-      base = read_scenario(file, path, overrides, &sources);
-    } else {
-      std::istringstream text(default_scenario_text());
-      base = read_scenario(text, "the embedded paper scenario 1", overrides, &sources);
-    }
-
-    refuse_untrainable(base);
-    DdqnTrainingPlan plan;
-    set_ddqn_plan(base.policy_options.at("ddqn"), base.training.learning.gamma, plan);
-    std::tie(plan.min_nodes, plan.max_nodes) = range("nodes", vm["nodes"].as<std::string>());
-    if (plan.min_nodes < 2 || plan.max_nodes < plan.min_nodes) {
-      throw InputError("--nodes=" + vm["nodes"].as<std::string>() + ": must be MIN-MAX with 2 <= MIN <= MAX");
-    }
-    if (vm.count("init-model")) start_from_model(vm["init-model"].as<std::string>(), sources, plan);
-    if (vm.count("seed")) plan.seed = number<std::uint64_t>("seed", vm["seed"].as<std::string>());
-    if (vm.count("time-limit-s")) {
-      plan.time_limit_s = number<double>("time-limit-s", vm["time-limit-s"].as<std::string>());
-      if (!(plan.time_limit_s > 0.0)) throw InputError("--time-limit-s=" + vm["time-limit-s"].as<std::string>() + ": must be > 0");
-    }
-    const std::string placement = vm.count("placement") ? vm["placement"].as<std::string>() : "mixed";
-    if (placement == "mixed") {
-      plan.placement = Placement::mixed;
-    } else if (placement == "cells") {
-      plan.placement = Placement::cells;
-    } else if (placement == "uniform") {
-      plan.placement = Placement::uniform;
-    } else {
-      throw InputError("--placement=" + placement + ": must be mixed, cells or uniform");
-    }
-    GeneratorSpec spec;
-    const std::string cells = vm.count("cells") ? vm["cells"].as<std::string>() : "auto";
-    const int fixed_cells = cells == "auto" ? 0 : number<int>("cells", cells);
-    if (vm.count("cell-size-m")) spec.cell_size_m = number<double>("cell-size-m", vm["cell-size-m"].as<std::string>());
-    // The layouts' options of the rounds mode are reported in the model file when given (their defaults, a
-    // share of 0 and the scenario's data, are not, so that the models trained before them read the same).
-    for (const char* option : {"same-priority-share", "data-bytes"}) {
-      std::string key = option;
-      std::replace(key.begin(), key.end(), '-', '_');  // the model file's keys are snake_case
-      if (vm.count(option)) plan.training_notes[key] = vm[option].as<std::string>();
-    }
-    if (vm.count("priorities")) set_priorities(spec, vm["priorities"].as<std::string>());
-    if (vm.count("data-bytes")) set_data_bytes(spec, vm["data-bytes"].as<std::string>());
-    if (vm.count("same-priority-share")) {
-      spec.same_priority_share = number<double>("same-priority-share", vm["same-priority-share"].as<std::string>());
-    }
-    plan.layout = [base, spec, fixed_cells](int nodes, std::uint64_t seed, bool on_cells) {
-      GeneratorSpec s = spec;
-      s.nodes = nodes;
-      s.cells_x = s.cells_y = fixed_cells > 0 ? fixed_cells : cells_per_side_for(nodes);
-      s.placement = on_cells ? Placement::cells : Placement::uniform;
-      s.seed = seed;
-      Scenario scenario = base;
-      scenario.nodes = generate_nodes(s);
-      // Each layout's episode gets a world of its own: under the random channel its draws come from the
-      // layout's seed, so that episodes do not all meet the same channel (the mean channel draws nothing).
-      scenario.seed = seed;
-      return problem_config(scenario);
-    };
-    // Every layout is checked once before training: the generator's and the decision problem's errors.
-    for (int n : {plan.min_nodes, plan.max_nodes}) {
-      const DecisionProblem check(plan.layout(n, 1, true));
-      (void)check;
-    }
+    check_train_outputs(model_out, output);
+    const Scenario base = read_base_scenario(line, sources);
+    const DdqnTrainingPlan plan = training_plan(vm, base, sources);
 
     DdqnTrainer trainer(plan);
     MonitorChain monitors;
@@ -291,18 +319,14 @@ int train_command(const std::vector<std::string>& args) {
     InterruptMonitor interrupt;
     monitors.add(interrupt);
 
-    std::string curve =
-        "step,episodes,updates,epsilon,learning_rate,loss,margin_loss,mean_return,validation_gap,wall_s\n";
+    std::string curve = ddqn_curve_header();
     const fs::path dir(output);
     WrittenDuringTraining written;  // removed again unless the training and its last files succeed
     if (!output.empty()) written.create_directories(dir / "checkpoints");
     const DdqnModel model = trainer.train(
         &monitors,
         [&](const DdqnTrainingRow& r) {
-          curve += std::to_string(r.step) + "," + std::to_string(r.episodes) + "," + std::to_string(r.updates) + "," +
-                   curve_field(r.epsilon) + "," + curve_field(r.learning_rate) + "," + curve_field(r.loss) + "," +
-                   curve_field(r.margin_loss) + "," + curve_field(r.mean_return) + "," +
-                   curve_field(r.validation_gap) + "," + curve_field(r.wall_s) + "\n";
+          curve += ddqn_curve_line(r);
           if (!output.empty()) written.write(dir / "training.csv", curve);
         },
         [&](long step, const DdqnModel& best, const DdqnModel& last) {
@@ -318,31 +342,10 @@ int train_command(const std::vector<std::string>& args) {
 
     // The model and the files that summarize the training are one set, written after everything else.
     std::vector<OutputFile> files = {{model_out, ddqn_model_text(model)}};
-
     if (!output.empty()) {
-      const DdqnValidation& v = trainer.validation();
-      nn::SetQNetwork<float> network(model.network);
-      network.set_parameters(model.parameters);
-      std::string validation = "layout,nodes,reference_return,greedy_return,ddqn_return,greedy_gap,ddqn_gap\n";
-      for (std::size_t i = 0; i < v.layouts.size(); ++i) {
-        const DecisionProblem& problem = v.layouts[i]->problem;
-        Rng unused(0);
-        DdqnPolicy policy(problem, std::make_unique<nn::SetQNetwork<float>>(network), unused, plan.learning.gamma);
-        const double ddqn_return = greedy_episode_return(policy, problem, plan.learning.gamma);
-        const double reference = v.reference_return[i];
-        validation += std::to_string(i + 1) + "," + std::to_string(problem.node_count()) + "," + csv_number(reference) +
-                      "," + csv_number(v.greedy_return[i]) + "," + csv_number(ddqn_return) + "," +
-                      csv_number((reference - v.greedy_return[i]) / std::abs(reference)) + "," +
-                      csv_number((reference - ddqn_return) / std::abs(reference)) + "\n";
-      }
-      files.push_back({dir / "validation.csv", validation});
-      const nlohmann::json summary = {{"model", model_out},
-                                      {"parameters", model.parameters.size()},
-                                      {"interrupted", InterruptMonitor::exit_status() != 0},
-                                      {"stopped_early", trainer.stopped_early()},
-                                      {"settings", model.settings},
-                                      {"training", model.training}};
-      files.push_back({dir / "summary.json", summary.dump(2) + "\n"});
+      files.push_back({dir / "validation.csv", ddqn_validation_csv(validation_rows(trainer, model, plan.learning.gamma))});
+      files.push_back({dir / "summary.json", ddqn_training_summary(model_out, model, InterruptMonitor::exit_status() != 0,
+                                                                   trainer.stopped_early())});
     }
     write_files_atomically(files);
     written.keep();

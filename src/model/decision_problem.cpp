@@ -28,6 +28,7 @@ DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
     throw SettingError("uav.hover_timeout_s", shortest_text(config_.hover_timeout_s), "must be > 0");
   }
   fixed_hover_s_.resize(n);
+  fixed_upload_bytes_.resize(n);
   for (int i = 0; i < n; ++i) {
     const NodeSite& site = config_.nodes[i];
     const NodeService& service = site.service;
@@ -35,7 +36,8 @@ DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
       throw InputError("node-" + std::to_string(i + 1) + " has priority " + std::to_string(site.priority) +
                        ": it must be 1..4");
     }
-    fixed_hover_s_[i] = service.upload_time_s(NodeService::upload_bytes(service.bytes_at(service.initial_bytes, 0.0)));
+    fixed_upload_bytes_[i] = NodeService::upload_bytes(service.bytes_at(service.initial_bytes, 0.0));
+    fixed_hover_s_[i] = service.upload_time_s(fixed_upload_bytes_[i]);
     const double longest_s = service.longest_upload_s();
     if (!(fixed_hover_s_[i] >= 0.0) || !(longest_s >= 0.0) || !std::isfinite(longest_s)) {
       throw SettingError("nodes.data_bytes", "node-" + std::to_string(i + 1),
@@ -109,6 +111,7 @@ DecisionProblem::DecisionProblem(const DecisionProblem& same_nodes, Position sta
       tables_(same_nodes.tables_),
       node_distances_m_(same_nodes.node_distances_m_),
       fixed_hover_s_(same_nodes.fixed_hover_s_),
+      fixed_upload_bytes_(same_nodes.fixed_upload_bytes_),
       time_dependent_(same_nodes.time_dependent_) {
   config_.start_m = start_m;
   // The nodes, the speed and the powers are same_nodes's, checked there; what depends on the start is not.

@@ -395,77 +395,99 @@ void SetQNetwork<Scalar>::forward_chosen(const SetBatch<Scalar>& batch, int firs
           q.data());
 }
 
-template <typename Scalar>
-void SetQNetwork<Scalar>::forward(const Scalar* items, const int* offsets, const Scalar* globals, int first,
-                                  int last, const int* chosen, SetQTape<Scalar>& tape, Scalar* q) const {
-  if (!tape.impl_) tape.impl_ = std::make_unique<typename SetQTape<Scalar>::Impl>();
-  auto& t = *tape.impl_;
-  const int f = config_.item_features, g = config_.global_features, h = config_.encoder_width;
-  const int c = config_.context_width, s = config_.scorer_width, p = 2 * h + g;
-  const bool attention = config_.architecture == Architecture::attention;
-  const int sets = last - first;
-  const int item0 = offsets[first];
-  const int n = offsets[last] - item0;
-  t.items = items + static_cast<std::ptrdiff_t>(item0) * f;
-  t.sets = sets;
-  t.item_count = n;
-  t.chosen_mode = chosen != nullptr;
-  t.offsets.resize(static_cast<std::size_t>(sets) + 1);
-  for (int b = 0; b <= sets; ++b) t.offsets[static_cast<std::size_t>(b)] = offsets[first + b] - item0;
-  const Offsets o = offsets_of(blocks_, attention);
-  const Scalar* w = parameters_.data();
-  auto weight = [w](std::size_t offset, int rows, int cols, int stride) {
-    return Weight<Scalar>(w + offset, rows, cols, Eigen::OuterStride<>(stride));
-  };
-  auto bias = [w](std::size_t offset, int rows) { return CVec<Scalar>(w + offset, rows); };
+// ---- the passes, stage by stage ---------------------------------------------------------------------
 
-  // Encoder.
-  const CMat<Scalar> x(t.items, f, n);
+namespace {
+
+// One network's sizes and parameters, as the stages of its passes read them.
+template <typename Scalar>
+struct Layers {
+  int f, g, h, c, s, p;  // item features, globals, encoder, context and scorer widths; p = 2h + g, pooled
+  bool attention;
+  Offsets o;
+  const Scalar* w;
+  Weight<Scalar> weight(std::size_t offset, int rows, int cols, int stride) const {
+    return Weight<Scalar>(w + offset, rows, cols, Eigen::OuterStride<>(stride));
+  }
+  CVec<Scalar> bias(std::size_t offset, int rows) const { return CVec<Scalar>(w + offset, rows); }
+};
+
+template <typename Scalar>
+Layers<Scalar> layers_of(const SetQConfig& config, const std::vector<ParameterBlock>& blocks, const Scalar* w) {
+  const bool attention = config.architecture == Architecture::attention;
+  return {config.item_features, config.global_features,  config.encoder_width,
+          config.context_width, config.scorer_width,      2 * config.encoder_width + config.global_features,
+          attention,            offsets_of(blocks, attention), w};
+}
+
+// Where a pass writes its gradient: the caller's flat vector, block by block.
+template <typename Scalar>
+struct Gradient {
+  Scalar* g;
+  Grad<Scalar> operator()(std::size_t offset, int rows, int cols, int stride) const {
+    return Grad<Scalar>(g + offset, rows, cols, Eigen::OuterStride<>(stride));
+  }
+};
+
+// The stages below take the tape's Impl as `Tape` (SetQTape's private part, named by the friend network).
+
+// Encoder: a1 = ReLU(W1 x + b1), e = ReLU(W2 a1 + b2), over every item of the range. Each layer's output
+// starts as its bias and the GEMM adds into it: Eigen would otherwise zero the output first, then the bias
+// would take another pass.
+template <typename Scalar, typename Tape>
+void encode(const Layers<Scalar>& L, Tape& t) {
+  const int h = L.h, n = t.item_count;
+  const CMat<Scalar> x(t.items, L.f, n);
   Mat<Scalar> a1(sized(t.a1, product(h, n)), h, n);
-  // Each layer's output starts as its bias and the GEMM adds into it: Eigen would otherwise zero the
-  // output first, then the bias would take another pass.
-  a1.colwise() = bias(o.enc1_b, h);
-  a1.noalias() += weight(o.enc1_w, h, f, f) * x;
+  a1.colwise() = L.bias(L.o.enc1_b, h);
+  a1.noalias() += L.weight(L.o.enc1_w, h, L.f, L.f) * x;
   a1 = a1.cwiseMax(Scalar(0));
   Mat<Scalar> e(sized(t.e, product(h, n)), h, n);
-  e.colwise() = bias(o.enc2_b, h);
-  e.noalias() += weight(o.enc2_w, h, h, h) * a1;
+  e.colwise() = L.bias(L.o.enc2_b, h);
+  e.noalias() += L.weight(L.o.enc2_w, h, h, h) * a1;
   e = e.cwiseMax(Scalar(0));
+}
 
-  // Self-attention, set by set.
-  const Scalar* hf_data = e.data();
-  if (attention) {
-    Mat<Scalar> qkv(sized(t.qkv, product(3 * h, n)), 3 * h, n);
-    qkv.noalias() = weight(o.qkv_w, 3 * h, h, h) * e;
-    t.prob_offsets.resize(static_cast<std::size_t>(sets) + 1);
-    t.prob_offsets[0] = 0;
-    for (int b = 0; b < sets; ++b) {
-      const int m = t.offsets[b + 1] - t.offsets[b];
-      t.prob_offsets[b + 1] = t.prob_offsets[b] + padded(product(m, m));
-    }
-    Scalar* probs = sized(t.probs, t.prob_offsets[sets]);
-    Mat<Scalar> att(sized(t.att, product(h, n)), h, n);
-    const Scalar scale = Scalar(1) / std::sqrt(static_cast<Scalar>(h));
-    for (int b = 0; b < sets; ++b) {
-      const int begin = t.offsets[b], m = t.offsets[b + 1] - begin;
-      if (m == 0) continue;
-      Mat<Scalar> prob(probs + t.prob_offsets[b], m, m);  // column i: the weights of item i's query
-      prob.noalias() = (scale * qkv.block(h, begin, h, m).transpose()) * qkv.block(0, begin, h, m);
-      for (int i = 0; i < m; ++i) {
-        auto column = prob.col(i);
-        column = (column.array() - column.maxCoeff()).exp();  // shifted by the max: no overflow
-        column /= column.sum();
-      }
-      att.middleCols(begin, m).noalias() = qkv.block(2 * h, begin, h, m) * prob;
-    }
-    Mat<Scalar> hf(sized(t.hf, product(h, n)), h, n);
-    hf = e;
-    hf.noalias() += weight(o.att_out_w, h, h, h) * att;
-    hf_data = hf.data();
+// Self-attention, set by set (the attention architecture): returns the data of its output h + Wo O.
+template <typename Scalar, typename Tape>
+const Scalar* attend(const Layers<Scalar>& L, Tape& t) {
+  const int h = L.h, n = t.item_count, sets = t.sets;
+  const CMat<Scalar> e(t.e.data(), h, n);
+  Mat<Scalar> qkv(sized(t.qkv, product(3 * h, n)), 3 * h, n);
+  qkv.noalias() = L.weight(L.o.qkv_w, 3 * h, h, h) * e;
+  t.prob_offsets.resize(static_cast<std::size_t>(sets) + 1);
+  t.prob_offsets[0] = 0;
+  for (int b = 0; b < sets; ++b) {
+    const int m = t.offsets[b + 1] - t.offsets[b];
+    t.prob_offsets[b + 1] = t.prob_offsets[b] + padded(product(m, m));
   }
-  const CMat<Scalar> hf(hf_data, h, n);
+  Scalar* probs = sized(t.probs, t.prob_offsets[sets]);
+  Mat<Scalar> att(sized(t.att, product(h, n)), h, n);
+  const Scalar scale = Scalar(1) / std::sqrt(static_cast<Scalar>(h));
+  for (int b = 0; b < sets; ++b) {
+    const int begin = t.offsets[b], m = t.offsets[b + 1] - begin;
+    if (m == 0) continue;
+    Mat<Scalar> prob(probs + t.prob_offsets[b], m, m);  // column i: the weights of item i's query
+    prob.noalias() = (scale * qkv.block(h, begin, h, m).transpose()) * qkv.block(0, begin, h, m);
+    for (int i = 0; i < m; ++i) {
+      auto column = prob.col(i);
+      column = (column.array() - column.maxCoeff()).exp();  // shifted by the max: no overflow
+      column /= column.sum();
+    }
+    att.middleCols(begin, m).noalias() = qkv.block(2 * h, begin, h, m) * prob;
+  }
+  Mat<Scalar> hf(sized(t.hf, product(h, n)), h, n);
+  hf = e;
+  hf.noalias() += L.weight(L.o.att_out_w, h, h, h) * att;
+  return hf.data();
+}
 
-  // Pooling and context.
+// Pooling (mean and feature-wise max of each set, then its globals) and the context c, with the
+// scorer's per-set part u = Ws1c c + bs1.
+template <typename Scalar, typename Tape>
+void pool_and_context(const Layers<Scalar>& L, Tape& t, const Scalar* hf_data, const Scalar* globals, int first) {
+  const int h = L.h, g = L.g, c = L.c, s = L.s, p = L.p, n = t.item_count, sets = t.sets;
+  const CMat<Scalar> hf(hf_data, h, n);
   Mat<Scalar> pool(sized(t.pool, product(p, sets)), p, sets);
   int* argmax = sized(t.argmax, product(h, sets));
   for (int b = 0; b < sets; ++b) {
@@ -492,17 +514,22 @@ void SetQNetwork<Scalar>::forward(const Scalar* items, const int* offsets, const
     if (g > 0) column.tail(g) = CVec<Scalar>(globals + product(first + b, g), g);
   }
   Mat<Scalar> ctx(sized(t.ctx, product(c, sets)), c, sets);
-  ctx.colwise() = bias(o.ctx_b, c);
-  ctx.noalias() += weight(o.ctx_w, c, p, p) * pool;
+  ctx.colwise() = L.bias(L.o.ctx_b, c);
+  ctx.noalias() += L.weight(L.o.ctx_w, c, p, p) * pool;
   ctx = ctx.cwiseMax(Scalar(0));
   Mat<Scalar> u(sized(t.u, product(s, sets)), s, sets);
-  u.colwise() = bias(o.s1_b, s);
-  u.noalias() += weight(o.s1_w + static_cast<std::size_t>(h), s, c, h + c) * ctx;
+  u.colwise() = L.bias(L.o.s1_b, s);
+  u.noalias() += L.weight(L.o.s1_w + static_cast<std::size_t>(h), s, c, h + c) * ctx;
+}
 
-  // Scorer: on the chosen items only, or on every item.
+// Scorer: on the chosen item of each set (`chosen` not null), or on every item; Q into `q`.
+template <typename Scalar, typename Tape>
+void score(const Layers<Scalar>& L, Tape& t, const Scalar* hf_data, const int* chosen, Scalar* q) {
+  const int h = L.h, s = L.s, n = t.item_count, sets = t.sets;
+  const CMat<Scalar> hf(hf_data, h, n), u(t.u.data(), s, sets);
   const int columns = chosen != nullptr ? sets : n;
   Mat<Scalar> z1(sized(t.z1, product(s, columns)), s, columns);
-  const auto ws1h = weight(o.s1_w, s, h, h + c);
+  const auto ws1h = L.weight(L.o.s1_w, s, h, h + L.c);
   if (chosen != nullptr) {
     Mat<Scalar> gathered(sized(t.g, product(h, sets)), h, sets);
     int* chosen_column = sized(t.chosen, static_cast<std::size_t>(sets));
@@ -527,12 +554,12 @@ void SetQNetwork<Scalar>::forward(const Scalar* items, const int* offsets, const
   }
   z1 = z1.cwiseMax(Scalar(0));
   Mat<Scalar> z2(sized(t.z2, product(s, columns)), s, columns);
-  z2.colwise() = bias(o.s2_b, s);
-  z2.noalias() += weight(o.s2_w, s, s, s) * z1;
+  z2.colwise() = L.bias(L.o.s2_b, s);
+  z2.noalias() += L.weight(L.o.s2_w, s, s, s) * z1;
   z2 = z2.cwiseMax(Scalar(0));
   RowVec<Scalar> qv(q, columns);
-  qv.setConstant(w[o.out_b]);
-  qv.noalias() += weight(o.out_w, 1, s, s) * z2;
+  qv.setConstant(L.w[L.o.out_b]);
+  qv.noalias() += L.weight(L.o.out_w, 1, s, s) * z2;
   if (chosen != nullptr) {
     for (int b = 0; b < sets; ++b) {
       if (t.chosen[static_cast<std::size_t>(b)] < 0) q[b] = Scalar(0);
@@ -540,72 +567,61 @@ void SetQNetwork<Scalar>::forward(const Scalar* items, const int* offsets, const
   }
 }
 
-template <typename Scalar>
-void SetQNetwork<Scalar>::backward_chosen(SetQTape<Scalar>& tape, std::span<const Scalar> dq,
-                                          std::span<Scalar> gradient) const {
-  if (!tape.impl_ || !tape.impl_->chosen_mode) {
-    throw std::invalid_argument("set Q-network: backward_chosen needs the tape of a forward_chosen");
-  }
-  auto& t = *tape.impl_;
-  const int sets = t.sets, n = t.item_count;
-  if (dq.size() != static_cast<std::size_t>(sets) || gradient.size() != parameters_.size()) {
-    throw std::invalid_argument("set Q-network: backward_chosen over " + std::to_string(sets) + " sets with " +
-                                std::to_string(dq.size()) + " dQ values and a gradient of " +
-                                std::to_string(gradient.size()) + " values, the network has " +
-                                std::to_string(parameters_.size()));
-  }
-  const int f = config_.item_features, g = config_.global_features, h = config_.encoder_width;
-  const int c = config_.context_width, s = config_.scorer_width, p = 2 * h + g;
-  const bool attention = config_.architecture == Architecture::attention;
-  const Offsets o = offsets_of(blocks_, attention);
-  const Scalar* w = parameters_.data();
-  Scalar* gr = gradient.data();
-  auto weight = [w](std::size_t offset, int rows, int cols, int stride) {
-    return Weight<Scalar>(w + offset, rows, cols, Eigen::OuterStride<>(stride));
-  };
-  auto grad = [gr](std::size_t offset, int rows, int cols, int stride) {
-    return Grad<Scalar>(gr + offset, rows, cols, Eigen::OuterStride<>(stride));
-  };
-  // A bias's gradient is its output's gradient summed over the columns: summed in the (aligned) tape,
-  // then added to the caller's memory element by element, which rounds alike on any path.
-  auto add_bias_gradient = [gr, &t](std::size_t offset, const auto& d_output) {
-    Vec<Scalar> sum(sized(t.bias_sum, static_cast<std::size_t>(d_output.rows())), d_output.rows());
-    sum = d_output.rowwise().sum();
-    Vec<Scalar>(gr + offset, d_output.rows()) += sum;
-  };
-  auto relu_mask = [](auto& gradient_of_output, const auto& output) {
-    gradient_of_output.array() *= (output.array() > Scalar(0)).template cast<Scalar>();
-  };
+// A ReLU's derivative applied to the gradient of its output.
+template <typename OutputGradient, typename Output>
+void relu_mask(OutputGradient& gradient_of_output, const Output& output) {
+  using Scalar = typename Output::Scalar;
+  gradient_of_output.array() *= (output.array() > Scalar(0)).template cast<Scalar>();
+}
 
-  // Scorer, on the chosen items.
+// A bias's gradient is its output's gradient summed over the columns: summed in the (aligned) tape, then
+// added to the caller's memory element by element, which rounds alike on any path.
+template <typename Scalar, typename Tape, typename Output>
+void add_bias_gradient(Tape& t, const Gradient<Scalar>& gradient, std::size_t offset, const Output& d_output) {
+  Vec<Scalar> sum(sized(t.bias_sum, static_cast<std::size_t>(d_output.rows())), d_output.rows());
+  sum = d_output.rowwise().sum();
+  Vec<Scalar>(gradient.g + offset, d_output.rows()) += sum;
+}
+
+// Backward through the scorer, from dQ of the chosen items: into its weights, and dg (the chosen items'
+// h) and dctx (the context's, through its ReLU) on the tape.
+template <typename Scalar, typename Tape>
+void score_backward(const Layers<Scalar>& L, Tape& t, std::span<const Scalar> dq, const Gradient<Scalar>& grad) {
+  const int h = L.h, c = L.c, s = L.s, sets = t.sets;
   RowVec<Scalar> dqv(sized(t.dq, static_cast<std::size_t>(sets)), sets);
   for (int b = 0; b < sets; ++b) dqv[b] = t.chosen[static_cast<std::size_t>(b)] < 0 ? Scalar(0) : dq[b];
   const CMat<Scalar> z1(t.z1.data(), s, sets), z2(t.z2.data(), s, sets), ctx(t.ctx.data(), c, sets);
-  const CMat<Scalar> gathered(t.g.data(), h, sets), pool(t.pool.data(), p, sets);
-  RowVec<Scalar>(gr + o.out_w, s).noalias() += dqv * z2.transpose();
-  gr[o.out_b] += dqv.sum();
+  const CMat<Scalar> gathered(t.g.data(), h, sets);
+  RowVec<Scalar>(grad.g + L.o.out_w, s).noalias() += dqv * z2.transpose();
+  grad.g[L.o.out_b] += dqv.sum();
   Mat<Scalar> dz2(sized(t.dz2, product(s, sets)), s, sets);
-  dz2.noalias() = weight(o.out_w, 1, s, s).transpose() * dqv;
+  dz2.noalias() = L.weight(L.o.out_w, 1, s, s).transpose() * dqv;
   relu_mask(dz2, z2);
-  grad(o.s2_w, s, s, s).noalias() += dz2 * z1.transpose();
-  add_bias_gradient(o.s2_b, dz2);
+  grad(L.o.s2_w, s, s, s).noalias() += dz2 * z1.transpose();
+  add_bias_gradient(t, grad, L.o.s2_b, dz2);
   Mat<Scalar> dz1(sized(t.dz1, product(s, sets)), s, sets);
-  dz1.noalias() = weight(o.s2_w, s, s, s).transpose() * dz2;
+  dz1.noalias() = L.weight(L.o.s2_w, s, s, s).transpose() * dz2;
   relu_mask(dz1, z1);
-  grad(o.s1_w, s, h, h + c).noalias() += dz1 * gathered.transpose();
-  grad(o.s1_w + static_cast<std::size_t>(h), s, c, h + c).noalias() += dz1 * ctx.transpose();
-  add_bias_gradient(o.s1_b, dz1);
+  grad(L.o.s1_w, s, h, h + c).noalias() += dz1 * gathered.transpose();
+  grad(L.o.s1_w + static_cast<std::size_t>(h), s, c, h + c).noalias() += dz1 * ctx.transpose();
+  add_bias_gradient(t, grad, L.o.s1_b, dz1);
   Mat<Scalar> dg(sized(t.dg, product(h, sets)), h, sets);
-  dg.noalias() = weight(o.s1_w, s, h, h + c).transpose() * dz1;
+  dg.noalias() = L.weight(L.o.s1_w, s, h, h + c).transpose() * dz1;
   Mat<Scalar> dctx(sized(t.dctx, product(c, sets)), c, sets);
-  dctx.noalias() = weight(o.s1_w + static_cast<std::size_t>(h), s, c, h + c).transpose() * dz1;
+  dctx.noalias() = L.weight(L.o.s1_w + static_cast<std::size_t>(h), s, c, h + c).transpose() * dz1;
   relu_mask(dctx, ctx);
+}
 
-  // Context and pooling.
-  grad(o.ctx_w, c, p, p).noalias() += dctx * pool.transpose();
-  add_bias_gradient(o.ctx_b, dctx);
+// Backward through the context and the pooling: into the context's weights, and dhf, every item's
+// gradient (the mean's share, the max's to the item that attained it, the scorer's to the chosen one).
+template <typename Scalar, typename Tape>
+Scalar* context_backward(const Layers<Scalar>& L, Tape& t, const Gradient<Scalar>& grad) {
+  const int h = L.h, c = L.c, p = L.p, n = t.item_count, sets = t.sets;
+  const CMat<Scalar> pool(t.pool.data(), p, sets), dctx(t.dctx.data(), c, sets), dg(t.dg.data(), h, sets);
+  grad(L.o.ctx_w, c, p, p).noalias() += dctx * pool.transpose();
+  add_bias_gradient(t, grad, L.o.ctx_b, dctx);
   Mat<Scalar> dpool(sized(t.dpool, product(2 * h, sets)), 2 * h, sets);  // the globals' part is not needed
-  dpool.noalias() = weight(o.ctx_w, c, 2 * h, p).transpose() * dctx;
+  dpool.noalias() = L.weight(L.o.ctx_w, c, 2 * h, p).transpose() * dctx;
   Mat<Scalar> dhf(sized(t.dhf, product(h, n)), h, n);
   for (int b = 0; b < sets; ++b) {
     const int begin = t.offsets[b], m = t.offsets[b + 1] - begin;
@@ -616,53 +632,106 @@ void SetQNetwork<Scalar>::backward_chosen(SetQTape<Scalar>& tape, std::span<cons
     for (int r = 0; r < h; ++r) dhf(r, begin + arg[r]) += dmax[r];
     dhf.col(t.chosen[static_cast<std::size_t>(b)]) += dg.col(b);
   }
+  return dhf.data();
+}
 
-  // Self-attention.
-  Scalar* de_data = dhf.data();
-  const CMat<Scalar> e(t.e.data(), h, n);
-  if (attention) {
-    const CMat<Scalar> qkv(t.qkv.data(), 3 * h, n), att(t.att.data(), h, n);
-    const Scalar scale = Scalar(1) / std::sqrt(static_cast<Scalar>(h));
-    Mat<Scalar> de(sized(t.de, product(h, n)), h, n);
-    de = dhf;  // the residual
-    grad(o.att_out_w, h, h, h).noalias() += dhf * att.transpose();
-    Mat<Scalar> datt(sized(t.datt, product(h, n)), h, n);
-    datt.noalias() = weight(o.att_out_w, h, h, h).transpose() * dhf;
-    Mat<Scalar> dqkv(sized(t.dqkv, product(3 * h, n)), 3 * h, n);
-    int largest = 0;
-    for (int b = 0; b < sets; ++b) largest = std::max(largest, t.offsets[b + 1] - t.offsets[b]);
-    Scalar* dprobs = sized(t.dprobs, product(largest, largest));
-    for (int b = 0; b < sets; ++b) {
-      const int begin = t.offsets[b], m = t.offsets[b + 1] - begin;
-      if (m == 0) continue;
-      const CMat<Scalar> prob(t.probs.data() + t.prob_offsets[b], m, m);
-      const auto d_out = datt.middleCols(begin, m);
-      dqkv.block(2 * h, begin, h, m).noalias() = d_out * prob.transpose();
-      Mat<Scalar> dscore(dprobs, m, m);
-      dscore.noalias() = qkv.block(2 * h, begin, h, m).transpose() * d_out;
-      for (int i = 0; i < m; ++i) {  // through the softmax of column i
-        const Scalar inner = prob.col(i).dot(dscore.col(i));
-        dscore.col(i) = (prob.col(i).array() * (dscore.col(i).array() - inner)).matrix();
-      }
-      dqkv.block(0, begin, h, m).noalias() = (scale * qkv.block(h, begin, h, m)) * dscore;
-      dqkv.block(h, begin, h, m).noalias() = (scale * qkv.block(0, begin, h, m)) * dscore.transpose();
+// Backward through the self-attention, from dhf (the gradient of h + Wo O): into its weights; returns
+// the data of de, the encoder output's gradient.
+template <typename Scalar, typename Tape>
+Scalar* attention_backward(const Layers<Scalar>& L, Tape& t, const Scalar* dhf_data, const Gradient<Scalar>& grad) {
+  const int h = L.h, n = t.item_count, sets = t.sets;
+  const CMat<Scalar> e(t.e.data(), h, n), dhf(dhf_data, h, n);
+  const CMat<Scalar> qkv(t.qkv.data(), 3 * h, n), att(t.att.data(), h, n);
+  const Scalar scale = Scalar(1) / std::sqrt(static_cast<Scalar>(h));
+  Mat<Scalar> de(sized(t.de, product(h, n)), h, n);
+  de = dhf;  // the residual
+  grad(L.o.att_out_w, h, h, h).noalias() += dhf * att.transpose();
+  Mat<Scalar> datt(sized(t.datt, product(h, n)), h, n);
+  datt.noalias() = L.weight(L.o.att_out_w, h, h, h).transpose() * dhf;
+  Mat<Scalar> dqkv(sized(t.dqkv, product(3 * h, n)), 3 * h, n);
+  int largest = 0;
+  for (int b = 0; b < sets; ++b) largest = std::max(largest, t.offsets[b + 1] - t.offsets[b]);
+  Scalar* dprobs = sized(t.dprobs, product(largest, largest));
+  for (int b = 0; b < sets; ++b) {
+    const int begin = t.offsets[b], m = t.offsets[b + 1] - begin;
+    if (m == 0) continue;
+    const CMat<Scalar> prob(t.probs.data() + t.prob_offsets[b], m, m);
+    const auto d_out = datt.middleCols(begin, m);
+    dqkv.block(2 * h, begin, h, m).noalias() = d_out * prob.transpose();
+    Mat<Scalar> dscore(dprobs, m, m);
+    dscore.noalias() = qkv.block(2 * h, begin, h, m).transpose() * d_out;
+    for (int i = 0; i < m; ++i) {  // through the softmax of column i
+      const Scalar inner = prob.col(i).dot(dscore.col(i));
+      dscore.col(i) = (prob.col(i).array() * (dscore.col(i).array() - inner)).matrix();
     }
-    grad(o.qkv_w, 3 * h, h, h).noalias() += dqkv * e.transpose();
-    de.noalias() += weight(o.qkv_w, 3 * h, h, h).transpose() * dqkv;
-    de_data = de.data();
+    dqkv.block(0, begin, h, m).noalias() = (scale * qkv.block(h, begin, h, m)) * dscore;
+    dqkv.block(h, begin, h, m).noalias() = (scale * qkv.block(0, begin, h, m)) * dscore.transpose();
   }
+  grad(L.o.qkv_w, 3 * h, h, h).noalias() += dqkv * e.transpose();
+  de.noalias() += L.weight(L.o.qkv_w, 3 * h, h, h).transpose() * dqkv;
+  return de.data();
+}
 
-  // Encoder.
+// Backward through the encoder, from de (overwritten by its ReLU's mask): into its weights.
+template <typename Scalar, typename Tape>
+void encoder_backward(const Layers<Scalar>& L, Tape& t, Scalar* de_data, const Gradient<Scalar>& grad) {
+  const int f = L.f, h = L.h, n = t.item_count;
+  const CMat<Scalar> e(t.e.data(), h, n);
   Mat<Scalar> de(de_data, h, n);
   relu_mask(de, e);
   const CMat<Scalar> a1(t.a1.data(), h, n), x(t.items, f, n);
-  grad(o.enc2_w, h, h, h).noalias() += de * a1.transpose();
-  add_bias_gradient(o.enc2_b, de);
+  grad(L.o.enc2_w, h, h, h).noalias() += de * a1.transpose();
+  add_bias_gradient(t, grad, L.o.enc2_b, de);
   Mat<Scalar> da1(sized(t.da1, product(h, n)), h, n);
-  da1.noalias() = weight(o.enc2_w, h, h, h).transpose() * de;
+  da1.noalias() = L.weight(L.o.enc2_w, h, h, h).transpose() * de;
   relu_mask(da1, a1);
-  grad(o.enc1_w, h, f, f).noalias() += da1 * x.transpose();
-  add_bias_gradient(o.enc1_b, da1);
+  grad(L.o.enc1_w, h, f, f).noalias() += da1 * x.transpose();
+  add_bias_gradient(t, grad, L.o.enc1_b, da1);
+}
+
+}  // namespace
+
+template <typename Scalar>
+void SetQNetwork<Scalar>::forward(const Scalar* items, const int* offsets, const Scalar* globals, int first,
+                                  int last, const int* chosen, SetQTape<Scalar>& tape, Scalar* q) const {
+  if (!tape.impl_) tape.impl_ = std::make_unique<typename SetQTape<Scalar>::Impl>();
+  auto& t = *tape.impl_;
+  const Layers<Scalar> layers = layers_of(config_, blocks_, parameters_.data());
+  const int sets = last - first;
+  const int item0 = offsets[first];
+  t.items = items + static_cast<std::ptrdiff_t>(item0) * layers.f;
+  t.sets = sets;
+  t.item_count = offsets[last] - item0;
+  t.chosen_mode = chosen != nullptr;
+  t.offsets.resize(static_cast<std::size_t>(sets) + 1);
+  for (int b = 0; b <= sets; ++b) t.offsets[static_cast<std::size_t>(b)] = offsets[first + b] - item0;
+
+  encode(layers, t);
+  const Scalar* hf_data = layers.attention ? attend(layers, t) : t.e.data();
+  pool_and_context(layers, t, hf_data, globals, first);
+  score(layers, t, hf_data, chosen, q);
+}
+
+template <typename Scalar>
+void SetQNetwork<Scalar>::backward_chosen(SetQTape<Scalar>& tape, std::span<const Scalar> dq,
+                                          std::span<Scalar> gradient) const {
+  if (!tape.impl_ || !tape.impl_->chosen_mode) {
+    throw std::invalid_argument("set Q-network: backward_chosen needs the tape of a forward_chosen");
+  }
+  auto& t = *tape.impl_;
+  const int sets = t.sets;
+  if (dq.size() != static_cast<std::size_t>(sets) || gradient.size() != parameters_.size()) {
+    throw std::invalid_argument("set Q-network: backward_chosen over " + std::to_string(sets) + " sets with " +
+                                std::to_string(dq.size()) + " dQ values and a gradient of " +
+                                std::to_string(gradient.size()) + " values, the network has " +
+                                std::to_string(parameters_.size()));
+  }
+  const Layers<Scalar> layers = layers_of(config_, blocks_, parameters_.data());
+  const Gradient<Scalar> grad{gradient.data()};
+  score_backward(layers, t, dq, grad);
+  Scalar* dhf = context_backward(layers, t, grad);
+  Scalar* de = layers.attention ? attention_backward(layers, t, dhf, grad) : dhf;
+  encoder_backward(layers, t, de, grad);
 }
 
 template class SetQTape<float>;

@@ -30,19 +30,10 @@ nlohmann::json layout_json(const Scenario& scenario) {
   return {{"start_m", {scenario.uav.start_m.x(), scenario.uav.start_m.y()}}, {"nodes_m", nodes}, {"state_key", kStateKey}};
 }
 
-nlohmann::json table_json(const QTable& table) {
+nlohmann::json table_json(const LearnedTable& table) {
   nlohmann::json rows = nlohmann::json::array();
-  table.for_each_row([&](std::uint64_t key, const double* values) {
-    bool any = false;
-    for (int a = 0; a < table.width(); ++a) any = any || values[a] != 0.0;
-    if (!any) return;
-    rows.push_back({key, std::vector<double>(values, values + table.width())});
-  });
-  // Rows in key order, so the same tables always give the same file.
-  std::sort(rows.begin(), rows.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
-    return a[0].get<std::uint64_t>() < b[0].get<std::uint64_t>();
-  });
-  return {{"width", table.width()}, {"rows", rows}};
+  for (const auto& [key, values] : table.rows) rows.push_back({key, values});  // in key order: the same file
+  return {{"width", table.width}, {"rows", rows}};
 }
 
 /// An option's value as compared: a number in its shortest form ("0.50" and "0.5" are one value), any
@@ -106,10 +97,10 @@ TextMap text_map(const nlohmann::json& object, const std::string& what) {
   return out;
 }
 
-/// A table's rows as read, before anything is written into the run's table.
-struct StagedTable {
-  QTable* table = nullptr;
-  std::vector<std::pair<std::uint64_t, std::vector<double>>> rows;
+/// A run's tables as read, before anything is loaded into its policy.
+struct StagedTables {
+  Policy* policy = nullptr;
+  std::vector<LearnedTable> tables;
 };
 
 }  // namespace
@@ -172,10 +163,10 @@ std::map<std::string, std::string> policy_file_settings(const Scenario& scenario
 std::string policy_file_text(const Scenario& scenario, std::vector<PolicyRun>& runs) {
   nlohmann::json policies = nlohmann::json::object();
   for (PolicyRun& run : runs) {
-    const auto tables = run.policy->learned_tables();
+    const std::vector<LearnedTable> tables = run.policy->learned();
     if (tables.empty()) continue;
     nlohmann::json saved = nlohmann::json::object();
-    for (const auto& [name, table] : tables) saved[name] = table_json(*table);
+    for (const LearnedTable& table : tables) saved[table.name] = table_json(table);
     policies[run.record->policy] = {{"options", learner_options(scenario, run.record->policy)}, {"tables", saved}};
   }
   const nlohmann::json file = {{"format", kFormat},
@@ -204,7 +195,7 @@ PolicyLoad load_policies(const std::string& path, const Scenario& scenario, std:
   PolicyLoad load;
   load.path = path;
   load.transfer = check == PolicyLoadCheck::transfer;
-  std::vector<StagedTable> staged;
+  std::vector<StagedTables> staged;
   try {
     if (!file.is_object() || file.value("format", "") != kFormat) fail("not a uavsim policy file");
     load.version = file.value("version", 0);
@@ -225,7 +216,7 @@ PolicyLoad load_policies(const std::string& path, const Scenario& scenario, std:
     }
     std::set<std::string> compared;  // a learner's options, once however many of its runs there are
     for (PolicyRun& run : runs) {
-      const auto tables = run.policy->learned_tables();
+      std::vector<LearnedTable> tables = run.policy->learned();
       if (tables.empty()) continue;
       const std::string& policy = run.record->policy;
       if (!file.at("policies").contains(policy)) fail("holds no tables for policy '" + policy + "'");
@@ -236,23 +227,24 @@ PolicyLoad load_policies(const std::string& path, const Scenario& scenario, std:
         add_differences(text_map(entry.at("options"), "policy '" + policy + "' options"),
                         learner_options(scenario, policy), load.differences);
       }
-      for (const auto& [name, table] : tables) {
+      for (LearnedTable& table : tables) {
+        const std::string& name = table.name;
         if (!saved.contains(name)) fail("policy '" + policy + "' has no table '" + name + "'");
         const nlohmann::json& t = saved[name];
-        if (t.at("width").get<int>() != table->width()) fail("table '" + name + "' has the wrong width");
-        StagedTable& rows = staged.emplace_back();
-        rows.table = table;
+        if (t.at("width").get<int>() != table.width) fail("table '" + name + "' has the wrong width");
+        table.rows.clear();  // the policy's own rows: the file's replace them
         for (const nlohmann::json& row : t.at("rows")) {
           const auto key = row.at(0).get<std::uint64_t>();
           auto values = row.at(1).get<std::vector<double>>();
-          if (values.size() != static_cast<std::size_t>(table->width())) fail("a row of '" + name + "' has the wrong width");
-          if (key >= table->state_count()) fail("table '" + name + "' has a key outside the state space");
+          if (values.size() != static_cast<std::size_t>(table.width)) fail("a row of '" + name + "' has the wrong width");
+          if (key >= table.key_limit) fail("table '" + name + "' has a key outside the state space");
           for (double v : values) {
             if (!std::isfinite(v)) fail("table '" + name + "' holds a value that is not finite");
           }
-          rows.rows.emplace_back(key, std::move(values));
+          table.rows.emplace_back(key, std::move(values));
         }
       }
+      staged.push_back({run.policy.get(), std::move(tables)});
     }
   } catch (const nlohmann::json::exception& e) {
     fail(std::string("malformed: ") + e.what());
@@ -269,9 +261,7 @@ PolicyLoad load_policies(const std::string& path, const Scenario& scenario, std:
          "; --policy-in-transfer loads it anyway");
   }
   // Everything is accepted: only now are the runs' tables written.
-  for (const StagedTable& t : staged) {
-    for (const auto& [key, values] : t.rows) std::copy(values.begin(), values.end(), t.table->values(key));
-  }
+  for (const StagedTables& t : staged) t.policy->load_learned(t.tables);
   return load;
 }
 

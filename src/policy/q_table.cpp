@@ -3,6 +3,7 @@
 #include <sys/mman.h>
 
 #include <absl/container/flat_hash_map.h>
+#include <algorithm>
 #include <new>
 #include <utility>
 
@@ -65,6 +66,21 @@ void QTable::for_each_row(const std::function<void(std::uint64_t, const double*)
   } else {
     for (const auto& [key, row] : index_->rows) f(key, values_.data() + row);
   }
+}
+
+LearnedTable QTable::learned(std::string name) const {
+  LearnedTable out{std::move(name), width_, state_count_, {}};
+  for_each_row([&](std::uint64_t key, const double* values) {
+    if (std::all_of(values, values + width_, [](double v) { return v == 0.0; })) return;
+    out.rows.emplace_back(key, std::vector<double>(values, values + width_));
+  });
+  // In key order, so that the same table always gives the same rows (a hashed table's order is its own).
+  std::sort(out.rows.begin(), out.rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  return out;
+}
+
+void QTable::load(const LearnedTable& table) {
+  for (const auto& [key, row] : table.rows) std::copy(row.begin(), row.end(), values(key));
 }
 
 std::size_t QTable::stored_states() const {

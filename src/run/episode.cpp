@@ -45,7 +45,7 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
       out.legs.push_back(leg_record(out.totals.decisions, state, node, problem_.node(node).position_m, depart_s,
                                     step.visit, step.revenue, decision_wall_s));
     }
-    std::swap(state, next);
+    swap(state, next);  // uavsim::swap(State&, State&)
   }
   out.order.resize(out.totals.decisions);
   policy.end_episode();

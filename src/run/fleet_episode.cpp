@@ -61,7 +61,7 @@ void run_fleet_episode(const DecisionProblem& problem, double gamma, int uav, Cl
                                                         depart_s, visit, revenue, decision_wall_s));
       leg.uav = uav;
     }
-    std::swap(state, next);
+    swap(state, next);  // uavsim::swap(State&, State&)
   }
   policy.end_episode();
 }

@@ -18,8 +18,7 @@ void train_in(const EpisodeRunner& runner, const DecisionProblem& problem, const
   EpisodeResult result;
   result.order.reserve(problem.node_count());
   const int episodes = policy.learns() ? schedule.episodes : 0;
-  record.episodes.reserve(episodes);
-  record.orders.reserve(static_cast<std::size_t>(episodes) * problem.node_count());
+  record.reserve_training(episodes, problem.node_count());
   const auto wall_start = std::chrono::steady_clock::now();
   for (int episode = 1; episode <= episodes; ++episode) {
     const EpisodeContext context{episode, schedule.epsilon.at(episode), true};
@@ -86,7 +85,7 @@ void train_and_evaluate(const DecisionProblem& problem, double gamma, const Trai
       revenue += step.revenue;
       discounted += discount * step.revenue;
       discount *= gamma;
-      std::swap(state, next);
+      swap(state, next);  // uavsim::swap(State&, State&)
     }
     evaluation.predicted_revenue = revenue;
     evaluation.predicted_discounted_return = discounted;

@@ -1,5 +1,6 @@
-// The fleet's actors: between episodes they meet at a barrier, the first UAV resets the nodes, the faults
-// and the board and keeps the records; within an episode each flies on its own (fleet.hpp).
+// The fleet's actors: between episodes they meet at a barrier, where the coordinator (one of them, UAV 1)
+// resets the nodes, the faults and the board and keeps the fleet's records; within an episode each flies on
+// its own (fleet.hpp).
 
 #include "uavsim/sim/fleet.hpp"
 
@@ -47,8 +48,9 @@ Fleet::Fleet(const Scenario& scenario, std::vector<const DecisionProblem*> probl
     if (ils.size() == k) IlsPolicy::join_fleet(ils, scenario.fleet.mode == Scenario::Fleet::Mode::shared);
   }
   for (std::size_t u = 0; u < k; ++u) {
-    // The first UAV's world resets the nodes and the faults; the others only their own battery.
-    worlds_.push_back(std::make_unique<SimulatedWorld>(*problems_[u], nodes_, u == 0 ? faults_ : nullptr, static_cast<int>(u)));
+    // The coordinator's world resets the nodes and the faults; the others only their own battery.
+    worlds_.push_back(std::make_unique<SimulatedWorld>(*problems_[u], nodes_, u == kCoordinator ? faults_ : nullptr,
+                                                       static_cast<int>(u)));
     SimulatedWorld& world = *worlds_.back();
     world.share_visit_counter(&visits_);
     if (problems_[u]->config().channel.random() || problems_[u]->collects_in_flight() || scenario.radio.channels > 0) {
@@ -105,9 +107,9 @@ void Fleet::mission(int uav) {
 bool Fleet::begin_episode(int uav) {
   barrier_->wait();
   if (stop_) return false;
-  if (uav == 0) {
+  if (coordinates(uav)) {
     board_.reset();
-    worlds_[0]->reset();  // every node, the faults, its battery
+    worlds_[uav]->reset();  // every node, the faults, its battery
     episode_start_s_ = sg4::Engine::get_clock();
   } else {
     worlds_[uav]->reset_battery();
@@ -122,70 +124,85 @@ bool Fleet::cut_short() const {
 
 void Fleet::run_policy(int uav, std::size_t p) {
   PolicyRun& run = (*runs_[uav])[p];
-  PolicyRecord& record = *(*runs_[0])[p].record;
-  const int k = static_cast<int>(problems_.size());
-  const double gamma = scenario_.training.learning.gamma;
+  PolicyRecord& record = *(*runs_[kCoordinator])[p].record;  // the fleet's one record of the policy
+  if (!start_policy(uav, record)) return;
+  train_policy(uav, run, record);
+  evaluate_policy(uav, p, run, record);
+}
+
+bool Fleet::start_policy(int uav, PolicyRecord& record) {
   // Once stopped, the runs that follow never start: interrupted too, with nothing recorded (as for one UAV).
   barrier_->wait();
-  if (uav == 0) {
+  if (coordinates(uav)) {
     stop_ = stop_ || (monitor_ != nullptr && monitor_->stop_requested());
     if (stop_) record.interrupted = true;
     record.training_engine = TrainingEngine::simulation;
   }
   barrier_->wait();
-  if (stop_) return;
+  return !stop_;
+}
 
+void Fleet::train_policy(int uav, PolicyRun& run, PolicyRecord& record) {
   const TrainingSchedule& schedule = scenario_.training.schedule;
   const int episodes = run.policy->learns() ? schedule.episodes : 0;
   const auto wall_start = std::chrono::steady_clock::now();
-  if (uav == 0) {
-    record.episodes.reserve(static_cast<std::size_t>(episodes) * k);
-  }
+  if (coordinates(uav)) record.episodes.reserve(static_cast<std::size_t>(episodes) * problems_.size());
   for (int episode = 1; episode <= episodes; ++episode) {
     if (!begin_episode(uav)) break;
     const EpisodeContext context{episode, schedule.epsilon.at(episode), true};
-    run_fleet_episode(*problems_[uav], gamma, uav, board_, *run.policy, *worlds_[uav], context, episode_start_s_, false,
-                      results_[uav]);
-    barrier_->wait();
-    if (uav != 0) continue;
-    if (cut_short()) {  // stopped during the episode: not recorded; every UAV's next begin_episode says stop
-      record.interrupted = true;
-      stop_ = true;
-      continue;
-    }
-    for (int u = 0; u < k; ++u) {
-      record.add_training_episode(episode, u, context.epsilon, results_[u].totals, results_[u].order);
-    }
-    if (monitor_ != nullptr) {
-      monitor_->on_episode(record.policy, episode, episodes);
-      if (monitor_->stop_requested()) {
-        record.interrupted = true;
-        stop_ = true;
-      }
-    }
+    run_fleet_episode(*problems_[uav], scenario_.training.learning.gamma, uav, board_, *run.policy, *worlds_[uav],
+                      context, episode_start_s_, false, results_[uav]);
+    barrier_->wait();  // every UAV's episode is over; the next begin_episode waits for the records
+    if (coordinates(uav)) record_training_episode(record, context, episodes);
   }
-  if (uav == 0) record.training_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  if (coordinates(uav)) {
+    record.training_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  }
+}
 
-  // The evaluation: the whole fleet, exploration off, learning frozen, from the initial state.
-  if (!begin_episode(uav)) {
-    if (uav == 0) record.info = run.policy->info();
+void Fleet::record_training_episode(PolicyRecord& record, const EpisodeContext& context, int episodes) {
+  if (cut_short()) {  // stopped during the episode: not recorded; every UAV's next begin_episode says stop
+    record.interrupted = true;
+    stop_ = true;
     return;
   }
-  run_fleet_episode(*problems_[uav], gamma, uav, board_, *run.policy, *worlds_[uav], EpisodeContext{0, 0.0, false},
-                    episode_start_s_, true, results_[uav]);
+  for (std::size_t u = 0; u < results_.size(); ++u) {
+    record.add_training_episode(context.episode, static_cast<int>(u), context.epsilon, results_[u].totals,
+                                results_[u].order);
+  }
+  if (monitor_ != nullptr) {
+    monitor_->on_episode(record.policy, context.episode, episodes);
+    if (monitor_->stop_requested()) {
+      record.interrupted = true;
+      stop_ = true;
+    }
+  }
+}
+
+void Fleet::evaluate_policy(int uav, std::size_t p, PolicyRun& run, PolicyRecord& record) {
+  // The whole fleet, exploration off, learning frozen, from the initial state.
+  if (!begin_episode(uav)) {
+    if (coordinates(uav)) record.info = run.policy->info();
+    return;
+  }
+  run_fleet_episode(*problems_[uav], scenario_.training.learning.gamma, uav, board_, *run.policy, *worlds_[uav],
+                    EpisodeContext{0, 0.0, false}, episode_start_s_, true, results_[uav]);
   barrier_->wait();
-  if (uav != 0) return;
+  if (!coordinates(uav)) return;
   if (cut_short()) {  // stopped during the evaluation (a plan, say): no evaluation
     record.interrupted = true;
     stop_ = true;
-    record.info = run.policy->info();
-    return;
+  } else {
+    record_evaluation(p, record);
   }
+  record.info = run.policy->info();
+}
 
+void Fleet::record_evaluation(std::size_t p, PolicyRecord& record) {
   Evaluation& evaluation = record.evaluation;
   evaluation = Evaluation{};
   std::vector<LegRecord> legs;
-  for (int u = 0; u < k; ++u) legs.insert(legs.end(), results_[u].legs.begin(), results_[u].legs.end());
+  for (const FleetEpisodeResult& r : results_) legs.insert(legs.end(), r.legs.begin(), r.legs.end());
   std::stable_sort(legs.begin(), legs.end(), [](const LegRecord& a, const LegRecord& b) {
     return a.depart_s < b.depart_s || (a.depart_s == b.depart_s && a.uav < b.uav);
   });
@@ -195,7 +212,7 @@ void Fleet::run_policy(int uav, std::size_t p) {
     makespan_s = std::max(makespan_s, leg.service_end_s);
   }
   record.uavs.clear();
-  for (int u = 0; u < k; ++u) {
+  for (std::size_t u = 0; u < results_.size(); ++u) {
     const FleetEpisodeResult& r = results_[u];
     EpisodeTotals& t = evaluation.totals;
     t.revenue += r.totals.revenue;
@@ -212,7 +229,7 @@ void Fleet::run_policy(int uav, std::size_t p) {
     uav_record.collected_in_range = r.collected_in_range;
     uav_record.info = (*runs_[u])[p].policy->info();
     for (int i = 0; i < static_cast<int>(owners_.size()); ++i) {
-      if (owners_[i] == u) uav_record.part.push_back(i);
+      if (owners_[i] == static_cast<int>(u)) uav_record.part.push_back(i);
     }
   }
   evaluation.totals.duration_s = makespan_s;
@@ -221,8 +238,7 @@ void Fleet::run_policy(int uav, std::size_t p) {
   record_service_delays(legs, evaluation.service_delay_s);
   evaluation.legs = std::move(legs);
   record.nodes_at_end.clear();
-  for (int i = 0; i < board_.node_count(); ++i) record.nodes_at_end.push_back(worlds_[0]->read_node(i));
-  record.info = run.policy->info();
+  for (int i = 0; i < board_.node_count(); ++i) record.nodes_at_end.push_back(worlds_[kCoordinator]->read_node(i));
 }
 
 }  // namespace uavsim

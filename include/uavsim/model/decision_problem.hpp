@@ -143,6 +143,18 @@ struct State {
   StartData start_bytes;  ///< what node i held at the start (null: the scenario's data)
 };
 
+/// Exchanges two states member by member: an episode loop swaps its state and the next one at every step,
+/// and std::swap would move through a temporary State.
+inline void swap(State& a, State& b) noexcept {
+  std::swap(a.location, b.location);
+  std::swap(a.waiting_count, b.waiting_count);
+  std::swap(a.priority_sum, b.priority_sum);
+  std::swap(a.time_s, b.time_s);
+  std::swap(a.key, b.key);
+  a.priority.swap(b.priority);
+  a.start_bytes.swap(b.start_bytes);
+}
+
 /// Calls `f(node)` for every node waiting in `state`, lowest index first.
 template <class F>
 inline void for_each_waiting(const State& state, F&& f) {
@@ -288,6 +300,7 @@ class DecisionProblem {
   /// What node `node`'s upload carries when the UAV arrives over it `arrive_s` after the start of
   /// `state`'s episode: the whole bytes it holds then.
   double upload_bytes_at(const State& state, int node, double arrive_s) const {
+    if (!time_dependent_ && !state.start_bytes) return fixed_upload_bytes_[node];  // the same, computed once
     return NodeService::upload_bytes(bytes_at(state, node, arrive_s));
   }
   /// The service time of `node` for a UAV arriving over it `arrive_s` after the start of `state`'s episode
@@ -460,6 +473,7 @@ class DecisionProblem {
   std::shared_ptr<const NodeTables> tables_;
   const double* node_distances_m_ = nullptr;  // tables_->distances_m.data(): the hot path's one load
   std::vector<double> fixed_hover_s_;  // per node: the upload of its scenario data at time 0
+  std::vector<double> fixed_upload_bytes_;  // per node: the bytes of that upload
   std::vector<Leg> home_legs_;         // n + 1: from each location to the base (weighed before every step)
   bool time_dependent_ = false;        // some node senses: service times depend on the arrival time
   bool keyed_;

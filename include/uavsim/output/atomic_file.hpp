@@ -42,4 +42,15 @@ struct OutputFile {
 /// were, and it throws as write_file_atomically does (one message naming the file).
 void write_files_atomically(const std::vector<OutputFile>& files);
 
+/// Fails early (InputError naming `option`), before long work, if nothing could be written into `dir` (which
+/// may not exist yet) at the end: `dir` or its nearest existing ancestor is not a directory in which a file
+/// or a directory can be created (tried, and removed at once), or one of `files` (names under `dir`, such as
+/// "summary.json" or "checkpoints/best.json") exists and is not a regular file (check_replaceable_file).
+void check_output_dir(const std::filesystem::path& dir, const std::string& option,
+                      const std::vector<std::string>& files = {});
+
+/// The same for an output file `path`: its directory must exist (it is not created) and take new files,
+/// and `path`, if it exists, must be a regular file.
+void check_output_file(const std::filesystem::path& path, const std::string& option);
+
 }  // namespace uavsim

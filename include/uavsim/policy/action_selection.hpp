@@ -22,18 +22,26 @@ inline int first_waiting_node(const State& state) {
   return node;
 }
 
-/// The waiting node with the largest value(node); ties go to the lowest index.
+/// The waiting node with the largest value(node); ties go to the lowest index (and the first waiting node
+/// stays the best unless a later one is strictly larger: so with NaN values too). -1 if no node waits. The
+/// first waiting node is found before the loop, so that the loop does not test for "no best yet".
 template <class Value>
 inline int best_waiting_node_by(const State& state, Value&& value) {
-  int best = -1;
-  double best_value = 0.0;
-  for_each_waiting(state, [&](int node) {
+  const std::uint8_t* priority = state.priority.data();
+  const int n = static_cast<int>(state.priority.size());
+  int node = 0;
+  while (node < n && priority[node] == 0) ++node;
+  if (node == n) return -1;
+  int best = node;
+  double best_value = value(node);
+  for (++node; node < n; ++node) {
+    if (priority[node] == 0) continue;
     const double v = value(node);
-    if (best < 0 || v > best_value) {
+    if (v > best_value) {
       best = node;
       best_value = v;
     }
-  });
+  }
   return best;
 }
 

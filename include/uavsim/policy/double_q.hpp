@@ -48,7 +48,8 @@ class DoubleQPolicy final : public Policy {
   }
   const QTable& table() const { return table_; }  ///< both tables: a row is Q_A's n values, then Q_B's
   /// The table to save and load: "Q_A,Q_B", a row of Q_A's n values then Q_B's.
-  std::vector<std::pair<std::string, QTable*>> learned_tables() override { return {{"Q_A,Q_B", &table_}}; }
+  std::vector<LearnedTable> learned() const override { return {table_.learned("Q_A,Q_B")}; }
+  void load_learned(const std::vector<LearnedTable>& tables) override { table_.load(tables.at(0)); }
   Selector selector() const { return selector_; }  ///< as constructed
 
  private:

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "uavsim/model/decision_problem.hpp"
-#include "uavsim/policy/q_table.hpp"
+#include "uavsim/policy/learned_table.hpp"
 
 namespace uavsim {
 
@@ -53,9 +53,14 @@ class Policy {
   /// Called after the last step of every episode.
   virtual void end_episode() {}
 
-  /// The tables the policy has learned, by name, for saving and loading (--policy-out, --policy-in). A
-  /// policy that learns nothing worth keeping returns none.
-  virtual std::vector<std::pair<std::string, QTable*>> learned_tables() { return {}; }
+  /// What the policy has learned, for saving (--policy-out): its tables, each with the rows that are not all
+  /// zeros. A policy that learns nothing worth keeping returns none.
+  virtual std::vector<LearnedTable> learned() const { return {}; }
+
+  /// Restores tables that learned() gave (--policy-in), by name; the caller has checked their rows against
+  /// this policy's learned(): the widths, the keys below key_limit, the values finite. Rows not given keep
+  /// their values.
+  virtual void load_learned(const std::vector<LearnedTable>& tables) { (void)tables; }
 
   /// What the policy says of its run, as (key, value) text pairs, for summary.json's `policy_info`: which
   /// problem it solved, which model it served. Asked once, after the run. Most policies say nothing.

@@ -23,7 +23,8 @@ class QLearningPolicy final : public Policy {
   void learn(const Transition& transition) override;
 
   /// The table to save and load: Q.
-  std::vector<std::pair<std::string, QTable*>> learned_tables() override { return {{"Q", &table_}}; }
+  std::vector<LearnedTable> learned() const override { return {table_.learned("Q")}; }
+  void load_learned(const std::vector<LearnedTable>& tables) override { table_.load(tables.at(0)); }
 
   const QTable& table() const { return table_; }  ///< Q
 

@@ -15,6 +15,8 @@
 #include <memory>
 #include <vector>
 
+#include "uavsim/policy/learned_table.hpp"
+
 namespace uavsim {
 
 /// The action values of a tabular learner, dense or hashed by state key.
@@ -50,6 +52,11 @@ class QTable {
 
   /// Calls `f(key, values)` for every stored row (every key when dense), in no particular order.
   void for_each_row(const std::function<void(std::uint64_t key, const double* values)>& f) const;
+
+  /// This table as a LearnedTable called `name`: its rows that are not all zeros, in key order.
+  LearnedTable learned(std::string name) const;
+  /// Writes the rows of `table` (checked: their widths are width(), their keys below state_count()).
+  void load(const LearnedTable& table);
 
   int width() const { return width_; }  ///< values per row
   std::uint64_t state_count() const { return state_count_; }  ///< keys are in [0, state_count())

@@ -29,7 +29,7 @@ class ModelWorld final : public World {
   explicit ModelWorld(const DecisionProblem& problem, const FaultPlan* faults = nullptr)
       : problem_(problem), faults_(faults != nullptr && !faults->empty() ? faults : nullptr),
         battery_(problem.uav_battery()), random_channel_(problem.config().channel.random()),
-        draws_(problem.config().channel, 0) {}
+        draws_(problem.config().channel, 0), plain_(is_plain()) {}
 
   void reset() override {
     episode_start_s_ = clock_s_;
@@ -41,7 +41,38 @@ class ModelWorld final : public World {
   void restart_clock() { clock_s_ = episode_start_s_ = 0.0; }
 
   Visit visit(const State& state, int node) override {
+    // The plain visit (a lone upload at the node's rate, no faults) is the offline trainer's every step,
+    // kept small enough to be inlined into the episode loop; the rest is out of line.
+    return plain_ ? plain_visit(state, node) : channel_visit(state, node);
+  }
+  Visit fly_home(int location) override {
+    const Leg home = problem_.home_leg(location);
     Visit v;
+    v.distance_m = home.distance_m;
+    v.flight_s = elapse_s(home.flight_s);
+    v.energy_j = problem_.energy_j(v.flight_s, 0.0);
+    battery_.spend(v.energy_j);
+    return v;
+  }
+
+  void wait_s(double duration_s) override { elapse_s(duration_s); }
+  void restart_channel_draws() override { upload_ = 0; }
+  NodeReading read_node(int) override { return {}; }
+
+  /// What is left in the UAV's battery.
+  double battery_remaining_j() const { return battery_.remaining_j(); }
+  /// Every upload at its expected time instead of drawing the random channel: the decision problem's own
+  /// prediction (what planners expect).
+  void use_expected_channel() {
+    random_channel_ = false;
+    plain_ = is_plain();
+  }
+
+ private:
+  /// The flight of a visit to `node`: home for a battery swap first when the step could strand the UAV,
+  /// then the leg. Fills the visit's distance, flight, ground time and swaps, and returns the leg's own
+  /// flight time (what the battery spends besides the hover).
+  double fly_to(const State& state, int node, Visit& v) {
     int from_location = state.location;
     if (problem_.needs_swap_before(state, node, battery_)) {
       const Leg home = problem_.home_leg(from_location);
@@ -56,6 +87,32 @@ class ModelWorld final : public World {
     const double leg_flight_s = elapse_s(leg_distance_m / problem_.speed_mps());
     v.distance_m += leg_distance_m;
     v.flight_s += leg_flight_s;
+    return leg_flight_s;
+  }
+
+  /// The hover's energy and the battery's account, once the visit's flight and hover are measured.
+  void spend(Visit& v, double leg_flight_s) {
+    v.energy_j = problem_.energy_j(v.flight_s, v.hover_s);
+    battery_.spend(problem_.energy_j(leg_flight_s, v.hover_s));
+  }
+
+  /// A visit without faults whose upload is one transfer at the link's rate, as SimGrid carries it: what
+  /// the node holds when the UAV arrives (the decision problem's data at that instant).
+  Visit plain_visit(const State& state, int node) {
+    Visit v;
+    const double leg_flight_s = fly_to(state, node, v);
+    const double arrive_s = state.time_s + v.flight_s + v.ground_s;
+    v.uploaded_bytes = problem_.upload_bytes_at(state, node, arrive_s);
+    v.hover_s = elapse_upload_s(problem_.node(node).service, v.uploaded_bytes);
+    spend(v, leg_flight_s);
+    return v;
+  }
+
+  /// Every other visit: the shared medium, collection in flight, the random channel, faults.
+  [[gnu::noinline]] Visit channel_visit(const State& state, int node) {
+    Visit v;
+    const double leg_flight_s = fly_to(state, node, v);
+    const int from_location = v.battery_swaps > 0 ? 0 : state.location;
     // What the node holds when the UAV arrives: the decision problem's service time at that instant.
     const double arrive_s = state.time_s + v.flight_s + v.ground_s;
     double upload_start_s = arrive_s;  // when the node's upload takes its buffer
@@ -87,7 +144,7 @@ class ModelWorld final : public World {
         v.failure = ServiceFailure::timeout;
       }
     } else {
-      v.hover_s = problem_.service_time_s(state, node, arrive_s);
+      v.hover_s = problem_.service_time_s(state, node, arrive_s);  // what the fault plan delays or fails
       lone_upload = true;
     }
     v.uploaded_bytes = v.failure == ServiceFailure::none ? problem_.upload_bytes_at(state, node, upload_start_s) : 0.0;
@@ -100,32 +157,10 @@ class ModelWorld final : public World {
       if (v.failure != ServiceFailure::none) v.uploaded_bytes = 0.0;
     }
     v.hover_s = lone_upload ? elapse_upload_s(problem_.node(node).service, v.uploaded_bytes) : elapse_s(v.hover_s);
-    v.energy_j = problem_.energy_j(v.flight_s, v.hover_s);
-    battery_.spend(problem_.energy_j(leg_flight_s, v.hover_s));
+    spend(v, leg_flight_s);
     return v;
   }
 
-  Visit fly_home(int location) override {
-    const Leg home = problem_.home_leg(location);
-    Visit v;
-    v.distance_m = home.distance_m;
-    v.flight_s = elapse_s(home.flight_s);
-    v.energy_j = problem_.energy_j(v.flight_s, 0.0);
-    battery_.spend(v.energy_j);
-    return v;
-  }
-
-  void wait_s(double duration_s) override { elapse_s(duration_s); }
-  void restart_channel_draws() override { upload_ = 0; }
-  NodeReading read_node(int) override { return {}; }
-
-  /// What is left in the UAV's battery.
-  double battery_remaining_j() const { return battery_.remaining_j(); }
-  /// Every upload at its expected time instead of drawing the random channel: the decision problem's own
-  /// prediction (what planners expect).
-  void use_expected_channel() { random_channel_ = false; }
-
- private:
   /// Advances the clock by `duration_s` and returns the time that passed as the clock measures it,
   /// (t + d) - t: what the simulation measures of each flight, swap and hover with SimGrid's clock, so the
   /// two worlds' durations, energies and rewards are equal to the bit (d itself differs in the last bits
@@ -156,6 +191,11 @@ class ModelWorld final : public World {
   bool random_channel_;          // uploads draw their channel ([radio] los, shadowing_db, fading)
   ChannelDraws draws_;
   std::uint64_t upload_ = 0;     // the uploads this world has started: each draw's number
+  bool plain_;                   // every visit a plain_visit
+
+  bool is_plain() const {
+    return faults_ == nullptr && !random_channel_ && !problem_.shares_medium() && !problem_.collects_in_flight();
+  }
 };
 
 }  // namespace uavsim

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "uavsim/common/huge_pages.hpp"
 #include "uavsim/model/faults.hpp"
 #include "uavsim/model/geometry.hpp"
 #include "uavsim/run/training_engine.hpp"
@@ -136,6 +137,13 @@ struct PolicyRecord {
   /// The service order of a training episode, 0-based nodes.
   std::span<const std::uint8_t> order_of(const EpisodeRow& row) const {
     return {orders.data() + row.order_begin, row.order_size};
+  }
+
+  /// Room for `episodes` training episodes of at most `decisions_each` decisions, on huge pages
+  /// (common/huge_pages.hpp): a long training writes its records without a page fault every 4 KiB.
+  void reserve_training(std::size_t episode_count, std::size_t decisions_each) {
+    reserve_on_huge_pages(episodes, episode_count);
+    reserve_on_huge_pages(orders, episode_count * decisions_each);
   }
 
   /// Records training episode `episode` (1-based) of UAV `uav`: its totals, and its service order appended

@@ -56,11 +56,24 @@ class Fleet {
   void check_finished() const;
 
  private:
+  // Between episodes every UAV waits at the barrier, and one of them, the coordinator, does the fleet's
+  // shared work (the nodes' and faults' reset, the records) before the next barrier lets all go on.
+  static constexpr std::size_t kCoordinator = 0;
+  static bool coordinates(int uav) { return uav == static_cast<int>(kCoordinator); }
+
   void mission(int uav);
+  // The next episode, after the barrier and the coordinator's reset; false once stopped.
   bool begin_episode(int uav);
   // Whether a UAV's episode just flown was cut short by a stop request (after the barrier that ends it).
   bool cut_short() const;
+  // Policy `policy` on UAV `uav`: its training, then the fleet's evaluation.
   void run_policy(int uav, std::size_t policy);
+  bool start_policy(int uav, PolicyRecord& record);  // false: stopped before it starts
+  void train_policy(int uav, PolicyRun& run, PolicyRecord& record);
+  void evaluate_policy(int uav, std::size_t policy, PolicyRun& run, PolicyRecord& record);
+  // The coordinator's part: an episode's records (every UAV's row), the evaluation's (the legs merged).
+  void record_training_episode(PolicyRecord& record, const EpisodeContext& context, int episodes);
+  void record_evaluation(std::size_t policy, PolicyRecord& record);  // each UAV's info from its policy
 
   const Scenario& scenario_;
   std::vector<const DecisionProblem*> problems_;
@@ -77,7 +90,7 @@ class Fleet {
   simgrid::s4u::BarrierPtr barrier_;
   std::vector<FleetEpisodeResult> results_;  // each UAV's current episode
   double episode_start_s_ = 0.0;
-  bool stop_ = false;  // set by UAV 1 between episodes: the monitor asked to stop
+  bool stop_ = false;  // set by the coordinator between episodes: the monitor asked to stop
   std::vector<std::exception_ptr> failures_;
   std::vector<bool> finished_;
 };
