@@ -463,7 +463,7 @@ PY
 
 # Under the random channel, uavsim train's episodes draw the channel, each layout's from its own seed (not the
 # base scenario's, or every episode would meet the same draws). Its validation plays greedy on layouts it
-# generates with seeds of their own (the first: 5 nodes on cells, seed 0x5eed0000 + 5000, trainer.cpp), so
+# generates with seeds of their own (the first: 5 nodes on cells, seed 0x5eed0000 + 5000, train/ddqn_trainer.cpp), so
 # validation.csv's first greedy return must be the discounted return SimGrid gives greedy on that layout
 # (`uavsim generate` with the same seed) run with --seed= that seed: not the return the expected channel
 # predicts, and not the one with the base scenario's seed (1). 3 ms of latency, as the RandomChannel tests of

@@ -16,11 +16,11 @@
 #include "uavsim/policy/ddqn/ddqn_policy.hpp"
 #include "uavsim/policy/ddqn/features.hpp"
 #include "uavsim/policy/ddqn/learner.hpp"
-#include "uavsim/policy/ddqn/trainer.hpp"
 #include "uavsim/policy/optimal.hpp"
 #include "uavsim/policy/registry.hpp"
 #include "uavsim/run/episode.hpp"
 #include "uavsim/run/model_world.hpp"
+#include "uavsim/train/ddqn_trainer.hpp"
 
 using namespace uavsim;
 

@@ -16,7 +16,7 @@ import sys
 # missions take the whole Scenario instead of settings of their own; the model file's writer uses
 # output/'s atomic writing, which belongs below both output and persistence.
 KNOWN_EXCEPTIONS = {
-    ("include/uavsim/policy/ddqn/trainer.hpp", "run"),
+    ("include/uavsim/train/ddqn_trainer.hpp", "run"),
     ("src/policy/ddqn/trainer.cpp", "run"),
     ("include/uavsim/run/mission.hpp", "scenario"),
     ("include/uavsim/run/rounds.hpp", "scenario"),

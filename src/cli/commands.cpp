@@ -7,8 +7,8 @@
 #include <cstring>
 
 #include "common/program_options_message.hpp"
+#include "uavsim/common/atomic_file.hpp"
 #include "uavsim/common/errors.hpp"
-#include "uavsim/output/atomic_file.hpp"
 
 namespace uavsim {
 

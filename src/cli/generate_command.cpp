@@ -6,8 +6,8 @@
 
 #include "commands.hpp"
 #include "study/generator.hpp"
+#include "uavsim/common/atomic_file.hpp"
 #include "uavsim/common/errors.hpp"
-#include "uavsim/output/atomic_file.hpp"
 
 namespace uavsim {
 

@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "replay_page_template.hpp"  // generated from src/cli/replay.html: kReplayPageTemplate
+#include "uavsim/common/atomic_file.hpp"
 #include "uavsim/common/errors.hpp"
 #include "uavsim/common/text.hpp"
-#include "uavsim/output/atomic_file.hpp"
 
 namespace uavsim {
 

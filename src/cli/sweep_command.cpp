@@ -13,8 +13,8 @@
 #include "study/engines.hpp"
 #include "study/gather.hpp"
 #include "study/sweep.hpp"
+#include "uavsim/common/atomic_file.hpp"
 #include "uavsim/common/errors.hpp"
-#include "uavsim/output/atomic_file.hpp"
 
 namespace uavsim {
 

@@ -21,14 +21,14 @@
 #include "interrupt.hpp"
 #include "progress.hpp"
 #include "study/generator.hpp"
+#include "uavsim/common/atomic_file.hpp"
 #include "uavsim/common/content_hash.hpp"
 #include "uavsim/common/errors.hpp"
 #include "uavsim/common/text.hpp"
-#include "uavsim/output/atomic_file.hpp"
 #include "uavsim/policy/ddqn/ddqn_policy.hpp"
-#include "uavsim/policy/ddqn/trainer.hpp"
 #include "uavsim/run/monitor_chain.hpp"
 #include "uavsim/scenario/scenario_reader.hpp"
+#include "uavsim/train/ddqn_trainer.hpp"
 
 namespace uavsim {
 

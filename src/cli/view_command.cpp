@@ -5,8 +5,8 @@
 
 #include "commands.hpp"
 #include "replay_page.hpp"
+#include "uavsim/common/atomic_file.hpp"
 #include "uavsim/common/errors.hpp"
-#include "uavsim/output/atomic_file.hpp"
 
 namespace uavsim {
 

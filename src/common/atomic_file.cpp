@@ -1,4 +1,4 @@
-#include "uavsim/output/atomic_file.hpp"
+#include "uavsim/common/atomic_file.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>

@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "uavsim/common/atomic_file.hpp"
 #include "uavsim/common/text.hpp"
-#include "uavsim/output/atomic_file.hpp"
 #include "uavsim/persistence/policy_file.hpp"
 #include "uavsim/run/mission_totals.hpp"
 

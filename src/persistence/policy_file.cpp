@@ -10,10 +10,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "uavsim/common/atomic_file.hpp"
 #include "uavsim/common/content_hash.hpp"
 #include "uavsim/common/errors.hpp"
 #include "uavsim/common/text.hpp"
-#include "uavsim/output/atomic_file.hpp"
 
 namespace uavsim {
 

@@ -1,7 +1,7 @@
 // The uavsim command line: its run options, the scenario file it names and the plugins that file names,
-// and the texts of --help and --policy=help. In libuavsim_io with the reader (scenario_reader.hpp declares
-// it), not in the command's own uavsim_cli: library users, the sweep's check of its runs (uavsim_study, on
-// which uavsim_cli depends) and the fuzz build (the model and libuavsim_io only) parse command lines too.
+// and the texts of --help and --policy=help. The command line's reader of a Scenario, beside the file's
+// (scenario_reader.hpp declares both): library users, the sweep's check of its runs (uavsim_study) and the
+// fuzz build (no uavsim_cli) parse command lines too.
 
 #include <boost/program_options.hpp>
 #include <filesystem>

@@ -1,7 +1,7 @@
 #pragma once
 // What the scenario file's reader (scenario_reader.cpp) and the uavsim command line's parser
-// (src/cli/command_line.cpp) share: the command-line style, the line index of a file, the plugins a file
-// names, and reading a file's text with parsed command-line options winning. Private to libuavsim_io.
+// (src/scenario/command_line.cpp) share: the command-line style, the line index of a file, the plugins a file
+// names, and reading a file's text with parsed command-line options winning. Private to libuavsim_scenario.
 
 #include <boost/program_options.hpp>
 #include <map>

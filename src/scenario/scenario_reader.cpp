@@ -2,7 +2,7 @@
 // unknown keys and the keys given twice, but not line numbers. A light index of the file's lines (the same
 // grammar: '#' comments, [section], key = value) lets every error name its line. The keys and their checks
 // are the settings schema's (settings_schema.hpp); the uavsim command line is parsed in
-// src/cli/command_line.cpp, over the same reading.
+// src/scenario/command_line.cpp, over the same reading.
 
 #include "uavsim/scenario/scenario_reader.hpp"
 

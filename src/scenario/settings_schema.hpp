@@ -1,7 +1,7 @@
 #pragma once
 // The settings schema: every scenario key once, with its help, its default as text and how its value is
 // checked and set. The INI reader, the command line and --help all read this one table; a policy's own
-// keys come from the registry (policy_keys()). Private to libuavsim_io (not installed).
+// keys come from the registry (policy_keys()). Private to libuavsim_scenario (not installed).
 
 #include <boost/program_options.hpp>
 #include <functional>

@@ -1,7 +1,7 @@
 #pragma once
 // The scenario reader's value parsers: what a key's text means as a number, a list or a position. Each
 // throws a SettingError naming the key and the text, so that the reader can add the file and line.
-// Private to libuavsim_io (not installed).
+// Private to libuavsim_scenario (not installed).
 
 #include <string>
 #include <vector>

@@ -12,8 +12,8 @@
 
 #include "study/statistics.hpp"
 #include "text.hpp"
+#include "uavsim/common/atomic_file.hpp"
 #include "uavsim/model/decision_problem.hpp"
-#include "uavsim/output/atomic_file.hpp"
 
 namespace uavsim {
 

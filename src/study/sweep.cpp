@@ -8,10 +8,10 @@
 #include <sstream>
 
 #include "text.hpp"
+#include "uavsim/common/atomic_file.hpp"
 #include "uavsim/common/content_hash.hpp"
 #include "uavsim/common/errors.hpp"
 #include "uavsim/model/decision_problem.hpp"
-#include "uavsim/output/atomic_file.hpp"
 #include "uavsim/persistence/policy_file.hpp"
 #include "uavsim/run/mission.hpp"
 #include "uavsim/scenario/scenario_reader.hpp"

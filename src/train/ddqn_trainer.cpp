@@ -1,4 +1,4 @@
-#include "uavsim/policy/ddqn/trainer.hpp"
+#include "uavsim/train/ddqn_trainer.hpp"
 
 #include <chrono>
 #include <cmath>

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "uavsim/output/atomic_file.hpp"
+#include "uavsim/common/atomic_file.hpp"
 #include "uavsim/run/recorder.hpp"
 #include "uavsim/scenario/scenario.hpp"
 

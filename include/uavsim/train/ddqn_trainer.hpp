@@ -8,47 +8,18 @@
 // keep = last the network at the end of training. The same seed and settings give the same model, bit for
 // bit, unless a time limit cuts training short.
 
-#include <cstdint>
 #include <functional>
-#include <map>
-#include <string>
+#include <memory>
 #include <vector>
 
-#include "uavsim/model/placement.hpp"
 #include "uavsim/plan/ils.hpp"
 #include "uavsim/policy/ddqn/ddqn_model.hpp"
 #include "uavsim/policy/ddqn/learner.hpp"
+#include "uavsim/policy/ddqn/training_plan.hpp"
 #include "uavsim/policy/ils_policy.hpp"
 #include "uavsim/run/training.hpp"
 
 namespace uavsim {
-
-/// Which network training returns: the validation's best, or the last one. The validation set is small
-/// (validation_seeds layouts per size and placement), and its best can be a network that is worse on
-/// held-out layouts than the later ones (docs/scaling.md, "The recipe").
-enum class DdqnKeep { best, last };
-
-/// What to train on, and how.
-struct DdqnTrainingPlan {
-  DdqnLearningSettings learning;  ///< the learner's hyper-parameters
-  int min_nodes = 10;             ///< layouts of min_nodes .. max_nodes nodes, drawn log-uniformly
-  int max_nodes = 200;            ///< the largest layouts
-  Placement placement = Placement::mixed;  ///< mixed: cells or uniform, half and half
-  /// The problem of a layout of `nodes` nodes drawn from `seed`, placed on cell centres (`on_cells`) or
-  /// anywhere in the field: the generator's, with every other setting from the scenario.
-  std::function<DecisionProblem::Config(int nodes, std::uint64_t seed, bool on_cells)> layout;
-  /// More of how the model was trained, copied into the model file's training block as it is: uavsim train
-  /// puts there the layouts' options of the rounds mode and the model it started from, when given.
-  std::map<std::string, std::string> training_notes;
-  /// The networks' starting parameters (a trained model's, to fine-tune it; learning.network must be its
-  /// network); empty: initialised at random from the seed.
-  std::vector<float> initial_parameters;
-  long validate_every = 10000;    ///< environment steps between validations (and checkpoints)
-  int validation_seeds = 2;       ///< validation layouts per size and placement
-  DdqnKeep keep = DdqnKeep::best;  ///< the model returned: the lowest validation gap's network, or the last
-  double time_limit_s = 0.0;      ///< wall-clock cap (0: none); cutting training short breaks determinism
-  std::uint64_t seed = 1;         ///< of the networks, the layouts and the exploration
-};
 
 /// A demonstration episode of training (DdqnLearningSettings::demonstrations): ils plans the tour (2 restarts
 /// of 10 iterations, the validation's budget) and acts, and the learner stores every step as its own.

@@ -9,7 +9,7 @@
 #include "uavsim/common/text.hpp"
 #include "uavsim/policy/action_selection.hpp"
 #include "uavsim/policy/ddqn/ddqn_model.hpp"
-#include "uavsim/policy/ddqn/trainer.hpp"
+#include "uavsim/policy/ddqn/training_plan.hpp"
 #include "uavsim/policy/registry.hpp"
 
 namespace uavsim {
