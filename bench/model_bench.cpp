@@ -40,11 +40,12 @@ void BM_TrainModel(benchmark::State& state) {
   for (auto _ : state) {
     state.PauseTiming();
     Recorder recorder;
-    auto runs = make_policy_runs(scenario, problem, recorder);
+    const RunSettings settings = run_settings(scenario);
+    auto runs = make_policy_runs(settings, problem, recorder);
     ModelWorld world(problem);
     const auto before = bench::allocations();
     state.ResumeTiming();
-    run_policies(scenario, problem, runs, world);
+    run_policies(settings, problem, runs, world);
     state.PauseTiming();
     allocations += bench::allocations().count - before.count;
     decisions = runs[0].record->training_decisions;
@@ -72,9 +73,10 @@ void BM_DenseFloor(benchmark::State& state) {
     benchmark::DoNotOptimize(floor.train(schedule.episodes, schedule.epsilon, rng));
   }
   Recorder recorder;
-  auto runs = make_policy_runs(scenario, problem, recorder);
+  const RunSettings settings = run_settings(scenario);
+  auto runs = make_policy_runs(settings, problem, recorder);
   ModelWorld world(problem);
-  run_policies(scenario, problem, runs, world);
+  run_policies(settings, problem, runs, world);
   if (floor.greedy_order() != runs[0].record->evaluation.order) state.SkipWithError("the floor learned another tour");
   set_decision_counters(state, static_cast<double>(schedule.episodes) * problem.node_count());
 }
@@ -84,9 +86,10 @@ BENCHMARK(BM_DenseFloor)->Unit(benchmark::kMillisecond);
 void BM_BuildPolicy(benchmark::State& state) {
   const Scenario scenario = paper_scenario_1();
   const DecisionProblem problem(problem_config(scenario));
+  const RunSettings settings = run_settings(scenario);
   for (auto _ : state) {
     Recorder recorder;
-    benchmark::DoNotOptimize(make_policy_runs(scenario, problem, recorder));
+    benchmark::DoNotOptimize(make_policy_runs(settings, problem, recorder));
   }
 }
 BENCHMARK(BM_BuildPolicy)->Unit(benchmark::kMicrosecond);

@@ -58,9 +58,10 @@ std::string use(const Scenario& scenario, const SettingSources& sources, std::st
     Scenario small = scenario;
     small.training.schedule.episodes = std::min(small.training.schedule.episodes, 2);
     Recorder recorder;
-    std::vector<PolicyRun> runs = make_policy_runs(small, problem, recorder);
+    const RunSettings settings = run_settings(small);
+    std::vector<PolicyRun> runs = make_policy_runs(settings, problem, recorder);
     ModelWorld world(problem, &small.faults);
-    run_policies(small, problem, runs, world);
+    run_policies(settings, problem, runs, world);
   } catch (const SettingError& e) {
     return check_message(sources.describe(e), {file, "command line"}, "after reading");
   } catch (const InputError& e) {

@@ -197,9 +197,10 @@ TEST(Fleet, OneUavThroughTheFleetEqualsTheSingleUav) {
   Simulation simulation(scenario, {}, true);
   const Recorder fleet = simulation.run();
   Recorder single;
-  auto runs = make_policy_runs(scenario, simulation.problem(), single);
+  const RunSettings settings = run_settings(scenario);
+  auto runs = make_policy_runs(settings, simulation.problem(), single);
   ModelWorld world(simulation.problem());
-  run_policies(scenario, simulation.problem(), runs, world);
+  run_policies(settings, simulation.problem(), runs, world);
   ASSERT_EQ(fleet.policies().size(), single.policies().size());
   for (std::size_t p = 0; p < single.policies().size(); ++p) {
     const PolicyRecord& f = fleet.policies()[p];

@@ -170,9 +170,10 @@ TEST(ByHand, TheModelWorldMeetsThePapersFormulas) {
   const Scenario s = scenario();
   Simulation simulation(s, {});  // for its decision problem only: the platform's service times
   Recorder recorded;
-  auto runs = make_policy_runs(s, simulation.problem(), recorded);
+  const RunSettings settings = run_settings(s);
+  auto runs = make_policy_runs(settings, simulation.problem(), recorded);
   ModelWorld world(simulation.problem(), &s.faults);
-  run_policies(s, simulation.problem(), runs, world);
+  run_policies(settings, simulation.problem(), runs, world);
   expect_by_hand(recorded.policies()[0], {0, 1, 2});
   expect_by_hand(recorded.policies()[1], best_order());
   expect_by_hand(recorded.policies()[2], best_order());

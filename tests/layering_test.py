@@ -12,16 +12,8 @@ import re
 import sys
 
 # Includes that break the layering today, (file, folder it includes): each to be removed when the code
-# is fixed (the list only shrinks). The ddqn trainer runs episodes (run/) but lives in policy/; run/'s
-# missions take the whole Scenario instead of settings of their own; the model file's writer uses
-# output/'s atomic writing, which belongs below both output and persistence.
-KNOWN_EXCEPTIONS = {
-    ("include/uavsim/train/ddqn_trainer.hpp", "run"),
-    ("src/policy/ddqn/trainer.cpp", "run"),
-    ("include/uavsim/run/mission.hpp", "scenario"),
-    ("include/uavsim/run/rounds.hpp", "scenario"),
-    ("src/persistence/policy_file.cpp", "output"),
-}
+# is fixed (the list only shrinks). None since issue 26.
+KNOWN_EXCEPTIONS = set()
 
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"')
 

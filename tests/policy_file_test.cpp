@@ -30,15 +30,17 @@ Scenario scenario(const std::vector<std::string>& overrides = {}, int episodes =
 
 struct Trained {
   Scenario scenario;
+  RunSettings settings;
   DecisionProblem problem;
   Recorder recorder;
   std::vector<PolicyRun> runs;
-  explicit Trained(Scenario s) : scenario(std::move(s)), problem(problem_config(scenario)) {
-    runs = make_policy_runs(scenario, problem, recorder);
+  explicit Trained(Scenario s)
+      : scenario(std::move(s)), settings(run_settings(scenario)), problem(problem_config(scenario)) {
+    runs = make_policy_runs(settings, problem, recorder);
   }
   void train() {
     ModelWorld world(problem);
-    run_policies(scenario, problem, runs, world);
+    run_policies(settings, problem, runs, world);
   }
 };
 

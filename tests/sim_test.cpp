@@ -32,10 +32,11 @@ Scenario paper_scenario(const std::vector<std::string>& overrides) {
 /// The same scenario run in the engine-free model world, its clock starting at `clock_s`.
 Recorder run_in_model(const Scenario& scenario, const DecisionProblem& problem, double clock_s = 0.0) {
   Recorder recorder;
-  auto runs = make_policy_runs(scenario, problem, recorder);
+  const RunSettings settings = run_settings(scenario);
+  auto runs = make_policy_runs(settings, problem, recorder);
   ModelWorld world(problem, &scenario.faults);
   world.wait_s(clock_s);
-  run_policies(scenario, problem, runs, world);
+  run_policies(settings, problem, runs, world);
   return recorder;
 }
 

@@ -210,7 +210,8 @@ TEST(SweepPlan, EachCombinationLoadsItsPolicyFile) {
     const Scenario scenario = parse_command_line({"--policy=double-q"}).scenario;
     const DecisionProblem problem(problem_config(scenario));
     Recorder recorder;
-    std::vector<PolicyRun> runs = make_policy_runs(scenario, problem, recorder);
+    const RunSettings settings = run_settings(scenario);
+    std::vector<PolicyRun> runs = make_policy_runs(settings, problem, recorder);
     save_policies(policy.string(), scenario, runs);
   }
   SweepSpec spec;
@@ -588,9 +589,10 @@ TEST(MonitorChain, EveryMonitorSeesEveryEpisodeAndAnyMayStop) {
   chain.add(stopper);
 
   Recorder recorder;
-  auto runs = make_policy_runs(scenario, problem, recorder);
+  const RunSettings settings = run_settings(scenario);
+  auto runs = make_policy_runs(settings, problem, recorder);
   ModelWorld world(problem);
-  run_policies(scenario, problem, runs, world, &chain);
+  run_policies(settings, problem, runs, world, &chain);
   EXPECT_EQ(watcher.calls, 120);
   EXPECT_EQ(stopper.calls, 120);
   EXPECT_TRUE(recorder.policies().front().interrupted);

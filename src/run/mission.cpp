@@ -5,40 +5,40 @@
 
 namespace uavsim {
 
-std::vector<PolicyRun> make_policy_runs(const Scenario& scenario, const DecisionProblem& problem, Recorder& recorder) {
+std::vector<PolicyRun> make_policy_runs(const RunSettings& settings, const DecisionProblem& problem, Recorder& recorder) {
   std::vector<PolicyRun> runs;
-  for (const std::string& name : scenario.policies) {
+  for (const std::string& name : settings.policies) {
     const PolicyInfo& info = PolicyRegistry::global().at(name);
     const std::string section = PolicyRegistry::section_of(name);
-    auto options = scenario.policy_options.find(section);
+    auto options = settings.policy_options.find(section);
     const PolicyOptions empty(section, {});
     PolicyRun run;
-    run.rng = std::make_unique<Rng>(Rng::for_stream(scenario.seed, name));
-    run.policy = info.make(PolicyContext{problem, scenario.training.learning,
-                                         options == scenario.policy_options.end() ? empty : options->second, *run.rng});
+    run.rng = std::make_unique<Rng>(Rng::for_stream(settings.seed, name));
+    run.policy = info.make(PolicyContext{problem, settings.learning,
+                                         options == settings.policy_options.end() ? empty : options->second, *run.rng});
     run.record = &recorder.begin_policy(name);
     runs.push_back(std::move(run));
   }
   return runs;
 }
 
-std::vector<PolicyRun> make_fleet_policy_runs(const Scenario& scenario, const DecisionProblem& problem, int uav) {
+std::vector<PolicyRun> make_fleet_policy_runs(const RunSettings& settings, const DecisionProblem& problem, int uav) {
   std::vector<PolicyRun> runs;
-  for (const std::string& name : scenario.policies) {
+  for (const std::string& name : settings.policies) {
     const PolicyInfo& info = PolicyRegistry::global().at(name);
     const std::string section = PolicyRegistry::section_of(name);
-    auto options = scenario.policy_options.find(section);
+    auto options = settings.policy_options.find(section);
     const PolicyOptions empty(section, {});
     PolicyRun run;
-    run.rng = std::make_unique<Rng>(Rng::for_stream(scenario.seed, uav == 0 ? name : name + "@uav-" + std::to_string(uav + 1)));
-    run.policy = info.make(PolicyContext{problem, scenario.training.learning,
-                                         options == scenario.policy_options.end() ? empty : options->second, *run.rng});
+    run.rng = std::make_unique<Rng>(Rng::for_stream(settings.seed, uav == 0 ? name : name + "@uav-" + std::to_string(uav + 1)));
+    run.policy = info.make(PolicyContext{problem, settings.learning,
+                                         options == settings.policy_options.end() ? empty : options->second, *run.rng});
     runs.push_back(std::move(run));
   }
   return runs;
 }
 
-void run_policies(const Scenario& scenario, const DecisionProblem& problem, std::vector<PolicyRun>& runs,
+void run_policies(const RunSettings& settings, const DecisionProblem& problem, std::vector<PolicyRun>& runs,
                   World& training_world, World& evaluation_world, TrainingMonitor* monitor) {
   bool stopped = false;
   for (PolicyRun& run : runs) {
@@ -50,13 +50,13 @@ void run_policies(const Scenario& scenario, const DecisionProblem& problem, std:
     }
     training_world.restart_channel_draws();
     evaluation_world.restart_channel_draws();
-    if (scenario.mission.mode == Scenario::Mission::Mode::rounds) {
+    if (settings.mission.mode == MissionSettings::Mode::rounds) {
       // Training (offline, episodes from the initial state), then the mission's rounds in the simulation.
-      train(problem, scenario.training.learning.gamma, scenario.training.schedule, *run.policy, training_world,
+      train(problem, settings.learning.gamma, settings.schedule, *run.policy, training_world,
             *run.record, monitor);
-      if (!run.record->interrupted) run_rounds(scenario, problem, *run.policy, evaluation_world, *run.record, monitor);
+      if (!run.record->interrupted) run_rounds(settings, problem, *run.policy, evaluation_world, *run.record, monitor);
     } else {
-      train_and_evaluate(problem, scenario.training.learning.gamma, scenario.training.schedule, *run.policy,
+      train_and_evaluate(problem, settings.learning.gamma, settings.schedule, *run.policy,
                          training_world, evaluation_world, *run.record, monitor);
       // With the shared medium, summary.json shows every node at the end of the evaluation (the data
       // collected in range is accounted there); one UAV's outputs without it stay as they were.
@@ -70,9 +70,9 @@ void run_policies(const Scenario& scenario, const DecisionProblem& problem, std:
   }
 }
 
-void run_policies(const Scenario& scenario, const DecisionProblem& problem, std::vector<PolicyRun>& runs, World& world,
+void run_policies(const RunSettings& settings, const DecisionProblem& problem, std::vector<PolicyRun>& runs, World& world,
                   TrainingMonitor* monitor) {
-  run_policies(scenario, problem, runs, world, world, monitor);
+  run_policies(settings, problem, runs, world, world, monitor);
 }
 
 }  // namespace uavsim

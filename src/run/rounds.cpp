@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "uavsim/run/episode.hpp"
 #include "uavsim/run/model_world.hpp"
@@ -38,12 +40,15 @@ bool has_data(const DecisionProblem& problem) {
 
 }  // namespace
 
-void run_rounds(const Scenario& scenario, const DecisionProblem& problem, Policy& policy, World& world,
+void run_rounds(const RunSettings& settings, const DecisionProblem& problem, Policy& policy, World& world,
                 PolicyRecord& record, TrainingMonitor* monitor) {
-  const Scenario::Mission& mission = scenario.mission;
+  const MissionSettings& mission = settings.mission;
   const int n = problem.node_count();
-  std::vector<double> capacity_j(n);
-  for (int i = 0; i < n; ++i) capacity_j[i] = node_params(scenario, i).energy.capacity_j;
+  const std::vector<double>& capacity_j = settings.node_capacity_j;
+  if (static_cast<int>(capacity_j.size()) < n) {
+    throw std::invalid_argument("run_rounds: RunSettings::node_capacity_j has " + std::to_string(capacity_j.size()) +
+                                " entries for " + std::to_string(n) + " nodes");
+  }
 
   world.reset();  // a fresh mission: nodes at their initial charge and data, a full battery
   const double mission_start_s = world.now_s();
@@ -54,7 +59,7 @@ void run_rounds(const Scenario& scenario, const DecisionProblem& problem, Policy
   for (int i = 0; i < n; ++i) known.priority.push_back(problem.node(i).priority);
   double lost_before_bytes = 0.0;
 
-  const EpisodeRunner runner(problem, scenario.training.learning.gamma);
+  const EpisodeRunner runner(problem, settings.learning.gamma);
   EpisodeResult result;
   // Replanning: the paper's schedule shrunk to replan_episodes (epsilon 1 for the first 1/8, 0 from 4/5 on).
   ModelWorld planner(problem);
@@ -113,8 +118,8 @@ void run_rounds(const Scenario& scenario, const DecisionProblem& problem, Policy
       known.emptied_s[i] = round_start_s + leg.arrive_s;
       r.service_delay_s[i] = leg.service_end_s;
       r.collected_bytes += leg.uploaded_bytes;
-      if (mission.priorities == Scenario::Mission::Priorities::residual && std::isfinite(leg.reported_residual_j)) {
-        known.priority[i] = scenario.node_settings.priority_thresholds.priority_of(leg.reported_residual_j / capacity_j[i]);
+      if (mission.priorities == MissionSettings::Priorities::residual && std::isfinite(leg.reported_residual_j)) {
+        known.priority[i] = settings.priority_thresholds.priority_of(leg.reported_residual_j / capacity_j[i]);
       }
     }
 

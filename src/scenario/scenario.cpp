@@ -34,6 +34,21 @@ DecisionProblem::Config problem_config(const Scenario& scenario, std::span<const
 
 DecisionProblem::Config problem_config(const Scenario& scenario) { return problem_config(scenario, radio_uplinks(scenario)); }
 
+RunSettings run_settings(const Scenario& scenario) {
+  RunSettings settings;
+  settings.policies = scenario.policies;
+  settings.policy_options = scenario.policy_options;
+  settings.seed = scenario.seed;
+  settings.schedule = scenario.training.schedule;
+  settings.learning = scenario.training.learning;
+  settings.mission = scenario.mission;
+  settings.priority_thresholds = scenario.node_settings.priority_thresholds;
+  for (int i = 0; i < static_cast<int>(scenario.nodes.size()); ++i) {
+    settings.node_capacity_j.push_back(node_params(scenario, i).energy.capacity_j);
+  }
+  return settings;
+}
+
 Channel scenario_channel(const Scenario& scenario) {
   Channel channel;
   channel.model = scenario.radio.model;

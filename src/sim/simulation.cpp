@@ -39,7 +39,7 @@ Simulation::Simulation(const Scenario& scenario, const std::vector<std::string>&
     : Simulation(scenario, simgrid_args, false) {}
 
 Simulation::Simulation(const Scenario& scenario_in, const std::vector<std::string>& simgrid_args, bool as_fleet)
-    : scenario_(scenario_in), as_fleet_(as_fleet) {
+    : scenario_(scenario_in), run_settings_(run_settings(scenario_)), as_fleet_(as_fleet) {
   const Scenario& scenario = scenario_;
   std::vector<std::string> args{"uavsim"};
   for (const std::string& a : default_simgrid_args()) args.push_back(a);
@@ -70,8 +70,8 @@ Simulation::Simulation(const Scenario& scenario_in, const std::vector<std::strin
 void Simulation::make_runs() {
   runs_.clear();
   fleet_runs_.clear();
-  runs_ = make_policy_runs(scenario_, *problem_, recorder_);
-  for (int k = 1; k < scenario_.fleet.uavs; ++k) fleet_runs_.push_back(make_fleet_policy_runs(scenario_, problem_of(k), k));
+  runs_ = make_policy_runs(run_settings_, *problem_, recorder_);
+  for (int k = 1; k < scenario_.fleet.uavs; ++k) fleet_runs_.push_back(make_fleet_policy_runs(run_settings_, problem_of(k), k));
 }
 
 Simulation::~Simulation() = default;
@@ -115,7 +115,7 @@ const Recorder& Simulation::run(TrainingMonitor* monitor) {
   ModelWorld model(*problem_, &scenario_.faults);
   uav.start([&](World& world) {
     World& training_world = scenario_.training.engine == TrainingEngine::model ? static_cast<World&>(model) : world;
-    run_policies(scenario_, *problem_, runs_, training_world, world, monitor);
+    run_policies(run_settings_, *problem_, runs_, training_world, world, monitor);
   });
   engine_->run();
   uav.check_finished();

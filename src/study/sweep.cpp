@@ -83,7 +83,8 @@ std::uint64_t check_run(const std::vector<std::string>& args, bool build) {
     const DecisionProblem problem(scenario.platform_file.empty() ? problem_config(scenario)
                                                                   : problem_config(scenario, {}));
     Recorder recorder;
-    std::vector<PolicyRun> runs = make_policy_runs(scenario, problem, recorder);
+    const RunSettings settings = run_settings(scenario);
+    std::vector<PolicyRun> runs = make_policy_runs(settings, problem, recorder);
     const RunOptions& options = invocation.options;
     if (!options.policy_in.empty()) {
       load_policies(options.policy_in, scenario, runs,

@@ -15,16 +15,16 @@
 #include "uavsim/model/decision_problem.hpp"
 #include "uavsim/policy/policy.hpp"
 #include "uavsim/run/recorder.hpp"
+#include "uavsim/run/run_settings.hpp"
 #include "uavsim/run/training.hpp"
 #include "uavsim/run/world.hpp"
-#include "uavsim/scenario/scenario.hpp"
 
 namespace uavsim {
 
-/// Runs `scenario.mission.rounds` rounds of `policy` in `world`, from a reset world, into `record.rounds`.
+/// Runs `settings.mission.rounds` rounds of `policy` in `world`, from a reset world, into `record.rounds`.
 /// A monitor is told of each round as of an episode, and a stop request ends the mission after the current
 /// round (record.interrupted). The mission also ends when the UAV has given up on every node.
-void run_rounds(const Scenario& scenario, const DecisionProblem& problem, Policy& policy, World& world,
+void run_rounds(const RunSettings& settings, const DecisionProblem& problem, Policy& policy, World& world,
                 PolicyRecord& record, TrainingMonitor* monitor = nullptr);
 
 }  // namespace uavsim

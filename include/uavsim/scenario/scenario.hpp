@@ -22,6 +22,7 @@
 #include "uavsim/model/radio.hpp"
 #include "uavsim/model/revenue.hpp"
 #include "uavsim/policy/registry.hpp"
+#include "uavsim/run/run_settings.hpp"
 #include "uavsim/run/training.hpp"
 #include "uavsim/run/training_engine.hpp"
 
@@ -131,23 +132,9 @@ struct Scenario {
   FaultPlan faults;  ///< [faults]: injected outages, in episode time; none by default
 
   /// [mission]: what a run is: independent episodes (the paper's experiments) or rounds of continuous
-  /// operation (the paper's system model).
-  struct Mission {
-    /// Independent episodes from the initial state, or rounds of continuous operation.
-    enum class Mode { episodes, rounds };
-    /// Where the priorities of a round come from.
-    enum class Priorities { residual, fixed };
-    Mode mode = Mode::episodes;      ///< mission.mode
-    int rounds = 10;                 ///< rounds mode: how many
-    double round_interval_s = 600.0;  ///< rounds mode: landed at the base between rounds
-    double epsilon = 0.0;            ///< rounds mode: learners' exploration
-    bool learning = true;            ///< rounds mode: learners go on learning ("updated ... continuously")
-    Priorities priorities = Priorities::residual;  ///< from the residual energy the nodes reported, or fixed
-    int drop_after_failures = 2;     ///< rounds mode: consecutive failed visits before a node counts as dead
-    /// Rounds mode: learners' training episodes in the engine-free model, from the next round's state (the
-    /// priorities just learned), before each round (Dyna-style planning; 0: learn from the rounds alone).
-    int replan_episodes = 0;
-  } mission;  ///< [mission]
+  /// operation (the paper's system model). run/'s own type (run_settings.hpp), which run_rounds takes.
+  using Mission = MissionSettings;
+  Mission mission;  ///< [mission]
 
   /// [training]: the schedule and the learning parameters.
   struct Training {
@@ -165,6 +152,11 @@ struct Scenario {
 DecisionProblem::Config problem_config(const Scenario& scenario, std::span<const Uplink> uplinks);
 /// The decision problem of a scenario whose nodes upload over the [radio] links (radio_uplinks()).
 DecisionProblem::Config problem_config(const Scenario& scenario);
+
+/// What the runs of the scenario's policies take of it (make_policy_runs, run_policies, run_rounds): its
+/// policies and their sections, the seed, [training] and [mission], and each node's priority thresholds and
+/// battery capacity (node_params()).
+RunSettings run_settings(const Scenario& scenario);
 
 /// The radio channel of a scenario: [radio] model with its parameters, at the UAV's altitude.
 Channel scenario_channel(const Scenario& scenario);

@@ -53,6 +53,7 @@ class Simulation {
   void make_runs();
 
   const Scenario scenario_;  // a copy: the policies and the world refer to it for the simulation's life
+  const RunSettings run_settings_;  // what the runs take of it (run_settings()); the policies refer to it too
   std::unique_ptr<simgrid::s4u::Engine> engine_;
   FieldHosts hosts_;
   std::unique_ptr<DecisionProblem> problem_;
