@@ -60,56 +60,97 @@ file(READ src/cli/replay.html UAVSIM_REPLAY_PAGE)
 configure_file(cmake/replay_page.hpp.in ${UAVSIM_GENERATED}/replay_page_template.hpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS src/cli/replay.html)
 
-# The neural networks (a set Q-network on Eigen, Adam, Huber) and the Double DQN update: no SimGrid, nothing
-# of the model but the random generator. Its own symbols only are exported (Eigen's stay inside).
+# One library per layer folder, named after it (uavsim_<folder> compiles src/<folder>/ and nothing else), each
+# linking only layers below it: the layers of docs/module.md ("How the source is layered"), from the bottom
+#   common < model, nn < learn, plan < policy < run < train, scenario < persistence < output < sim < study < cli
+# tests/layering_test.py holds the includes and this file to them. Every header is under the one include/
+# directory, which uavsim_common carries for all of them. All are shared and installed (find_package(uavsim
+# COMPONENTS <layer>), cmake/install.cmake) but study and cli, the command's own (static, headers in src/).
+include(GNUInstallDirs)
 include(cmake/nn_simd.cmake)
+
+# Errors, text, the random generator, hashing (header-only), the stop request polled by every long loop, and
+# files written atomically (below both output and persistence, which write them).
+add_library(uavsim_common SHARED src/common/stop_request.cpp src/common/atomic_file.cpp)
+target_include_directories(uavsim_common PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${UAVSIM_GENERATED}>)
+target_link_libraries(uavsim_common PRIVATE uavsim_warnings)
+
+# Geometry, energy, radio, revenue and the decision problem: Eigen only.
+add_library(uavsim_model SHARED
+  src/model/propulsion.cpp src/model/decision_problem.cpp src/model/faults.cpp src/model/shared_medium.cpp
+  src/model/random_channel.cpp src/model/in_flight.cpp src/model/partition.cpp)
+target_link_libraries(uavsim_model PUBLIC uavsim_common Eigen3::Eigen PRIVATE uavsim_warnings)
+
+# The neural networks (a set Q-network on Eigen, Adam, Huber): no SimGrid, nothing of the model but the
+# random generator. Its own symbols only are exported (Eigen's stay inside), and uavsim_learn is compiled as
+# it is (uavsim_nn_settings).
 add_library(uavsim_nn SHARED src/nn/set_batch.cpp src/nn/set_q_network.cpp src/nn/optim.cpp src/nn/init.cpp
-  src/nn/worker_pool.cpp src/nn/batch_runner.cpp src/learn/double_q_update.cpp)
-target_include_directories(uavsim_nn PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(uavsim_nn PUBLIC Eigen3::Eigen PRIVATE Threads::Threads uavsim_warnings)
-target_compile_options(uavsim_nn PRIVATE ${UAVSIM_NN_SIMD_FLAGS})
-# Every product through Eigen's GEMM, whose rounding depends on indices only (its coefficient-based path for
-# small products depends on addresses): results independent of the thread count (src/nn/set_q_network.cpp).
-target_compile_definitions(uavsim_nn PRIVATE EIGEN_MAX_ALIGN_BYTES=16 EIGEN_GEMM_TO_COEFFBASED_THRESHOLD=0)
-set_target_properties(uavsim_nn PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  src/nn/worker_pool.cpp src/nn/batch_runner.cpp)
+target_link_libraries(uavsim_nn PUBLIC uavsim_common Eigen3::Eigen PRIVATE Threads::Threads uavsim_warnings)
+function(uavsim_nn_settings target)
+  target_compile_options(${target} PRIVATE ${UAVSIM_NN_SIMD_FLAGS})
+  # Every product through Eigen's GEMM, whose rounding depends on indices only (its coefficient-based path
+  # for small products depends on addresses): results independent of the thread count
+  # (src/nn/set_q_network.cpp).
+  target_compile_definitions(${target} PRIVATE EIGEN_MAX_ALIGN_BYTES=16 EIGEN_GEMM_TO_COEFFBASED_THRESHOLD=0)
+  set_target_properties(${target} PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+endfunction()
+uavsim_nn_settings(uavsim_nn)
 # On its own in a unity build: its tape's Impl holds types of its anonymous namespace, which g++ takes for a
 # header's (-Wsubobject-linkage) once the file is included into a unity source.
 set_source_files_properties(src/nn/set_q_network.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
-# The engine-free model: geometry, energy, revenue, the decision problem, the policies (ddqn on uavsim_nn),
-# the tour planner (plan/: ils's iterated local search, on eq. 5 alone), the episode loop, the scenario as
-# data. No SimGrid, no Boost (Abseil's flat_hash_map indexes hashed Q-tables, privately; nlohmann-json reads
-# ddqn's model files, privately).
-add_library(uavsim_model SHARED
-  src/model/propulsion.cpp src/model/decision_problem.cpp src/model/faults.cpp src/model/shared_medium.cpp
-  src/model/random_channel.cpp src/model/in_flight.cpp
-  src/model/partition.cpp
+# The Double DQN update on a batch, on uavsim_nn's networks (compiled with uavsim_nn's flags, as it was when
+# it was part of it: the same SIMD code, the same results).
+add_library(uavsim_learn SHARED src/learn/double_q_update.cpp)
+target_link_libraries(uavsim_learn PUBLIC uavsim_nn PRIVATE uavsim_warnings)
+uavsim_nn_settings(uavsim_learn)
+
+# The tour planner: ils's iterated local search, on eq. 5 alone.
+add_library(uavsim_plan SHARED src/plan/tour_problem.cpp src/plan/neighbourhoods.cpp src/plan/ils.cpp)
+target_link_libraries(uavsim_plan PUBLIC uavsim_model PRIVATE uavsim_warnings)
+
+# The policies and their registry, the plugin loader, ddqn on uavsim_learn (Abseil's flat_hash_map indexes
+# hashed Q-tables and nlohmann-json reads ddqn's model files, both privately).
+add_library(uavsim_policy SHARED
   src/policy/registry.cpp src/policy/q_table.cpp src/policy/greedy.cpp src/policy/random_policy.cpp
   src/policy/q_learning.cpp src/policy/double_q.cpp src/policy/optimal.cpp src/policy/plugin.cpp
+  src/policy/ils_policy.cpp
   src/policy/ddqn/features.cpp src/policy/ddqn/ddqn_model.cpp src/policy/ddqn/learner.cpp
-  src/policy/ddqn/ddqn_policy.cpp src/policy/ddqn/trainer.cpp
-  src/plan/tour_problem.cpp src/plan/neighbourhoods.cpp src/plan/ils.cpp src/policy/ils_policy.cpp
-  src/run/episode.cpp src/run/training.cpp src/run/mission.cpp src/run/rounds.cpp src/run/fleet_episode.cpp
-  src/common/stop_request.cpp src/scenario/scenario.cpp)
-target_include_directories(uavsim_model PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${UAVSIM_GENERATED}>)
-target_link_libraries(uavsim_model PUBLIC Eigen3::Eigen uavsim_nn
+  src/policy/ddqn/ddqn_policy.cpp)
+target_link_libraries(uavsim_policy PUBLIC uavsim_learn uavsim_plan
   PRIVATE ${CMAKE_DL_LIBS} absl::flat_hash_map nlohmann_json::nlohmann_json uavsim_warnings)
 # Where ddqn finds the model shipped with uavsim ([ddqn] model = shipped): next to an installed command,
 # else in this source tree, else in the install prefix it was configured for.
-include(GNUInstallDirs)
-target_compile_definitions(uavsim_model PRIVATE UAVSIM_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
+target_compile_definitions(uavsim_policy PRIVATE UAVSIM_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
   UAVSIM_INSTALLED_MODELS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/uavsim/models")
 
+# The episode loop, training and evaluation, the runs of a scenario's policies (on settings of run/'s own,
+# RunSettings), the rounds mode, the engine-free model world.
+add_library(uavsim_run SHARED src/run/episode.cpp src/run/training.cpp src/run/mission.cpp src/run/rounds.cpp
+  src/run/fleet_episode.cpp)
+target_link_libraries(uavsim_run PUBLIC uavsim_policy PRIVATE uavsim_warnings)
 
-# Input and output: the scenario reader (Boost.Program_options: value parsers, the settings schema, INI
-# reading) and the output writers (nlohmann-json). The uavsim command line's parser and help texts
-# (src/cli/command_line.cpp) are here too, not in uavsim_cli: scenario_reader.hpp declares them for library
-# users, and the sweep's check of its runs (uavsim_study) and the fuzz build (no uavsim_cli) call them.
-add_library(uavsim_io SHARED src/scenario/values.cpp src/scenario/settings_schema.cpp src/scenario/scenario_reader.cpp
-  src/cli/command_line.cpp src/output/outputs.cpp src/output/atomic_file.cpp src/persistence/policy_file.cpp)
-target_include_directories(uavsim_io PRIVATE ${UAVSIM_GENERATED} ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(uavsim_io PUBLIC uavsim_model PRIVATE Boost::program_options nlohmann_json::nlohmann_json uavsim_warnings)
+# The offline trainer of ddqn (uavsim train): episodes of run/ in the model world.
+add_library(uavsim_train SHARED src/train/ddqn_trainer.cpp)
+target_link_libraries(uavsim_train PUBLIC uavsim_run PRIVATE uavsim_warnings)
+
+# The scenario as data (with run_settings(), what run/ takes of it), its reader from an INI file and the
+# uavsim command line's (Boost.Program_options, privately; scenario_reader.hpp declares both, for library
+# users, the sweep's check of its runs and the fuzz build), the settings schema, the embedded default.
+add_library(uavsim_scenario SHARED src/scenario/scenario.cpp src/scenario/values.cpp src/scenario/settings_schema.cpp
+  src/scenario/scenario_reader.cpp src/scenario/command_line.cpp)
+target_include_directories(uavsim_scenario PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(uavsim_scenario PUBLIC uavsim_run PRIVATE Boost::program_options uavsim_warnings)
+
+# The policy file: learned tables saved and loaded (nlohmann-json, privately).
+add_library(uavsim_persistence SHARED src/persistence/policy_file.cpp)
+target_link_libraries(uavsim_persistence PUBLIC uavsim_scenario PRIVATE nlohmann_json::nlohmann_json uavsim_warnings)
+
+# The output writers: summary.json, episodes.csv, trajectory.csv (nlohmann-json, privately).
+add_library(uavsim_output SHARED src/output/outputs.cpp)
+target_link_libraries(uavsim_output PUBLIC uavsim_persistence PRIVATE nlohmann_json::nlohmann_json uavsim_warnings)
 
 if(UAVSIM_FUZZ)
   set(CMAKE_UNITY_BUILD OFF)
@@ -117,10 +158,10 @@ if(UAVSIM_FUZZ)
   return()
 endif()
 
-# The SimGrid layer: platform, sensor-node actors, the UAV's simulated world.
+# The SimGrid layer: platform, sensor-node actors, the UAV's simulated world, the fleet, the simulation.
 add_library(uavsim_sim SHARED src/sim/platform.cpp src/sim/sensor_node.cpp src/sim/fault_injector.cpp
   src/sim/simulated_world.cpp src/sim/uav.cpp src/sim/fleet.cpp src/sim/simulation.cpp src/sim/co_channel_medium.cpp)
-target_link_libraries(uavsim_sim PUBLIC uavsim_model PkgConfig::SimGrid PRIVATE uavsim_warnings)
+target_link_libraries(uavsim_sim PUBLIC uavsim_scenario PkgConfig::SimGrid PRIVATE uavsim_warnings)
 target_precompile_headers(uavsim_sim PRIVATE <simgrid/s4u.hpp>)
 
 # Studies: sweeps over settings and seeds (GNU parallel, Slurm), the gathering of their results with
@@ -129,18 +170,20 @@ target_precompile_headers(uavsim_sim PRIVATE <simgrid/s4u.hpp>)
 add_library(uavsim_study STATIC src/study/statistics.cpp src/study/generator.cpp src/study/sweep.cpp
   src/study/gather.cpp src/study/engines.cpp)
 target_include_directories(uavsim_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(uavsim_study PUBLIC uavsim_io PRIVATE Boost::headers nlohmann_json::nlohmann_json uavsim_warnings)
+target_link_libraries(uavsim_study PUBLIC uavsim_persistence PRIVATE Boost::headers nlohmann_json::nlohmann_json uavsim_warnings)
 
 # The command line: --plugin loading, the subcommands (sweep, generate, train, view and its replay page), the
-# progress display, the SIGINT/SIGTERM monitor.
+# progress display, the SIGINT/SIGTERM monitor. The command's own, with its main (the executable uavsim):
+# cli/ is compiled into these two targets only.
 add_library(uavsim_cli STATIC src/cli/commands.cpp src/cli/plugins.cpp src/cli/progress.cpp src/cli/interrupt.cpp
   src/cli/sweep_command.cpp src/cli/generate_command.cpp src/cli/train_command.cpp src/cli/view_command.cpp
   src/cli/replay_page.cpp)
 target_include_directories(uavsim_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/cli)
-target_link_libraries(uavsim_cli PUBLIC uavsim_study Boost::program_options PRIVATE nlohmann_json::nlohmann_json uavsim_warnings)
+target_link_libraries(uavsim_cli PUBLIC uavsim_study uavsim_output uavsim_sim uavsim_train Boost::program_options
+  PRIVATE nlohmann_json::nlohmann_json uavsim_warnings)
 
 add_executable(uavsim src/cli/main.cpp)
-target_link_libraries(uavsim PRIVATE uavsim_cli uavsim_sim uavsim_io uavsim_warnings)
+target_link_libraries(uavsim PRIVATE uavsim_cli uavsim_warnings)
 
 # Installation (headers, libraries, the command, the CMake package, pkg-config files) and the API reference.
 include(cmake/install.cmake)

@@ -15,7 +15,7 @@ find_package(pybind11 2.10 REQUIRED CONFIG)
 set(UAVSIM_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/uavsim)
 # No LTO and no stripping (NO_EXTRAS): the build stays incremental and the module debuggable.
 pybind11_add_module(uavsim_python MODULE NO_EXTRAS bindings.cpp)
-target_link_libraries(uavsim_python PRIVATE uavsim_sim uavsim_io uavsim_warnings)
+target_link_libraries(uavsim_python PRIVATE uavsim_sim uavsim_output uavsim_warnings)
 set_target_properties(uavsim_python PROPERTIES OUTPUT_NAME _uavsim LIBRARY_OUTPUT_DIRECTORY ${UAVSIM_PYTHON_PACKAGE_DIR}
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 

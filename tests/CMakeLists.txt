@@ -4,25 +4,25 @@ include(GoogleTest)
 # Unit tests of the model and the policies: no SimGrid engine.
 add_executable(model_tests model_test.cpp policy_test.cpp fault_test.cpp dynamics_model_test.cpp ils_policy_test.cpp radio_test.cpp
   ddqn_test.cpp fleet_model_test.cpp)
-target_link_libraries(model_tests PRIVATE uavsim_model GTest::gtest_main uavsim_warnings)
+target_link_libraries(model_tests PRIVATE uavsim_train GTest::gtest_main uavsim_warnings)
 gtest_discover_tests(model_tests DISCOVERY_TIMEOUT 30)
 
-# The neural networks and the Double DQN update (uavsim_nn): no model, no engine.
+# The neural networks and the Double DQN update (uavsim_nn, uavsim_learn): no model, no engine.
 add_executable(nn_tests nn_test.cpp)
-target_link_libraries(nn_tests PRIVATE uavsim_nn GTest::gtest_main uavsim_warnings)
+target_link_libraries(nn_tests PRIVATE uavsim_learn GTest::gtest_main uavsim_warnings)
 gtest_discover_tests(nn_tests DISCOVERY_TIMEOUT 30)
 
 # Whole-simulation tests: one SimGrid engine per test process; hand_values_test.cpp holds the simulation and
 # the model world to numbers worked out by hand from the paper's formulas.
 add_executable(sim_tests sim_test.cpp hand_values_test.cpp interrupt_test.cpp ${PROJECT_SOURCE_DIR}/src/cli/interrupt.cpp)
 target_include_directories(sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
-target_link_libraries(sim_tests PRIVATE uavsim_sim uavsim_io GTest::gtest_main uavsim_warnings)
+target_link_libraries(sim_tests PRIVATE uavsim_sim GTest::gtest_main uavsim_warnings)
 target_compile_definitions(sim_tests PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 30)
 
 # The scenario reader and the command line.
 add_executable(scenario_tests scenario_test.cpp fuzz_regression_test.cpp ${PROJECT_SOURCE_DIR}/fuzz/scenario_input.cpp)
-target_link_libraries(scenario_tests PRIVATE uavsim_io GTest::gtest_main uavsim_warnings)
+target_link_libraries(scenario_tests PRIVATE uavsim_scenario GTest::gtest_main uavsim_warnings)
 target_compile_definitions(scenario_tests PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(scenario_tests DISCOVERY_TIMEOUT 30)
 
@@ -50,7 +50,7 @@ add_subdirectory(module)
 
 # The study tools without running anything: statistics, the sweep's plan, the generator, progress, monitors.
 add_executable(study_tests study_test.cpp)
-target_link_libraries(study_tests PRIVATE uavsim_cli uavsim_study uavsim_io GTest::gtest_main uavsim_warnings)
+target_link_libraries(study_tests PRIVATE uavsim_cli uavsim_study GTest::gtest_main uavsim_warnings)
 target_compile_definitions(study_tests PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(study_tests DISCOVERY_TIMEOUT 30)
 
@@ -95,13 +95,13 @@ add_test(NAME data_over_buffer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/data_ove
 
 # Saving and loading learned tables.
 add_executable(policy_file_tests policy_file_test.cpp)
-target_link_libraries(policy_file_tests PRIVATE uavsim_io nlohmann_json::nlohmann_json GTest::gtest_main uavsim_warnings)
+target_link_libraries(policy_file_tests PRIVATE uavsim_persistence nlohmann_json::nlohmann_json GTest::gtest_main uavsim_warnings)
 target_compile_definitions(policy_file_tests PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(policy_file_tests DISCOVERY_TIMEOUT 30)
 
 # The dynamic system in the simulation: death, priorities from residual energy, rounds, battery, learning.
 add_executable(dynamics_sim_tests dynamics_sim_test.cpp)
-target_link_libraries(dynamics_sim_tests PRIVATE uavsim_sim uavsim_io GTest::gtest_main uavsim_warnings)
+target_link_libraries(dynamics_sim_tests PRIVATE uavsim_sim GTest::gtest_main uavsim_warnings)
 target_compile_definitions(dynamics_sim_tests PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                       UAVSIM_BINARY="$<TARGET_FILE:uavsim>")
 add_dependencies(dynamics_sim_tests uavsim)
@@ -110,7 +110,7 @@ gtest_discover_tests(dynamics_sim_tests DISCOVERY_TIMEOUT 30)
 # The fleet, the a2g channel and the shared medium in the simulation: claims, partitions, rates, served
 # sets and data against hand computations, the fleet's loop at K = 1 against the single UAV's.
 add_executable(fleet_sim_tests fleet_sim_test.cpp)
-target_link_libraries(fleet_sim_tests PRIVATE uavsim_sim uavsim_io GTest::gtest_main uavsim_warnings)
+target_link_libraries(fleet_sim_tests PRIVATE uavsim_sim GTest::gtest_main uavsim_warnings)
 target_compile_definitions(fleet_sim_tests PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(fleet_sim_tests DISCOVERY_TIMEOUT 30)
 
@@ -122,9 +122,9 @@ add_test(NAME reproduce_fleet COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce
 # scripts/reproduce-radio, reduced: its rows against docs/radio/data, and the trade-off the page reports.
 add_test(NAME reproduce_radio COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_radio_test.sh $<TARGET_FILE:uavsim> ${PROJECT_SOURCE_DIR})
 
-# The tour planner (uavsim_model) alone: its evaluator, its neighbourhoods and ils against exact optima.
+# The tour planner (uavsim_plan) alone: its evaluator, its neighbourhoods and ils against exact optima.
 add_executable(plan_tests plan_test.cpp)
-target_link_libraries(plan_tests PRIVATE uavsim_model GTest::gtest_main uavsim_warnings)
+target_link_libraries(plan_tests PRIVATE uavsim_plan GTest::gtest_main uavsim_warnings)
 gtest_discover_tests(plan_tests DISCOVERY_TIMEOUT 30)
 
 # The Python module (python/) through pytest: run() against the command's own outputs, Env and VectorEnv

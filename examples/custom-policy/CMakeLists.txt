@@ -4,11 +4,11 @@
 cmake_minimum_required(VERSION 3.20)
 project(priority_policies LANGUAGES CXX)
 
-# A policy needs the model alone: no SimGrid, no Boost.
-find_package(uavsim 0.2 CONFIG REQUIRED COMPONENTS model)
+# A policy needs the policy layer alone (with the model below it): no SimGrid, no Boost.
+find_package(uavsim 0.2 CONFIG REQUIRED COMPONENTS policy)
 
-# MODULE: a library to be dlopen'ed, not linked. uavsim::model brings the headers and C++20.
+# MODULE: a library to be dlopen'ed, not linked. uavsim::policy brings the headers and C++20.
 add_library(priority_policies MODULE priority_policies.cpp)
-target_link_libraries(priority_policies PRIVATE uavsim::model)
+target_link_libraries(priority_policies PRIVATE uavsim::policy)
 set_target_properties(priority_policies PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden)
 target_compile_options(priority_policies PRIVATE -Wall -Wextra -Wshadow)

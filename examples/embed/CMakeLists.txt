@@ -5,7 +5,7 @@
 cmake_minimum_required(VERSION 3.20)
 project(uavsim_embed LANGUAGES CXX)
 
-# uavsim::sim brings uavsim::model, SimGrid (found through pkg-config by uavsim's package) and C++20.
+# uavsim::sim brings the layers below it (the scenario, the runs, the policies, the model), SimGrid (found through pkg-config by uavsim's package) and C++20.
 find_package(uavsim 0.2 CONFIG REQUIRED COMPONENTS sim)
 
 add_executable(embed embed.cpp)

@@ -27,7 +27,9 @@ for f in bin/uavsim include/uavsim/version.hpp "$libdir/cmake/uavsim/uavsimConfi
          "$libdir/cmake/uavsim/uavsimConfigVersion.cmake" "$libdir/pkgconfig/uavsim.pc"; do
   [[ -e "$prefix/$f" ]] || fail "the prefix lacks $f"
 done
-for c in model io sim nn; do
+# One library per layer (docs/module.md, "What links what"; cmake/install.cmake's UAVSIM_COMPONENTS).
+components="common model nn learn plan policy run train scenario persistence output sim"
+for c in $components; do
   [[ -e "$prefix/$libdir/libuavsim_$c.so" ]] || fail "the prefix lacks $libdir/libuavsim_$c.so"
   [[ -e "$prefix/$libdir/pkgconfig/uavsim-$c.pc" ]] || fail "the prefix lacks $libdir/pkgconfig/uavsim-$c.pc"
 done
@@ -40,7 +42,10 @@ cmp -s "$work/source-headers" "$work/installed-headers" ||
 step "the installed command runs from the prefix alone"
 [[ $("$prefix/bin/uavsim" --version) == "uavsim $version" ]] || fail "installed uavsim --version: $("$prefix/bin/uavsim" --version 2>&1)"
 ldd "$prefix/bin/uavsim" | grep libuavsim_ > "$work/ldd"
-[[ $(wc -l < "$work/ldd") -eq 4 ]] || fail "installed uavsim does not load the four libraries: $(cat "$work/ldd")"
+for c in $components; do
+  grep -q "libuavsim_$c\.so" "$work/ldd" || fail "installed uavsim does not load libuavsim_$c.so: $(cat "$work/ldd")"
+done
+[[ $(wc -l < "$work/ldd") -eq $(wc -w <<<"$components") ]] || fail "installed uavsim loads other libraries: $(cat "$work/ldd")"
 while read -r _ _ path _; do
   [[ $(realpath "$path") == "$(realpath "$prefix/$libdir")"/* ]] || fail "installed uavsim loads $path, outside the prefix"
 done < "$work/ldd"
@@ -74,12 +79,14 @@ print(uavsim.__version__, f"{total:.1f}", f"{revenue:.1f}", " ".join(map(str, ru
   [[ $python_out == "$version -11432.2 -11432.2 5 3 2 1 4 6" ]] || fail "the installed Python package printed '$python_out'"
 fi
 
-step "the model needs no SimGrid"
+step "the layers below sim need no SimGrid"
 # (outputs captured before grep -q: a pipe closed early fails the writer with SIGPIPE under pipefail)
-dynamic=$(readelf -d "$prefix/$libdir/libuavsim_model.so") || fail "readelf libuavsim_model.so"
-grep -i 'NEEDED.*simgrid' <<<"$dynamic" && fail "libuavsim_model.so needs SimGrid"
-grep -q 'SONAME.*libuavsim_model\.so\.[0-9]*\.[0-9]*\]' <<<"$dynamic" ||
-  fail "libuavsim_model.so has no SONAME .so.MAJOR.MINOR"
+for c in $components; do
+  dynamic=$(readelf -d "$prefix/$libdir/libuavsim_$c.so") || fail "readelf libuavsim_$c.so"
+  [[ $c == sim ]] || ! grep -i 'NEEDED.*simgrid' <<<"$dynamic" || fail "libuavsim_$c.so needs SimGrid"
+  grep -q "SONAME.*libuavsim_$c\.so\.[0-9]*\.[0-9]*\]" <<<"$dynamic" ||
+    fail "libuavsim_$c.so has no SONAME .so.MAJOR.MINOR"
+done
 (cd "$prefix/include" && find uavsim -name '*.hpp' ! -path 'uavsim/sim/*' | sort | sed 's/.*/#include "&"/') > "$work/model.cpp"
 # shellcheck disable=SC2046
 "$cxx" -std=c++20 -M -I"$prefix/include" $(pkg-config --cflags eigen3) "$work/model.cpp" > "$work/model.deps" ||
