@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "uavsim/output/atomic_file.hpp"  // check_output_dir, check_output_file
+#include "uavsim/common/atomic_file.hpp"  // check_output_dir, check_output_file
 
 namespace uavsim {
 

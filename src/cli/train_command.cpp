@@ -1,4 +1,4 @@
-// uavsim train: trains a ddqn model on generated layouts (policy/ddqn/trainer.hpp) and writes its file.
+// uavsim train: trains a ddqn model on generated layouts (train/ddqn_trainer.hpp) and writes its file.
 //
 //   uavsim train --nodes=MIN-MAX [SCENARIO.ini] [--cells=auto|C] [--cell-size-m=M] [--placement=mixed|cells|uniform]
 //                [--priorities=LOW-HIGH] [--same-priority-share=F] [--data-bytes=LOW-HIGH] [--key=value ...]
@@ -20,15 +20,15 @@
 #include "interrupt.hpp"
 #include "progress.hpp"
 #include "study/generator.hpp"
+#include "uavsim/common/atomic_file.hpp"
 #include "uavsim/common/content_hash.hpp"
 #include "uavsim/common/errors.hpp"
 #include "uavsim/common/text.hpp"
-#include "uavsim/output/atomic_file.hpp"
 #include "uavsim/output/training_outputs.hpp"
 #include "uavsim/policy/ddqn/ddqn_policy.hpp"
-#include "uavsim/policy/ddqn/trainer.hpp"
 #include "uavsim/run/monitor_chain.hpp"
 #include "uavsim/scenario/scenario_reader.hpp"
+#include "uavsim/train/ddqn_trainer.hpp"
 
 namespace uavsim {
 

@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "uavsim/output/atomic_file.hpp"
+#include "uavsim/common/atomic_file.hpp"
 #include "uavsim/output/outputs.hpp"
 
 namespace uavsim {

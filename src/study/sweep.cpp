@@ -8,10 +8,10 @@
 #include <sstream>
 
 #include "text.hpp"
+#include "uavsim/common/atomic_file.hpp"
 #include "uavsim/common/content_hash.hpp"
 #include "uavsim/common/errors.hpp"
 #include "uavsim/model/decision_problem.hpp"
-#include "uavsim/output/atomic_file.hpp"
 #include "uavsim/persistence/policy_file.hpp"
 #include "uavsim/run/mission.hpp"
 #include "uavsim/scenario/scenario_reader.hpp"
@@ -83,7 +83,8 @@ std::uint64_t check_run(const std::vector<std::string>& args, bool build) {
     const DecisionProblem problem(scenario.platform_file.empty() ? problem_config(scenario)
                                                                   : problem_config(scenario, {}));
     Recorder recorder;
-    std::vector<PolicyRun> runs = make_policy_runs(scenario, problem, recorder);
+    const RunSettings settings = run_settings(scenario);
+    std::vector<PolicyRun> runs = make_policy_runs(settings, problem, recorder);
     const RunOptions& options = invocation.options;
     if (!options.policy_in.empty()) {
       load_policies(options.policy_in, scenario, runs,

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "uavsim/policy/ddqn/ddqn_model.hpp"
-#include "uavsim/policy/ddqn/trainer.hpp"
+#include "uavsim/train/ddqn_trainer.hpp"
 
 namespace uavsim {
 
