@@ -87,8 +87,8 @@ add_library(uavsim_model SHARED
   src/policy/registry.cpp src/policy/q_table.cpp src/policy/greedy.cpp src/policy/random_policy.cpp
   src/policy/q_learning.cpp src/policy/double_q.cpp src/policy/optimal.cpp src/policy/plugin.cpp
   src/policy/ddqn/features.cpp src/policy/ddqn/ddqn_model.cpp src/policy/ddqn/learner.cpp
-  src/policy/ddqn/ddqn_policy.cpp src/policy/ddqn/trainer.cpp
-  src/plan/tour_problem.cpp src/plan/neighbourhoods.cpp src/plan/ils.cpp src/policy/ils_policy.cpp
+  src/policy/ddqn/ddqn_policy.cpp src/policy/ddqn/ddqn_search.cpp src/policy/ddqn/trainer.cpp
+  src/plan/tour_problem.cpp src/plan/neighbourhoods.cpp src/plan/ils.cpp src/policy/ils_policy.cpp src/policy/tour_follower.cpp
   src/run/episode.cpp src/run/training.cpp src/run/mission.cpp src/run/rounds.cpp src/run/fleet_episode.cpp
   src/common/stop_request.cpp src/scenario/scenario.cpp)
 target_include_directories(uavsim_model PUBLIC

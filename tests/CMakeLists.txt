@@ -3,7 +3,7 @@ include(GoogleTest)
 
 # Unit tests of the model and the policies: no SimGrid engine.
 add_executable(model_tests model_test.cpp policy_test.cpp fault_test.cpp dynamics_model_test.cpp ils_policy_test.cpp radio_test.cpp
-  ddqn_test.cpp fleet_model_test.cpp)
+  ddqn_test.cpp ddqn_search_test.cpp fleet_model_test.cpp)
 target_link_libraries(model_tests PRIVATE uavsim_model GTest::gtest_main uavsim_warnings)
 gtest_discover_tests(model_tests DISCOVERY_TIMEOUT 30)
 

@@ -84,6 +84,10 @@ check_bad "command line: ddqn.learning_rate = '-1': must be in [1e-09, 1]" --pol
 check_bad "command line: ddqn.symmetry = 'sideways': must be one of dihedral, mirror, none" --policy=ddqn \
   --ddqn.symmetry=sideways
 check_bad "command line: ils.iterations = '-3': must be in 0..1000000000" --ils.iterations=-3
+check_bad "command line: ddqn.search_width = '0': must be in 1..1000000" --policy=ddqn --ddqn.search_width=0
+check_bad "command line: ddqn.search_width = '2.5': not an integer" --policy=ddqn --ddqn.search_width=2.5
+check_bad "command line: ddqn.search_time_s = '-1': must be in [0, 1e+09]" --policy=ddqn --ddqn.search_time_s=-1
+check_bad "command line: ddqn.search_time_s = 'inf': must be finite" --policy=greedy --ddqn.search_time_s=inf
 check_bad "command line: double_q.selector = 'bogus': must be one of random, alternate" --double_q.selector=bogus
 check_bad "command line: ddqn.batch = '0': must be in 1..65536" --policy=greedy --ddqn.batch=0
 check_bad "command line: ils.time_limit_s = 'nan': must be finite" --policy=greedy --ils.time_limit_s=nan
@@ -546,6 +550,27 @@ assert run["policy_info"]["trained.nodes"] == "10-60", run["policy_info"]
 assert run["policy_info"]["symmetry"] == "mirror", run["policy_info"]  # the default: 2 views
 EOF2
 check_bad "the model was trained with uav.speed_mps = 5, this run has 12" --policy=ddqn --uav.speed_mps=12
+# Searching (search_width = 16): one plan, every node once, earning at least the greedy decoding's return; in
+# a shared pool of 2 UAVs, every node once between them; in the rounds mode, a plan a round.
+"$uavsim" "$work/n60.ini" --policy=ddqn --ddqn.search_width=16 --output="$work/search" --quiet >/dev/null ||
+  fail "--ddqn.search_width=16 exited $?"
+"$uavsim" "$work/n60.ini" --policy=ddqn --fleet.uavs=2 --fleet.mode=shared --ddqn.search_width=16 \
+  --output="$work/search-fleet" --quiet >/dev/null || fail "a searching fleet exited $?"
+"$uavsim" "$source_dir/scenarios/dynamic-priorities.ini" --policy=ddqn --ddqn.search_width=4 --mission.rounds=5 \
+  --output="$work/search-rounds" --quiet >/dev/null || fail "searching in the rounds mode exited $?"
+/usr/bin/python3 - "$work/shipped/summary.json" "$work/search/summary.json" "$work/search-fleet/summary.json" \
+  "$work/search-rounds/summary.json" <<'EOF2' || fail "the search's runs"
+import json, sys
+greedy, search, fleet, rounds = (json.load(open(p))["runs"][0] for p in sys.argv[1:])
+e = search["evaluation"]
+assert sorted(e["order"]) == list(range(1, 61)), e["order"]
+assert e["discounted_return"] >= greedy["evaluation"]["discounted_return"], (e, greedy["evaluation"])
+assert search["policy_info"]["plans"] == "1" and search["policy_info"]["search_width"] == "16", search["policy_info"]
+assert "plans" not in greedy["policy_info"], greedy["policy_info"]
+f = fleet["evaluation"]
+assert sorted(n for u in f["uavs"] for n in u["order"]) == list(range(1, 61)), f
+assert len(rounds["rounds"]) == 5 and rounds["policy_info"]["plans"] == "5", rounds["policy_info"]
+EOF2
 check_bad "ddqn.symmetry = 'both': must be one of dihedral, mirror, none" --policy=ddqn --ddqn.symmetry=both
 fi
 

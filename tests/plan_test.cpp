@@ -308,6 +308,34 @@ TEST(Ils, AWarmStartIsNeverMadeWorse) {
   EXPECT_GE(r.iterations_run, 5);  // I_ILS = 5 stale iterations at least
 }
 
+// polish_tour with no ILS iterations is RVND alone: from a random tour it ends at a tour that no move of any
+// neighbourhood improves (each checked here by its best move), never worse than its start; with iterations
+// it is never worse than that, and the same generator state gives the same tour.
+TEST(Ils, APolishEndsAtALocalOptimumNeverWorseThanItsStart) {
+  Rng instances(28);
+  const TourProblem p = grid_layout_problem(instances, 40);
+  const std::vector<int> start = random_order(instances, 40);
+  Rng rng(3);
+  const IlsResult local = polish_tour(p, start, 0, 0.0, rng);
+  EXPECT_EQ(local.iterations_run, 0);
+  expect_close(tour_return(p, start), local.initial_return, "the start's J");
+  expect_close(tour_return(p, local.order), local.discounted_return, "the polished tour's J");
+  EXPECT_GT(local.discounted_return, local.initial_return);
+  TourNeighbourhoods tour(p);
+  tour.set_order(local.order);
+  for (const Neighbourhood h : kNeighbourhoods) {
+    const auto best = tour.best_move(h);
+    ASSERT_TRUE(best.has_value());
+    EXPECT_LE(best->value, local.discounted_return + 1e-9 * std::abs(local.discounted_return)) << neighbourhood_name(h);
+  }
+  Rng a(4), b(4);
+  const IlsResult iterated = polish_tour(p, start, 5, 0.0, a);
+  EXPECT_EQ(polish_tour(p, start, 5, 0.0, b).order, iterated.order);
+  EXPECT_GE(iterated.iterations_run, 5);
+  EXPECT_GE(iterated.discounted_return, tour_return(p, start));
+  EXPECT_THROW(polish_tour(p, std::vector<int>{0, 1}, 0, 0.0, a), std::invalid_argument);
+}
+
 TEST(Ils, TheTimeLimitStopsTheSearchWithAValidTour) {
   Rng instances(26);
   const TourProblem p = grid_layout_problem(instances, 1000);

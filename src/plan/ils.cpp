@@ -199,6 +199,33 @@ std::vector<int> greedy_order(const TourProblem& problem, double alpha, Rng& rng
   return order;
 }
 
+// One restart's search from the tour set in `search`: RVND, then perturbation and RVND until `iterations` in a
+// row leave the restart's best as it was; the restart's best replaces result's if it is better.
+void iterate(Search& search, int iterations, IlsResult& result) {
+  TourNeighbourhoods& tour = search.tour();
+  const int n = static_cast<int>(tour.order().size());
+  search.local_search();
+  std::vector<int> restart_best = tour.order();
+  double restart_best_return = tour.value();
+  // One node has one tour, and no perturbation: nothing to iterate.
+  for (int stale = 0; n >= 2 && stale < iterations && !search.stopped();) {
+    tour.set_order(search.perturb(restart_best));
+    search.local_search();
+    ++result.iterations_run;
+    if (improves(tour.value(), restart_best_return)) {
+      restart_best = tour.order();
+      restart_best_return = tour.value();
+      stale = 0;
+    } else {
+      ++stale;
+    }
+  }
+  if (restart_best_return > result.discounted_return) {
+    result.order = std::move(restart_best);
+    result.discounted_return = restart_best_return;
+  }
+}
+
 }  // namespace
 
 std::vector<int> construct_greedy(const TourProblem& problem, double alpha, Rng& rng) {
@@ -231,28 +258,30 @@ IlsResult plan_ils(const TourProblem& problem, const IlsSettings& settings, Rng&
       tour.set_order(greedy_order(problem, alpha, rng));
     }
     if (restart == 0) result.initial_return = tour.value();
-    search.local_search();
-    std::vector<int> restart_best = tour.order();
-    double restart_best_return = tour.value();
-    // One node has one tour, and no perturbation: nothing to iterate.
-    for (int stale = 0; n >= 2 && stale < iterations && !search.stopped();) {
-      tour.set_order(search.perturb(restart_best));
-      search.local_search();
-      ++result.iterations_run;
-      if (improves(tour.value(), restart_best_return)) {
-        restart_best = tour.order();
-        restart_best_return = tour.value();
-        stale = 0;
-      } else {
-        ++stale;
-      }
-    }
-    if (restart_best_return > result.discounted_return) {
-      result.order = std::move(restart_best);
-      result.discounted_return = restart_best_return;
-    }
+    iterate(search, iterations, result);
     if (search.stopped()) break;
   }
+  result.moves_applied = search.moves_applied();
+  result.interrupted = search.stopped() && stop_requested();
+  result.time_limit_hit = search.stopped() && !result.interrupted;
+  result.elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
+  return result;
+}
+
+IlsResult polish_tour(const TourProblem& problem, std::span<const int> order, int iterations, double time_limit_s,
+                      Rng& rng) {
+  check_tour_problem(problem);
+  check_tour_order(problem, order);
+  if (iterations < 0) bad_setting("polish_tour iterations", std::to_string(iterations), "must be >= 0");
+  const Clock::time_point start = Clock::now();
+  IlsResult result;
+  if (problem.node_count == 0) return result;
+  Search search(problem, rng, Deadline(start, time_limit_s));
+  search.tour().set_order(order);
+  result.restarts_run = 1;
+  result.initial_return = search.tour().value();
+  result.discounted_return = -std::numeric_limits<double>::infinity();
+  iterate(search, iterations, result);
   result.moves_applied = search.moves_applied();
   result.interrupted = search.stopped() && stop_requested();
   result.time_limit_hit = search.stopped() && !result.interrupted;

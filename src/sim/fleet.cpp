@@ -13,7 +13,7 @@
 #include <string>
 
 #include "uavsim/model/partition.hpp"
-#include "uavsim/policy/ils_policy.hpp"
+#include "uavsim/policy/tour_follower.hpp"
 
 namespace sg4 = simgrid::s4u;
 
@@ -40,11 +40,12 @@ Fleet::Fleet(const Scenario& scenario, std::vector<const DecisionProblem*> probl
   if (hosts_.size() != k || runs_.size() != k) throw std::logic_error("a fleet needs a host and policies per UAV");
   // A planning policy's UAVs plan within one budget of the run, each past the nodes the others take.
   for (std::size_t p = 0; k > 1 && p < runs_[0]->size(); ++p) {
-    std::vector<IlsPolicy*> ils;
+    std::vector<TourFollower*> followers;
     for (std::size_t u = 0; u < k; ++u) {
-      if (auto* policy = dynamic_cast<IlsPolicy*>((*runs_[u])[p].policy.get())) ils.push_back(policy);
+      auto* policy = dynamic_cast<FollowsTours*>((*runs_[u])[p].policy.get());
+      if (TourFollower* follower = policy != nullptr ? policy->tour_follower() : nullptr) followers.push_back(follower);
     }
-    if (ils.size() == k) IlsPolicy::join_fleet(ils, scenario.fleet.mode == Scenario::Fleet::Mode::shared);
+    if (followers.size() == k) TourFollower::join_fleet(followers, scenario.fleet.mode == Scenario::Fleet::Mode::shared);
   }
   for (std::size_t u = 0; u < k; ++u) {
     // The first UAV's world resets the nodes and the faults; the others only their own battery.

@@ -24,18 +24,24 @@ int view_count(DdqnSymmetry symmetry) {
 }
 
 DdqnPolicy::DdqnPolicy(const DecisionProblem& problem, std::unique_ptr<nn::SetQNetwork<float>> network, Rng& rng,
-                       double gamma, DdqnSymmetry symmetry, std::vector<std::pair<std::string, std::string>> info)
+                       double gamma, DdqnSymmetry symmetry, std::vector<std::pair<std::string, std::string>> info,
+                       DdqnSearch search)
     : own_features_(std::make_unique<DdqnFeatures>(problem, gamma)), own_network_(std::move(network)),
-      network_(own_network_.get()), rng_(&rng), info_(std::move(info)), views_(view_count(symmetry)) {
+      network_(own_network_.get()), rng_(&rng), info_(std::move(info)), views_(view_count(symmetry)),
+      search_(search) {
   features_ = own_features_.get();
   if (network_ == nullptr) throw InputError("ddqn: no network to serve");
+  if (search_.width > 1) {
+    follower_ = std::make_unique<TourFollower>(problem, gamma, search_.time_s,
+                                               [this](const PlanRequest& r) { return plan(r); });
+  }
 }
 
 DdqnPolicy::DdqnPolicy(std::shared_ptr<const DdqnLayout> layout, DdqnLearner& learner)
     : layout_(std::move(layout)), features_(&layout_->features), network_(&learner.online()), learner_(&learner),
       rng_(&learner.rng()) {}
 
-std::span<const float> DdqnPolicy::decision_values(const State& state) {
+std::span<const float> DdqnPolicy::decision_values(const State& state, int only_view) {
   features_->compute(state, nodes_, node_features_, state_features_);
   const nn::VectorRef<float> globals(
       Eigen::Map<const nn::Vector<float>>(state_features_.data(), DdqnFeatures::kStateFeatures));
@@ -43,7 +49,12 @@ std::span<const float> DdqnPolicy::decision_values(const State& state) {
     return nn::ItemsRef<float>(Eigen::Map<const nn::RowMatrix<float>>(rows.data(), static_cast<long>(nodes_.size()),
                                                                       DdqnFeatures::kNodeFeatures));
   };
-  if (views_ == 1) return network_->q_values(items(node_features_), globals);
+  if (views_ == 1 || only_view == 0) return network_->q_values(items(node_features_), globals);
+  if (only_view > 0) {
+    view_features_ = node_features_;
+    DdqnFeatures::to_view(only_view, view_features_);
+    return network_->q_values(items(view_features_), globals);
+  }
   mean_q_.assign(nodes_.size(), 0.0f);
   for (int view = 0; view < views_; ++view) {
     view_features_ = node_features_;
@@ -57,12 +68,27 @@ std::span<const float> DdqnPolicy::decision_values(const State& state) {
 
 int DdqnPolicy::choose(const State& state) {
   if (epsilon_ > 0.0 && rng_->uniform01() < epsilon_) return random_waiting_node(state, *rng_);
-  const std::span<const float> q = decision_values(state);
+  if (follower_) return follower_->choose(state);
+  return greedy_choice(state);
+}
+
+int DdqnPolicy::greedy_choice(const State& state, int only_view) {
+  const std::span<const float> q = decision_values(state, only_view);
   std::size_t best = 0;
   for (std::size_t i = 1; i < q.size(); ++i) {
     if (q[i] > q[best]) best = i;  // ties to the lowest index
   }
   return nodes_[best];
+}
+
+std::vector<std::pair<std::string, std::string>> DdqnPolicy::info() const {
+  if (!follower_) return info_;
+  std::vector<std::pair<std::string, std::string>> out = info_;
+  out.emplace_back("search_width", std::to_string(search_.width));
+  out.emplace_back("plans", std::to_string(follower_->plans()));
+  out.emplace_back("time_limited_plans", std::to_string(follower_->time_limited_plans()));
+  out.emplace_back("rollouts", std::to_string(rollouts_));
+  return out;
 }
 
 std::vector<float> DdqnPolicy::q_values(const State& state) {
@@ -126,8 +152,11 @@ std::unique_ptr<Policy> make_ddqn(const PolicyContext& c) {
   auto network = std::make_unique<nn::SetQNetwork<float>>(model.network);
   network->set_parameters(model.parameters);
   info.emplace_back("symmetry", symmetry_name);
+  DdqnSearch search;
+  search.width = static_cast<int>(c.options.integer("search_width"));
+  search.time_s = c.options.real("search_time_s");
   return std::make_unique<DdqnPolicy>(c.problem, std::move(network), c.rng, c.learning.gamma, symmetry,
-                                      std::move(info));
+                                      std::move(info), search);
 }
 
 /// One key of [ddqn]: its declaration, and for a learning key the field of uavsim train's plan it fills
@@ -181,8 +210,9 @@ DdqnKey choice_key(std::string key, std::string help, Field field, std::vector<s
           show};
 }
 
-/// [ddqn]'s keys, each declared once: serving (model, transfer, symmetry), then learning (read by uavsim
-/// train), their defaults from DdqnLearningSettings and DdqnTrainingPlan, the one place they are set.
+/// [ddqn]'s keys, each declared once: serving (model, transfer, symmetry, search_width, search_time_s), then
+/// learning (read by uavsim train), their defaults from DdqnLearningSettings and DdqnTrainingPlan, the one
+/// place they are set.
 const std::vector<DdqnKey>& ddqn_keys() {
   static const std::vector<DdqnKey> keys = [] {
     const Bounds unit{0.0, 1.0};
@@ -202,6 +232,16 @@ const std::vector<DdqnKey>& ddqn_keys() {
         "average the Q-values over the state and its mirror in x = y, the training layouts' symmetry (mirror), "
         "over its 8 rotations and reflections (dihedral), or serve the network alone (none)",
         {"dihedral", "mirror", "none"})});
+    t.push_back({PolicyOption::integer(
+        "search_width", "1",
+        "1: greedy decoding; K > 1: plan the tour at the first decision from K rollouts of the network, each from "
+        "one of its K best first nodes, the best polished by ils's local search, and follow it",
+        1, 1000000)});
+    t.push_back({PolicyOption::real(
+        "search_time_s", "0",
+        "wall-clock budget of the run's searches, s, shared by its plans as ils.time_limit_s is (0: none); a plan "
+        "makes at least one rollout, and one it cuts short depends on the machine",
+        Bounds{0.0, 1e9})});
     t.push_back(choice_key("architecture",
                            "pooled (mean and max of the node encodings) or attention (one self-attention layer first)",
                            [](auto& p) -> auto& { return p.learning.network.architecture; },

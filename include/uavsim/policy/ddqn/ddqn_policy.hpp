@@ -14,6 +14,14 @@
 // exactly invariant to the views (test-time augmentation, as POMO averages over the square's eight
 // symmetries, Kwon et al. 2020, but of the values, so still one greedy tour). It costs a forward pass per
 // view. symmetry = none serves the network alone, as it acts while it trains.
+//
+// Searching ([ddqn] search_width = K > 1), it plans its whole tour at the first decision instead, guided by
+// the network, and follows it with the mechanism ils follows its plans with (uavsim/policy/tour_follower.hpp:
+// replanning after a failed visit, in each round, a fleet's shared pool, the run's time budget [ddqn]
+// search_time_s). The search (ddqn_search.cpp; docs/model.md, "Searching with the network"): K rollouts of
+// the greedy decoding above, each from one of the K first nodes of the highest Q-values (the first is the
+// K = 1 tour), valued exactly on the tour problem; the best of them, or the warm start when replanning if
+// it is better, polished by ils's local search (uavsim/plan/ils.hpp, polish_tour).
 
 #include <map>
 #include <memory>
@@ -26,6 +34,7 @@
 #include "uavsim/policy/ddqn/features.hpp"
 #include "uavsim/policy/ddqn/learner.hpp"
 #include "uavsim/policy/policy.hpp"
+#include "uavsim/policy/tour_follower.hpp"
 
 namespace uavsim {
 
@@ -39,24 +48,51 @@ enum class DdqnSymmetry {
 /// The number of views of `symmetry`: 1, 2 or 8.
 int view_count(DdqnSymmetry symmetry);
 
+/// How a served ddqn searches ([ddqn] search_width, search_time_s): width 1 is no search.
+struct DdqnSearch {
+  int width = 1;              ///< K, the rollouts from different first nodes (1: greedy decoding, no plan)
+  double time_s = 0.0;        ///< the run's planning budget, s (0: none; then the plans do not depend on the clock)
+  /// ILS iterations of the polish after its local search (polish_tour); -1: ceil(m / 20) for a plan of m
+  /// nodes (the search's own choice, not a key).
+  int polish_iterations = -1;
+};
+
 /// Deep Double Q-learning's policy on one layout; registered as "ddqn", options in [ddqn].
-class DdqnPolicy final : public Policy {
+class DdqnPolicy final : public Policy, public FollowsTours {
  public:
   /// Serves `network` (owned) on `problem` under discount `gamma`, averaging over the views of `symmetry`;
   /// exploration draws come from `rng`, which must outlive it. `info` is what info() reports (the model,
   /// any transfer of settings).
   DdqnPolicy(const DecisionProblem& problem, std::unique_ptr<nn::SetQNetwork<float>> network, Rng& rng, double gamma,
-             DdqnSymmetry symmetry = DdqnSymmetry::none, std::vector<std::pair<std::string, std::string>> info = {});
+             DdqnSymmetry symmetry = DdqnSymmetry::none, std::vector<std::pair<std::string, std::string>> info = {},
+             DdqnSearch search = {});
+  DdqnPolicy(const DdqnPolicy&) = delete;  // its follower calls back into it
+  DdqnPolicy& operator=(const DdqnPolicy&) = delete;
   /// Acts for `learner` on `layout` (kept alive by it), with the learner's online network, and hands it
   /// every step of the episodes in which it learns.
   DdqnPolicy(std::shared_ptr<const DdqnLayout> layout, DdqnLearner& learner);
 
   bool learns() const override { return learner_ != nullptr; }
-  void begin_episode(const EpisodeContext& context) override { epsilon_ = context.epsilon; }
+  void begin_episode(const EpisodeContext& context) override {
+    epsilon_ = context.epsilon;
+    if (follower_) follower_->begin_episode();
+  }
   int choose(const State& state) override;
   void learn(const Transition& transition) override;
+  void observe(const Transition& transition) override {
+    if (follower_) follower_->observe(transition);
+  }
   void end_episode() override;
-  std::vector<std::pair<std::string, std::string>> info() const override { return info_; }
+  std::vector<std::pair<std::string, std::string>> info() const override;
+  TourFollower* tour_follower() override { return follower_.get(); }
+
+  /// Searching: the planned tour from the last plan on (0-based nodes still to visit, next first), and the
+  /// discounted return the last plan expected from its start. Empty and 0 with search_width = 1.
+  std::vector<int> remaining_tour() const { return follower_ ? follower_->remaining_tour() : std::vector<int>{}; }
+  double planned_return() const { return follower_ ? follower_->planned_return() : 0.0; }
+  /// Searching: the wall time of the last plan, and what the best rollout returned before the polish.
+  double last_plan_s() const { return last_plan_s_; }
+  double last_rollout_return() const { return last_rollout_return_; }
 
   /// The Q-value estimates the policy decides on, Q(s, a) / c(s), for every waiting node of `state`, in
   /// index order: the network's, averaged over the views.
@@ -80,8 +116,19 @@ class DdqnPolicy final : public Policy {
   std::vector<float> view_features_;
   std::vector<float> mean_q_;
 
-  /// The values q_values() returns, in scratch valid until the next call.
-  std::span<const float> decision_values(const State& state);
+  DdqnSearch search_;
+  std::unique_ptr<TourFollower> follower_;  // searching: plans and follows them; null at width 1
+  long rollouts_ = 0;                       // searching: rollouts made, all plans together
+  double last_plan_s_ = 0.0;
+  double last_rollout_return_ = 0.0;
+
+  /// The values q_values() returns, in scratch valid until the next call; with `only_view` >= 0, the
+  /// network's on that view alone.
+  std::span<const float> decision_values(const State& state, int only_view = -1);
+  /// The greedy choice in `state` on decision_values(state, only_view), ties to the lowest index.
+  int greedy_choice(const State& state, int only_view = -1);
+  /// Searching: a tour for the request (ddqn_search.cpp).
+  PlannedTour plan(const PlanRequest& request);
 };
 
 /// Where the model shipped with uavsim is ([ddqn] model = shipped): next to an installed uavsim

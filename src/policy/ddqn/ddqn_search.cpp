@@ -1,0 +1,118 @@
+// ddqn's search ([ddqn] search_width = K > 1): the tour of a plan, guided by the network.
+//
+//   1. The root's Q-values (averaged over the views, as a decision is) rank the nodes the plan covers; the
+//      K best (all of them if fewer) are the first nodes of K rollouts.
+//   2. Each rollout serves its first node, then decodes greedily, as the K = 1 policy flies (the first
+//      rollout is its tour), in the decision problem's model of the states (DecisionProblem::next_state).
+//   3. Every rollout's tour is valued exactly on the tour problem (tour_return), as is the warm start when
+//      the plan replans; the best is polished by ils's local search (polish_tour), whose result is never
+//      worse than it.
+//
+// The time limit (the run's budget's share, TourFollower) is checked between rollouts and by the polish: the
+// first rollout is always made, so a plan takes at least one rollout's time. With no limit the plan depends
+// only on the model, the state and the policy's generator (the polish's draws).
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <numeric>
+
+#include "uavsim/plan/ils.hpp"
+#include "uavsim/policy/ddqn/ddqn_policy.hpp"
+
+namespace uavsim {
+
+PlannedTour DdqnPolicy::plan(const PlanRequest& request) {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = Clock::now();
+  const auto elapsed_s = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  const bool limited = request.time_limit_s > 0.0;
+  const TourProblem& p = request.problem;
+  const int m = p.node_count;
+  PlannedTour out;
+  if (m == 0) return out;
+  const DecisionProblem& problem = features_->problem();
+
+  // The state the rollouts start from: the request's, with only the nodes planned for waiting (a fleet's
+  // shared pool plans over a share of them).
+  std::vector<int> node_to_local(static_cast<std::size_t>(problem.node_count()), -1);
+  for (int i = 0; i < m; ++i) node_to_local[request.local_to_node[i]] = i;
+  State root = request.state;
+  for_each_waiting(request.state, [&](int node) {
+    if (node_to_local[node] < 0) problem.remove_waiting(root, node);
+  });
+
+  // The first nodes: the root's K best by Q, ties to the lower index (as a decision's).
+  std::vector<int> first;
+  {
+    const std::span<const float> q = decision_values(root);
+    std::vector<int> rank(q.size());
+    std::iota(rank.begin(), rank.end(), 0);
+    const std::size_t width = std::min<std::size_t>(static_cast<std::size_t>(search_.width), rank.size());
+    std::partial_sort(rank.begin(), rank.begin() + static_cast<long>(width), rank.end(),
+                      [&](int a, int b) { return q[a] > q[b] || (q[a] == q[b] && a < b); });
+    for (std::size_t k = 0; k < width; ++k) first.push_back(nodes_[rank[k]]);
+  }
+
+  std::vector<int> best;
+  double best_return = -std::numeric_limits<double>::infinity();
+  std::vector<int> order;
+  State state, next;
+  for (std::size_t k = 0; k < first.size(); ++k) {
+    if (k > 0 && limited && elapsed_s() >= request.time_limit_s) {
+      out.time_limit_hit = true;
+      break;
+    }
+    order.clear();
+    int node = first[k];
+    problem.next_state(root, node, problem.step(root, node).leg.duration_s(), state);
+    order.push_back(node_to_local[node]);
+    // The first rollout decides on the views' mean, as the K = 1 policy does; the others each on one view,
+    // in turn (POMO's augmentations, at one forward pass a step instead of one per view).
+    const int view = k > 0 ? static_cast<int>(k % static_cast<std::size_t>(views_)) : -1;
+    while (!DecisionProblem::is_terminal(state)) {
+      node = greedy_choice(state, view);
+      problem.next_state(state, node, problem.step(state, node).leg.duration_s(), next);
+      std::swap(state, next);
+      order.push_back(node_to_local[node]);
+    }
+    ++rollouts_;
+    const double value = tour_return(p, order);
+    if (value > best_return) {
+      best_return = value;
+      best = order;
+    }
+  }
+  last_rollout_return_ = best_return;
+  if (!request.warm_start.empty()) {
+    const double warm = tour_return(p, request.warm_start);
+    if (warm > best_return) {
+      best_return = warm;
+      best.assign(request.warm_start.begin(), request.warm_start.end());
+    }
+  }
+
+  double polish_limit_s = 0.0;
+  if (limited) {
+    polish_limit_s = request.time_limit_s - elapsed_s();
+    if (!(polish_limit_s > 0.0)) {
+      // No time left to polish: the best rollout as it is.
+      out.order = std::move(best);
+      out.planned_return = best_return;
+      out.time_limit_hit = true;
+      last_plan_s_ = elapsed_s();
+      return out;
+    }
+  }
+  // ILS iterations that grow with the tour, as ils's own budget does: ceil(m / 20).
+  const int iterations = search_.polish_iterations >= 0 ? search_.polish_iterations : (m + 19) / 20;
+  IlsResult polished = polish_tour(p, best, iterations, polish_limit_s, *rng_);
+
+  out.order = std::move(polished.order);
+  out.planned_return = polished.discounted_return;
+  out.time_limit_hit = out.time_limit_hit || polished.time_limit_hit;
+  last_plan_s_ = elapsed_s();
+  return out;
+}
+
+}  // namespace uavsim
