@@ -38,13 +38,21 @@ END = "<!-- scaling:end -->"
 # ddqn is the shipped model as uavsim serves it by default (its Q-values averaged over the state and its
 # mirror in x = y, [ddqn] symmetry = mirror); ddqn-single is the same network alone (symmetry =
 # none), from a sweep of its own (WORK/nN-single).
-POLICIES = ["greedy", "double-q", "ddqn", "ddqn-single", "ils", "optimal"]
+# ddqn-search4 and ddqn-search16 are the shipped model planning its tour with its search (ddqn.search_width =
+# 4 and 16, WORK/nN-search4 and -search16); ils-equal, on the large layouts, is ils with ils.time_limit_s set
+# to ddqn-search16's plan time on the same layout (WORK/nN-ils-equal-LAYOUT, one sweep a layout).
+POLICIES = ["greedy", "double-q", "ddqn", "ddqn-single", "ddqn-search4", "ddqn-search16", "ils", "ils-equal",
+            "optimal"]
+# The planners: their first decision makes the plan, and its time is the plan's.
+PLANNERS = ("ddqn-search4", "ddqn-search16", "ils", "ils-equal", "optimal")
 # The rounds fields' settings that rounds_summary.csv carries from their scenario files, for the page's text.
 ROUNDS_FIELD_KEYS = ["nodes.data_bytes", "nodes.generation_bps", "nodes.battery_j", "mission.round_interval_s"]
 LABELS = {"greedy": "greedy", "double-q": "double-q (8000 episodes on the layout)",
-          "ddqn": "ddqn (shipped model, 2 views)", "ddqn-single": "ddqn, the network alone (1 view)", "ils": "ils",
-          "optimal": "optimal"}
-COLOURS = {"greedy": "0.5", "double-q": "#E69F00", "ddqn": "#D55E00", "ddqn-single": "#CC79A7", "ils": "#0072B2",
+          "ddqn": "ddqn (shipped model, 2 views)", "ddqn-single": "ddqn, the network alone (1 view)",
+          "ddqn-search4": "ddqn, search width 4", "ddqn-search16": "ddqn, search width 16", "ils": "ils",
+          "ils-equal": "ils, ddqn-search16's plan time", "optimal": "optimal"}
+COLOURS = {"greedy": "0.5", "double-q": "#E69F00", "ddqn": "#D55E00", "ddqn-single": "#CC79A7",
+           "ddqn-search4": "#56B4E9", "ddqn-search16": "#000000", "ils": "#0072B2", "ils-equal": "#F0E442",
            "optimal": "#009E73"}
 
 
@@ -71,15 +79,22 @@ def scenario_keys(path):
     return keys
 
 
-def gap_tables(work, sizes, out, reference_name="ils-long"):
-    """OUT/runs.csv and OUT/summary.csv from the sweeps WORK/nN, nN-reference and nN-single. Where the optimum
-    did not run, the reference is the best return of the layout's runs, named `reference_name`."""
+def gap_tables(work, sizes, out, reference_name="ils-long", base=None):
+    """OUT/runs.csv and OUT/summary.csv from the sweeps WORK/nN, nN-reference, nN-single, nN-search4,
+    nN-search16 and nN-ils-equal-*. Where the optimum did not run, the reference is the best return of the
+    layout's runs, named `reference_name`. With `base` (a directory of committed runs.csv), its rows of the
+    policies the sweeps did not run join them, and its reference returns count among the layout's runs."""
     os.makedirs(out, exist_ok=True)
+    committed = ur.read_csv(os.path.join(base, "runs.csv")) if base else []
     rows = []
     for n in [int(s) for s in sizes.split(",")]:
         by_layout = {}
-        for sweep_name, rename in ((f"n{n}", {}), (f"n{n}-reference", {"ils": "reference"}),
-                                   (f"n{n}-single", {"ddqn": "ddqn-single"})):
+        sweeps = [(f"n{n}", {}), (f"n{n}-reference", {"ils": "reference"}), (f"n{n}-single", {"ddqn": "ddqn-single"}),
+                  (f"n{n}-search4", {"ddqn": "ddqn-search4"}), (f"n{n}-search16", {"ddqn": "ddqn-search16"})]
+        if os.path.isdir(work):
+            sweeps += [(name, {"ils": "ils-equal"}) for name in sorted(os.listdir(work))
+                       if name.startswith(f"n{n}-ils-equal-")]
+        for sweep_name, rename in sweeps:
             sweep = os.path.join(work, sweep_name)
             if not os.path.exists(os.path.join(sweep, "runs.csv")):
                 continue
@@ -90,6 +105,14 @@ def gap_tables(work, sizes, out, reference_name="ils-long"):
                 by_layout.setdefault(os.path.basename(r["scenario"])[:-4], {})[name] = (
                     float(r["discounted_return"]), evaluation["decisions_wall_s"], evaluation["first_decision_wall_s"],
                     len(evaluation["order"]))
+        for r in committed:
+            if int(r["nodes"]) != n:
+                continue
+            runs = by_layout.setdefault(f"n{n}-{r['placement']}-{r['seed']}", {})
+            # A committed row stands where the sweeps did not rerun its policy: times per decision as recorded.
+            runs.setdefault(r["policy"], (float(r["discounted_return"]), float(r["mean_decision_s"]),
+                                          float(r["first_decision_s"]), 1))
+            runs.setdefault("committed-reference", (float(r["reference_return"]), math.nan, math.nan, 1))
         for layout, runs in sorted(by_layout.items()):
             _, placement, seed = layout.split("-")
             exact = "optimal" in runs
@@ -123,7 +146,14 @@ def gap_tables(work, sizes, out, reference_name="ils-long"):
 
 def data(args):
     out = os.path.join(args.out, "data")
-    gap_tables(args.work, args.sizes, out)
+    gap_tables(args.work, args.sizes, out, base=args.base)
+    if args.base:
+        # --search-only: the rounds mode is not rerun; its committed tables stay.
+        for name in ("rounds.csv", "rounds_summary.csv"):
+            if os.path.abspath(os.path.join(args.base, name)) != os.path.abspath(os.path.join(out, name)):
+                shutil.copyfile(os.path.join(args.base, name), os.path.join(out, name))
+        write_model(args, out)
+        return
 
     # The rounds mode: one mission per field (WORK/rounds-N holds every field of N nodes, rounds-N-single
     # the network alone), and per size and policy the mean over the fields of its mission revenue's gap to
@@ -176,6 +206,11 @@ def data(args):
                   "mean_rounds", "mean_revenue", "mean_energy_j", "mean_served", "mean_failures", "mean_lost_bytes",
                   "mean_age_of_information_s"], rounds_summary)
 
+    write_model(args, out)
+
+
+def write_model(args, out):
+    """OUT/training.csv (next to the model) and OUT/model.csv: the shipped model's learning curve and record."""
     curve = os.path.splitext(args.model)[0] + "-training.csv"
     if os.path.exists(curve):
         shutil.copyfile(curve, os.path.join(out, "training.csv"))
@@ -225,6 +260,8 @@ def figures(args):
     ax.legend(frameon=False, fontsize=7, ncol=2, loc="upper center", bbox_to_anchor=(0.5, -0.22))
     ur.save_figure(fig, os.path.join(out, "gap"))
 
+    pareto(out, summary)
+
     curve_path = os.path.join(out, "data", "training.csv")
     if os.path.exists(curve_path):
         curve = ur.read_csv(curve_path)
@@ -235,6 +272,50 @@ def figures(args):
         ax.set_ylabel("validation gap to ils (%)")
         ax.legend(frameon=False)
         ur.save_figure(fig, os.path.join(out, "training"))
+
+
+def tour_time_s(r):
+    """The time a policy takes to decide a whole tour of n nodes: a planner's plan (its first decision), or n
+    of its median decisions."""
+    if r["policy"] in PLANNERS:
+        return float(r["median_first_decision_s"])
+    return int(r["nodes"]) * float(r["median_decision_s"])
+
+
+def pareto(out, summary):
+    """OUT/pareto.png and .svg: each policy's mean gap against its time to decide a tour, one panel per size of
+    the floors (and 1000 nodes, from the large layouts), each policy and search width a point, the Pareto
+    front (no other point both faster and closer) drawn through them."""
+    import matplotlib.pyplot as plt
+    large_path = os.path.join(out, "data", "large", "summary.csv")
+    tables = summary + (ur.read_csv(large_path) if os.path.exists(large_path) else [])
+    sizes = [n for n in (20, 100, 200, 1000) if any(int(r["nodes"]) == n for r in tables)]
+    if not sizes:
+        return
+    fig, axes = plt.subplots(1, len(sizes), figsize=(2.3 * len(sizes), 2.6), squeeze=False)
+    for ax, n in zip(axes[0], sizes):
+        points = [(tour_time_s(r), 100 * float(r["mean_gap"]), r["policy"]) for r in tables
+                  if int(r["nodes"]) == n and r["placement"] == "all" and r["policy"] != "double-q"]
+        front, best = [], math.inf
+        for t, g, p in sorted(points):
+            if g < best:
+                front.append((t, g))
+                best = g
+        ax.step([t for t, _ in front], [g for _, g in front], where="post", color="0.75", lw=1, zorder=1)
+        for t, g, p in points:
+            ax.plot([t], [g], marker="o", ms=4, lw=0, color=COLOURS[p], label=LABELS[p], zorder=2)
+        ax.set_xscale("log")
+        ax.set_title(f"n = {n}", fontsize=8)
+        ax.set_xlabel("time to decide a tour (s)", fontsize=7)
+        ax.tick_params(labelsize=6)
+    axes[0][0].set_ylabel("mean gap (%)", fontsize=7)
+    handles = {}
+    for ax in axes[0]:
+        for h, label in zip(*ax.get_legend_handles_labels()):
+            handles.setdefault(label, h)
+    fig.legend(handles.values(), handles.keys(), frameon=False, fontsize=6, ncol=4, loc="upper center",
+               bbox_to_anchor=(0.5, 0.0))
+    ur.save_figure(fig, os.path.join(out, "pareto"))
 
 
 def percent(value, digits=2):
@@ -248,6 +329,71 @@ def duration(seconds):
     if seconds >= 1.0:
         return f"{seconds:.3g} s"
     return f"{1000 * seconds:.3g} ms" if seconds >= 1e-3 else f"{1e6 * seconds:.3g} µs"
+
+
+def paired_ratio(rows, n, policy, other):
+    """The ratios, layout by layout at n nodes, of `policy`'s plan time to `other`'s (first decisions)."""
+    times = {}
+    for r in rows:
+        if int(r["nodes"]) == n and r["policy"] in (policy, other):
+            times.setdefault((r["placement"], r["seed"]), {})[r["policy"]] = float(r["first_decision_s"])
+    return [t[policy] / t[other] for t in times.values() if policy in t and other in t and t[other] > 0]
+
+
+def search_floors(summary, rows):
+    """The search's floors (issue 30) on the study's runs: lines of the block."""
+    def find(n, policy):
+        for r in summary:
+            if int(r["nodes"]) == n and r["placement"] == "all" and r["policy"] == policy:
+                return float(r["mean_gap"]), float(r["ci95_half_width"])
+        return None
+    def verdict(ok):
+        return "**met**" if ok else "**not met**"
+    lines = []
+    for policy in ("ddqn-search16", "ddqn-search4"):
+        width = policy[len("ddqn-search"):]
+        g = find(20, policy)
+        if g:
+            lines.append(f"- ddqn, search width {width}, mean gap to the exact optimum at n = 20: {percent(g[0], 3)} ± "
+                         f"{percent(g[1], 3)} (floor 0.5%): {verdict(g[0] <= 0.005)}.")
+        for n, floor in ((100, 0.02), (200, 0.03)):
+            g = find(n, policy)
+            if not g:
+                continue
+            ratios = paired_ratio(rows, n, policy, "ils")
+            text = (f"- ddqn, search width {width}, at n = {n}: mean gap {percent(g[0])} ± {percent(g[1])} to the best "
+                    f"reference (floor {percent(floor, 0)}): {verdict(g[0] <= floor)}")
+            if ratios:
+                median = statistics.median(ratios)
+                text += (f"; its plan takes a median {median:.3f} of ils's automatic budget's plan on the same layout "
+                         f"(range {min(ratios):.3f} to {max(ratios):.3f}; floor 0.2): {verdict(median <= 0.2)}")
+            lines.append(text + ".")
+    return lines
+
+
+def equal_time_floor(runs, sizes):
+    """ils given ddqn-search16's plan time against ddqn-search16, layout by layout: lines of the block."""
+    lines = []
+    for n in sizes:
+        by_layout = {}
+        for r in runs:
+            if int(r["nodes"]) == n and r["policy"] in ("ddqn-search16", "ils-equal"):
+                by_layout.setdefault((r["placement"], r["seed"]), {})[r["policy"]] = r
+        pairs = [v for v in by_layout.values() if len(v) == 2]
+        if not pairs:
+            continue
+        # What ddqn earned above ils on the same layout, in points of the layout's reference: paired.
+        above = [(float(p["ddqn-search16"]["discounted_return"]) - float(p["ils-equal"]["discounted_return"]))
+                 / abs(float(p["ddqn-search16"]["reference_return"])) for p in pairs]
+        wins = sum(1 for a in above if a > 0)
+        mean, half = mean_ci(above)
+        ok = mean > 0
+        lines.append(f"- n = {n}: ils with ils.time_limit_s = ddqn-search16's plan time on each layout (median "
+                     f"{duration(statistics.median(float(p['ddqn-search16']['first_decision_s']) for p in pairs))}) "
+                     f"earns less than ddqn-search16 on {wins} of {len(pairs)} layouts; ddqn-search16's return is above "
+                     f"ils's by {100 * mean:.2f} ± {100 * half:.2f} points of the reference (paired by layout, mean and "
+                     f"95% interval; floor: ils earns less): {'**met**' if ok else '**not met**'}.")
+    return lines
 
 
 def render(args):
@@ -271,8 +417,10 @@ def render(args):
 
     # The timed rows: (policy, summary column, what is timed); a planner's first decision makes its plan.
     timed = (("greedy", "median_decision_s", "per decision"), ("ddqn", "median_decision_s", "per decision"),
-             ("ddqn-single", "median_decision_s", "per decision"), ("ils", "median_first_decision_s", "per plan"),
-             ("optimal", "median_first_decision_s", "per plan"))
+             ("ddqn-single", "median_decision_s", "per decision"),
+             ("ddqn-search4", "median_first_decision_s", "per plan"),
+             ("ddqn-search16", "median_first_decision_s", "per plan"), ("ils", "median_first_decision_s", "per plan"),
+             ("ils-equal", "median_first_decision_s", "per plan"), ("optimal", "median_first_decision_s", "per plan"))
 
     def time_cells(policy, column, sizes, table):
         found = [stat(n, "all", policy, table) for n in sizes]
@@ -293,7 +441,7 @@ def render(args):
             lines.append(f"| {LABELS[policy]} | " + " | ".join(cells) + " |")
     lines += ["", "By placement (mean gap):", "", "| policy | placement | " + " | ".join(f"n = {n}" for n in sizes) + " |",
               "|---|---|" + "---|" * len(sizes)]
-    for policy in ("greedy", "ddqn", "ddqn-single", "ils"):
+    for policy in ("greedy", "ddqn", "ddqn-single", "ddqn-search16", "ils"):
         for placement in ("cells", "uniform"):
             cells = [percent(stat(n, placement, policy)[0]) if stat(n, placement, policy) else "—" for n in sizes]
             lines.append(f"| {policy} | {placement} | " + " | ".join(cells) + " |")
@@ -302,7 +450,9 @@ def render(args):
               "the first decision, which makes the plan:", "",
               "| policy | " + " | ".join(f"n = {n}" for n in sizes) + " |", "|---|" + "---|" * len(sizes)]
     for policy, column, what in timed:
-        lines.append(f"| {policy}, {what} | " + " | ".join(time_cells(policy, column, sizes, summary)) + " |")
+        cells = time_cells(policy, column, sizes, summary)
+        if any(c != "—" for c in cells):
+            lines.append(f"| {policy}, {what} | " + " | ".join(cells) + " |")
 
     # The floors of the issue, checked on these runs.
     lines += ["", "Against the floors:", ""]
@@ -336,6 +486,7 @@ def render(args):
               for n, d, floor, g in ddqn_floors("ddqn-single")]
     if single:
         lines.append("- The same network alone (symmetry = none, one view per decision): " + ", ".join(single) + ".")
+    lines += search_floors(summary, rows)
 
     # The other samples: the same floors on layouts from other seeds.
     samples_dir = os.path.join(out, "data", "samples")
@@ -354,7 +505,9 @@ def render(args):
                   "| sample | policy | " + " | ".join(f"n = {n}" for n in sample_sizes) + " |",
                   "|---|---|" + "---|" * len(sample_sizes)]
         for name in samples:
-            for policy in ("greedy", "ddqn", "ddqn-single", "ils"):
+            for policy in ("greedy", "ddqn", "ddqn-single", "ddqn-search4", "ddqn-search16", "ils"):
+                if not any(stat(n, "all", policy, tables[name]) for n in sample_sizes):
+                    continue
                 cells = interval_cells(policy, sample_sizes, tables[name])
                 lines.append(f"| {name} | {LABELS[policy]} | " + " | ".join(cells) + " |")
         lines += ["", "The ddqn floors on these samples:", ""]
@@ -383,12 +536,17 @@ def render(args):
                   "not near-exact: these gaps are to a weaker reference than the study's. Mean gap and 95% interval; "
                   "median time per decision, and ils's per plan:", "",
                   "| policy | " + " | ".join(f"n = {n}" for n in large_sizes) + " |", "|---|" + "---|" * len(large_sizes)]
-        for policy in ("greedy", "ddqn", "ddqn-single", "ils"):
-            lines.append(f"| {LABELS[policy]} | " + " | ".join(interval_cells(policy, large_sizes, large)) + " |")
+        for policy in ("greedy", "ddqn", "ddqn-single", "ddqn-search4", "ddqn-search16", "ils", "ils-equal"):
+            if any(stat(n, "all", policy, large) for n in large_sizes):
+                lines.append(f"| {LABELS[policy]} | " + " | ".join(interval_cells(policy, large_sizes, large)) + " |")
         for policy, column, what in timed:
-            if policy != "optimal":  # out of reach at these sizes
+            if policy != "optimal" and any(stat(n, "all", policy, large) for n in large_sizes):  # no optimum here
                 cells = time_cells(policy, column, large_sizes, large)
                 lines.append(f"| {LABELS[policy]}, {what} | " + " | ".join(cells) + " |")
+        equal = equal_time_floor(large_runs, large_sizes)
+        if equal:
+            lines += ["", "The search against ils given the same wall time (the floor at n = 1000; every policy "
+                      "here ran on the same machine in the same study):", ""] + equal
 
     rounds = ur.read_csv(os.path.join(out, "data", "rounds_summary.csv"))
     if rounds:
@@ -437,6 +595,7 @@ def render(args):
               + (f"; the lowest was at step {model.get('best_step')}." if model.get("kept") == "last"
                  else f", at step {model.get('best_step')}."), "",
               "![Gap against the number of nodes](scaling/gap.png)", "",
+              "![Gap against the time to decide a tour](scaling/pareto.png)", "",
               "![The shipped model's learning curve](scaling/training.png)", "", END]
     block = "\n".join(lines)  # the newline after END is the document's
     text = ur.replace_block(args.doc, BEGIN, END, block)
@@ -454,10 +613,12 @@ def main():
     d.add_argument("--model", required=True)
     d.add_argument("--rounds", type=int, required=True, help="the rounds mode's mission.rounds")
     d.add_argument("--out", required=True)
+    d.add_argument("--base", help="committed data (runs.csv, the rounds tables) that the new sweeps join")
     sp = sub.add_parser("sample")
     sp.add_argument("--work", required=True)
     sp.add_argument("--sizes", required=True)
     sp.add_argument("--out", required=True)
+    sp.add_argument("--base", help="committed runs.csv's directory that the new sweeps join")
     sp.add_argument("--reference", default="ils-long",
                     help="the name of the reference where the optimum did not run (the best return of the layout)")
     f = sub.add_parser("figures")
@@ -467,7 +628,7 @@ def main():
     r.add_argument("--doc", required=True)
     r.add_argument("--check", action="store_true")
     args = parser.parse_args()
-    {"data": data, "sample": lambda a: gap_tables(a.work, a.sizes, a.out, a.reference), "figures": figures,
+    {"data": data, "sample": lambda a: gap_tables(a.work, a.sizes, a.out, a.reference, a.base), "figures": figures,
      "render": render}[args.command](args)
 
 
