@@ -331,7 +331,7 @@ TEST(Ils, APolishEndsAtALocalOptimumNeverWorseThanItsStart) {
   Rng a(4), b(4);
   const IlsResult iterated = polish_tour(p, start, 5, 0.0, a);
   EXPECT_EQ(polish_tour(p, start, 5, 0.0, b).order, iterated.order);
-  EXPECT_GE(iterated.iterations_run, 5);
+  EXPECT_EQ(iterated.iterations_run, 5);
   EXPECT_GE(iterated.discounted_return, tour_return(p, start));
   EXPECT_THROW(polish_tour(p, std::vector<int>{0, 1}, 0, 0.0, a), std::invalid_argument);
 }

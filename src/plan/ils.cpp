@@ -200,15 +200,16 @@ std::vector<int> greedy_order(const TourProblem& problem, double alpha, Rng& rng
 }
 
 // One restart's search from the tour set in `search`: RVND, then perturbation and RVND until `iterations` in a
-// row leave the restart's best as it was; the restart's best replaces result's if it is better.
-void iterate(Search& search, int iterations, IlsResult& result) {
+// row leave the restart's best as it was, or `most` iterations in all; the restart's best replaces result's if
+// it is better.
+void iterate(Search& search, int iterations, IlsResult& result, int most = std::numeric_limits<int>::max()) {
   TourNeighbourhoods& tour = search.tour();
   const int n = static_cast<int>(tour.order().size());
   search.local_search();
   std::vector<int> restart_best = tour.order();
   double restart_best_return = tour.value();
   // One node has one tour, and no perturbation: nothing to iterate.
-  for (int stale = 0; n >= 2 && stale < iterations && !search.stopped();) {
+  for (int stale = 0, run = 0; n >= 2 && stale < iterations && run < most && !search.stopped(); ++run) {
     tour.set_order(search.perturb(restart_best));
     search.local_search();
     ++result.iterations_run;
@@ -281,7 +282,9 @@ IlsResult polish_tour(const TourProblem& problem, std::span<const int> order, in
   result.restarts_run = 1;
   result.initial_return = search.tour().value();
   result.discounted_return = -std::numeric_limits<double>::infinity();
-  iterate(search, iterations, result);
+  // A budget of iterations in all, not of stale ones: far from its local optima (a large tour) every
+  // perturbation improves, and a count of stale iterations would not end for a long while.
+  iterate(search, iterations, result, iterations);
   result.moves_applied = search.moves_applied();
   result.interrupted = search.stopped() && stop_requested();
   result.time_limit_hit = search.stopped() && !result.interrupted;

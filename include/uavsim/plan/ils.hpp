@@ -69,8 +69,9 @@ IlsResult plan_ils(const TourProblem& problem, const IlsSettings& settings, Rng&
                    std::span<const int> initial_order = {});
 
 /// One restart of plan_ils from `order` (a permutation of 0..n-1, checked, as `problem` is): RVND local search,
-/// then perturbation and RVND until `iterations` (>= 0; 0: the local search alone) in a row bring nothing
-/// better, stopped by `time_limit_s` (0: none) or a stop request. A tour's polish for a planner that built it
+/// then `iterations` (>= 0; 0: the local search alone) perturbations of the best tour so far, each followed
+/// by RVND (a fixed budget, not plan_ils's count of iterations without improvement), stopped sooner only by
+/// `time_limit_s` (0: none) or a stop request. A tour's polish for a planner that built it
 /// (ddqn's search): the result is never worse than `order`, and with no time limit depends only on the
 /// problem, the order and the generator's state.
 IlsResult polish_tour(const TourProblem& problem, std::span<const int> order, int iterations, double time_limit_s,

@@ -64,31 +64,35 @@ class PlanningBudget {
 /// from, which node each local one is, a warm start (a permutation of 0..m-1: the rest of the previous tour,
 /// or empty), and its time limit (0: none).
 struct PlanRequest {
-  const TourProblem& problem;
-  const State& state;
-  std::span<const int> local_to_node;
-  std::span<const int> warm_start;
-  double time_limit_s;
+  const TourProblem& problem;          ///< over the nodes planned for, local 0..m-1, from the UAV's location
+  const State& state;                  ///< the decision's state (its waiting set may hold more nodes)
+  std::span<const int> local_to_node;  ///< the decision problem's node of each local one
+  std::span<const int> warm_start;     ///< the rest of the previous tour, local; empty if none covers them
+  double time_limit_s;                 ///< this plan's share of the run's budget, s (0: none)
 };
 
 /// What a Planner returns: the tour in local nodes, the discounted return it expects, and whether the time
 /// limit cut it short.
 struct PlannedTour {
-  std::vector<int> order;
-  double planned_return = 0.0;
-  bool time_limit_hit = false;
+  std::vector<int> order;        ///< the tour, local nodes in the order of service
+  double planned_return = 0.0;   ///< the discounted return it expects, from the plan's state
+  bool time_limit_hit = false;   ///< whether the time limit cut the plan short
 };
 
 /// Plans a tour, follows it, replans when it must (the file's comment). One per policy instance.
 class TourFollower {
  public:
+  /// What plans: the policy's search over a request.
   using Planner = std::function<PlannedTour(const PlanRequest&)>;
   /// Follows the tours `planner` plans for `problem` (which must outlive it) under discount `gamma`, within a
   /// run's planning budget of `time_limit_s` (0: none).
   TourFollower(const DecisionProblem& problem, double gamma, double time_limit_s, Planner planner);
 
+  /// A new episode or round: the next decision plans.
   void begin_episode();
+  /// The next node of the tour, after planning if the file's comment says it must.
   int choose(const State& state);
+  /// After a step: a failed visit makes the next decision plan again.
   void observe(const Transition& transition);
 
   /// The planned tour from the last plan on: 0-based nodes still to visit, next first.

@@ -16,6 +16,8 @@
 #include <chrono>
 #include <limits>
 #include <numeric>
+#include <utility>
+#include <vector>
 
 #include "uavsim/plan/ils.hpp"
 #include "uavsim/policy/ddqn/ddqn_policy.hpp"
@@ -54,8 +56,8 @@ PlannedTour DdqnPolicy::plan(const PlanRequest& request) {
     for (std::size_t k = 0; k < width; ++k) first.push_back(nodes_[rank[k]]);
   }
 
-  std::vector<int> best;
-  double best_return = -std::numeric_limits<double>::infinity();
+  // Every rollout's tour and its exact return.
+  std::vector<std::pair<double, std::vector<int>>> tours;
   std::vector<int> order;
   State state, next;
   for (std::size_t k = 0; k < first.size(); ++k) {
@@ -77,40 +79,44 @@ PlannedTour DdqnPolicy::plan(const PlanRequest& request) {
       order.push_back(node_to_local[node]);
     }
     ++rollouts_;
-    const double value = tour_return(p, order);
-    if (value > best_return) {
-      best_return = value;
-      best = order;
-    }
+    tours.emplace_back(tour_return(p, order), order);
   }
-  last_rollout_return_ = best_return;
   if (!request.warm_start.empty()) {
-    const double warm = tour_return(p, request.warm_start);
-    if (warm > best_return) {
-      best_return = warm;
-      best.assign(request.warm_start.begin(), request.warm_start.end());
-    }
+    tours.emplace_back(tour_return(p, request.warm_start),
+                       std::vector<int>(request.warm_start.begin(), request.warm_start.end()));
   }
+  // The best first (a stable order: ties keep the rollouts' order).
+  std::stable_sort(tours.begin(), tours.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  last_rollout_return_ = tours.front().first;
 
-  double polish_limit_s = 0.0;
-  if (limited) {
-    polish_limit_s = request.time_limit_s - elapsed_s();
-    if (!(polish_limit_s > 0.0)) {
-      // No time left to polish: the best rollout as it is.
-      out.order = std::move(best);
-      out.planned_return = best_return;
-      out.time_limit_hit = true;
-      last_plan_s_ = elapsed_s();
-      return out;
+  const auto left_s = [&] { return limited ? request.time_limit_s - elapsed_s() : 0.0; };
+  const auto out_of_time = [&] { return limited && !(left_s() > 0.0); };
+  // The local search on the ceil(K / 4) best tours (one at K <= 4), then ILS iterations on the best of those.
+  const std::size_t searched = std::min(tours.size(), static_cast<std::size_t>((search_.width + 3) / 4));
+  std::vector<int> best = tours.front().second;
+  double best_return = tours.front().first;
+  for (std::size_t k = 0; k < searched && !out_of_time(); ++k) {
+    IlsResult local = polish_tour(p, tours[k].second, 0, left_s(), *rng_);
+    out.time_limit_hit = out.time_limit_hit || local.time_limit_hit;
+    if (local.discounted_return > best_return) {
+      best_return = local.discounted_return;
+      best = std::move(local.order);
     }
   }
-  // ILS iterations that grow with the tour, as ils's own budget does: ceil(m / 20).
+  // ILS iterations that grow with the tour: ceil(m / 20), a fixed budget.
   const int iterations = search_.polish_iterations >= 0 ? search_.polish_iterations : (m + 19) / 20;
-  IlsResult polished = polish_tour(p, best, iterations, polish_limit_s, *rng_);
-
-  out.order = std::move(polished.order);
-  out.planned_return = polished.discounted_return;
-  out.time_limit_hit = out.time_limit_hit || polished.time_limit_hit;
+  if (!out_of_time() && iterations > 0) {
+    IlsResult polished = polish_tour(p, best, iterations, left_s(), *rng_);
+    out.time_limit_hit = out.time_limit_hit || polished.time_limit_hit;
+    if (polished.discounted_return > best_return) {
+      best_return = polished.discounted_return;
+      best = std::move(polished.order);
+    }
+  } else if (out_of_time()) {
+    out.time_limit_hit = true;
+  }
+  out.order = std::move(best);
+  out.planned_return = best_return;
   last_plan_s_ = elapsed_s();
   return out;
 }

@@ -86,12 +86,14 @@ class DdqnPolicy final : public Policy, public FollowsTours {
   std::vector<std::pair<std::string, std::string>> info() const override;
   TourFollower* tour_follower() override { return follower_.get(); }
 
-  /// Searching: the planned tour from the last plan on (0-based nodes still to visit, next first), and the
-  /// discounted return the last plan expected from its start. Empty and 0 with search_width = 1.
+  /// Searching: the planned tour from the last plan on (0-based nodes still to visit, next first); empty
+  /// with search_width = 1.
   std::vector<int> remaining_tour() const { return follower_ ? follower_->remaining_tour() : std::vector<int>{}; }
+  /// Searching: the discounted return the last plan expected from its start (0 with search_width = 1).
   double planned_return() const { return follower_ ? follower_->planned_return() : 0.0; }
-  /// Searching: the wall time of the last plan, and what the best rollout returned before the polish.
+  /// Searching: the wall time of the last plan's search, s.
   double last_plan_s() const { return last_plan_s_; }
+  /// Searching: what the last plan's best rollout returned, before the polish.
   double last_rollout_return() const { return last_rollout_return_; }
 
   /// The Q-value estimates the policy decides on, Q(s, a) / c(s), for every waiting node of `state`, in
