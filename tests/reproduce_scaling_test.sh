@@ -3,8 +3,8 @@
 # each placement at n = 10 and 20, one field of each size for 3 rounds) into a temporary directory with the
 # shipped model, and
 # - the layouts it generates are the committed ones (docs/scaling/data/layouts), byte for byte;
-# - every row of its runs.csv (greedy, ddqn on two views and alone, ils, double-q, optimal on those
-#   layouts) is the committed row of docs/scaling/data/runs.csv for the same layout and policy: the returns,
+# - every row of its runs.csv (greedy, ddqn on two views and alone, ddqn's search at widths 4 and 16, ils,
+#   double-q, optimal on those layouts) is the committed row of docs/scaling/data/runs.csv for the same layout and policy: the returns,
 #   the reference and the gap within a relative 1e-9 (the runs are deterministic; the decision times are wall
 #   clock and not compared);
 # - its block renders, with the floors checked and the figures drawn;
@@ -49,6 +49,10 @@ EOF
 
 block=$(sed -n '/scaling:begin/,/scaling:end/p' "$work/results/scaling.md")
 grep -q "| ddqn (shipped model, 2 views) |" <<<"$block" || fail "the rerun's block has no ddqn row"
+grep -q "| ddqn, search width 16 |" <<<"$block" || fail "the rerun's block has no row of ddqn's search"
+grep -q "ddqn, search width 16, mean gap to the exact optimum at n = 20" <<<"$block" ||
+  fail "the rerun's block checks no floor of ddqn's search"
+[[ $(head -c 8 "$work/results/pareto.png" | od -An -tx1 | tr -d ' \n') == 89504e470d0a1a0a ]] || fail "pareto.png is not a PNG"
 grep -q "Against the floors" <<<"$block" || fail "the rerun's block checks no floor"
 for row in "| 50 | ddqn | 1 |" "| 50 | ils | 1 | 0.00%" "| 20 | double-q | 1 |" "| 20 | ddqn-single | 1 |"; do
   grep -qF "$row" <<<"$block" || fail "the rerun's rounds table has no row '$row'"
