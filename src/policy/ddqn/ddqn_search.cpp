@@ -5,8 +5,8 @@
 //   2. Each rollout serves its first node, then decodes greedily, as the K = 1 policy flies (the first
 //      rollout is its tour), in the decision problem's model of the states (DecisionProblem::next_state).
 //   3. Every rollout's tour is valued exactly on the tour problem (tour_return), as is the warm start when
-//      the plan replans; the best is polished by ils's local search (polish_tour), whose result is never
-//      worse than it.
+//      the plan replans; ils's local search (polish_tour, RVND) improves the ceil(K / 4) best, and the best
+//      of those gets ceil(m / 20) ILS iterations. A polish never makes a tour worse.
 //
 // The time limit (the run's budget's share, TourFollower) is checked between rollouts and by the polish: the
 // first rollout is always made, so a plan takes at least one rollout's time. With no limit the plan depends
@@ -14,7 +14,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <limits>
 #include <numeric>
 #include <utility>
 #include <vector>
