@@ -20,8 +20,8 @@
 // replanning after a failed visit, in each round, a fleet's shared pool, the run's time budget [ddqn]
 // search_time_s). The search (ddqn_search.cpp; docs/model.md, "Searching with the network"): K rollouts of
 // the greedy decoding above, each from one of the K first nodes of the highest Q-values (the first is the
-// K = 1 tour), valued exactly on the tour problem; the best of them, or the warm start when replanning if
-// it is better, polished by ils's local search (uavsim/plan/ils.hpp, polish_tour).
+// K = 1 tour), valued exactly on the tour problem with the warm start when replanning; the best of them
+// polished by ils's local search and ILS iterations (uavsim/plan/ils.hpp, polish_tour).
 
 #include <map>
 #include <memory>
