@@ -116,9 +116,9 @@ target_link_libraries(uavsim_plan PUBLIC uavsim_model PRIVATE uavsim_warnings)
 add_library(uavsim_policy SHARED
   src/policy/registry.cpp src/policy/q_table.cpp src/policy/greedy.cpp src/policy/random_policy.cpp
   src/policy/q_learning.cpp src/policy/double_q.cpp src/policy/optimal.cpp src/policy/plugin.cpp
-  src/policy/ils_policy.cpp
+  src/policy/ils_policy.cpp src/policy/tour_follower.cpp
   src/policy/ddqn/features.cpp src/policy/ddqn/ddqn_model.cpp src/policy/ddqn/learner.cpp
-  src/policy/ddqn/ddqn_policy.cpp)
+  src/policy/ddqn/ddqn_policy.cpp src/policy/ddqn/ddqn_search.cpp)
 target_link_libraries(uavsim_policy PUBLIC uavsim_learn uavsim_plan
   PRIVATE ${CMAKE_DL_LIBS} absl::flat_hash_map nlohmann_json::nlohmann_json uavsim_warnings)
 # Where ddqn finds the model shipped with uavsim ([ddqn] model = shipped): next to an installed command,
