@@ -148,9 +148,9 @@ target_link_libraries(uavsim_scenario PUBLIC uavsim_run PRIVATE Boost::program_o
 add_library(uavsim_persistence SHARED src/persistence/policy_file.cpp)
 target_link_libraries(uavsim_persistence PUBLIC uavsim_scenario PRIVATE nlohmann_json::nlohmann_json uavsim_warnings)
 
-# The output writers: summary.json, episodes.csv, trajectory.csv (nlohmann-json, privately).
-add_library(uavsim_output SHARED src/output/outputs.cpp)
-target_link_libraries(uavsim_output PUBLIC uavsim_persistence PRIVATE nlohmann_json::nlohmann_json uavsim_warnings)
+# The output writers: summary.json, episodes.csv, trajectory.csv, uavsim train's files (nlohmann-json, privately).
+add_library(uavsim_output SHARED src/output/outputs.cpp src/output/training_outputs.cpp)
+target_link_libraries(uavsim_output PUBLIC uavsim_persistence uavsim_train PRIVATE nlohmann_json::nlohmann_json uavsim_warnings)
 
 if(UAVSIM_FUZZ)
   set(CMAKE_UNITY_BUILD OFF)
@@ -158,10 +158,12 @@ if(UAVSIM_FUZZ)
   return()
 endif()
 
-# The SimGrid layer: platform, sensor-node actors, the UAV's simulated world, the fleet, the simulation.
+# The SimGrid layer: platform, sensor-node actors, the UAV's simulated world, the fleet, the simulation, and
+# the run of one invocation (command_run.hpp: the command's and the Python module's, writing the outputs).
 add_library(uavsim_sim SHARED src/sim/platform.cpp src/sim/sensor_node.cpp src/sim/fault_injector.cpp
-  src/sim/simulated_world.cpp src/sim/uav.cpp src/sim/fleet.cpp src/sim/simulation.cpp src/sim/co_channel_medium.cpp)
-target_link_libraries(uavsim_sim PUBLIC uavsim_scenario PkgConfig::SimGrid PRIVATE uavsim_warnings)
+  src/sim/simulated_world.cpp src/sim/uav.cpp src/sim/fleet.cpp src/sim/simulation.cpp src/sim/co_channel_medium.cpp
+  src/sim/command_run.cpp)
+target_link_libraries(uavsim_sim PUBLIC uavsim_output PkgConfig::SimGrid PRIVATE uavsim_warnings)
 target_precompile_headers(uavsim_sim PRIVATE <simgrid/s4u.hpp>)
 
 # Studies: sweeps over settings and seeds (GNU parallel, Slurm), the gathering of their results with
