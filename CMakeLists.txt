@@ -148,7 +148,8 @@ target_link_libraries(uavsim_scenario PUBLIC uavsim_run PRIVATE Boost::program_o
 add_library(uavsim_persistence SHARED src/persistence/policy_file.cpp)
 target_link_libraries(uavsim_persistence PUBLIC uavsim_scenario PRIVATE nlohmann_json::nlohmann_json uavsim_warnings)
 
-# The output writers: summary.json, episodes.csv, trajectory.csv, uavsim train's files (nlohmann-json, privately).
+# The output writers: summary.json, episodes.csv, trajectory.csv, and uavsim train's files (nlohmann-json,
+# privately).
 add_library(uavsim_output SHARED src/output/outputs.cpp src/output/training_outputs.cpp)
 target_link_libraries(uavsim_output PUBLIC uavsim_persistence uavsim_train PRIVATE nlohmann_json::nlohmann_json uavsim_warnings)
 
@@ -158,8 +159,8 @@ if(UAVSIM_FUZZ)
   return()
 endif()
 
-# The SimGrid layer: platform, sensor-node actors, the UAV's simulated world, the fleet, the simulation, and
-# the run of one invocation (command_run.hpp: the command's and the Python module's, writing the outputs).
+# The SimGrid layer: platform, sensor-node actors, the UAV's simulated world, the fleet, the simulation, the
+# run of one invocation (the command's and the Python module's).
 add_library(uavsim_sim SHARED src/sim/platform.cpp src/sim/sensor_node.cpp src/sim/fault_injector.cpp
   src/sim/simulated_world.cpp src/sim/uav.cpp src/sim/fleet.cpp src/sim/simulation.cpp src/sim/co_channel_medium.cpp
   src/sim/command_run.cpp)

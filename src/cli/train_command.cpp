@@ -1,4 +1,4 @@
-// uavsim train: trains a ddqn model on generated layouts (policy/ddqn/trainer.hpp) and writes its file.
+// uavsim train: trains a ddqn model on generated layouts (train/ddqn_trainer.hpp) and writes its file.
 //
 //   uavsim train --nodes=MIN-MAX [SCENARIO.ini] [--cells=auto|C] [--cell-size-m=M] [--placement=mixed|cells|uniform]
 //                [--priorities=LOW-HIGH] [--same-priority-share=F] [--data-bytes=LOW-HIGH] [--key=value ...]
@@ -24,7 +24,6 @@
 #include "uavsim/common/content_hash.hpp"
 #include "uavsim/common/errors.hpp"
 #include "uavsim/common/text.hpp"
-#include "uavsim/common/atomic_file.hpp"
 #include "uavsim/output/training_outputs.hpp"
 #include "uavsim/policy/ddqn/ddqn_policy.hpp"
 #include "uavsim/run/monitor_chain.hpp"
