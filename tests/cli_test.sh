@@ -196,7 +196,9 @@ fi
 if section interrupt; then
 # Interruption: SIGINT or SIGTERM during a long run stops it after the current episode; the outputs hold
 # every completed episode and say interrupted; exit status 128 + the signal. The signal is sent once the
-# simulation runs (the first leg in the verbose log): by then the handler is in place.
+# simulation has flown 13 legs (in the verbose log): by then the handler is in place and, the scenario having
+# 6 nodes, an episode has ended. (Sent at the first leg, it could fall within the first episode on a loaded
+# machine: under ASan with ctest -j2 one run in three then recorded no episode.)
 interrupt_run() {  # SIGNAL DIR POLICIES: runs, signals, returns the exit status
   local signal=$1 dir=$2 policies=$3
   # The previous run's log goes first: otherwise its lines can make the wait below end before this run's
@@ -206,7 +208,7 @@ interrupt_run() {  # SIGNAL DIR POLICIES: runs, signals, returns the exit status
   "$uavsim" --policy="$policies" --training.episodes=1000000 --training.epsilon_zero=900000 \
     --log=uavsim.thres:verbose ${dir:+--output="$dir"} >"$work/stdout" 2>"$work/log" &
   local pid=$! tries=0
-  until grep -q 'uavsim_uav/VERBOSE' "$work/log" 2>/dev/null; do
+  until (($(grep -c 'uavsim_uav/VERBOSE' "$work/log" 2>/dev/null || true) >= 13)); do
     ((++tries < 600)) || { kill -KILL "$pid"; fail "interrupt: the run did not start"; return 0; }
     sleep 0.05
   done
