@@ -387,12 +387,14 @@ def equal_time_floor(runs, sizes):
                  / abs(float(p["ddqn-search16"]["reference_return"])) for p in pairs]
         wins = sum(1 for a in above if a > 0)
         mean, half = mean_ci(above)
-        ok = mean > 0
+        # The floor is at n = 1000 (issue 30); the other sizes are reported beside it, without a verdict.
+        verdict = (f"floor: ils earns less): {'**met**' if mean > 0 else '**not met**'}" if n == 1000
+                   else "not a floor: the floor is at n = 1000)")
         lines.append(f"- n = {n}: ils with ils.time_limit_s = ddqn-search16's plan time on each layout (median "
                      f"{duration(statistics.median(float(p['ddqn-search16']['first_decision_s']) for p in pairs))}) "
                      f"earns less than ddqn-search16 on {wins} of {len(pairs)} layouts; ddqn-search16's return is above "
                      f"ils's by {100 * mean:.2f} ± {100 * half:.2f} points of the reference (paired by layout, mean and "
-                     f"95% interval; floor: ils earns less): {'**met**' if ok else '**not met**'}.")
+                     f"95% interval; {verdict}.")
     return lines
 
 
