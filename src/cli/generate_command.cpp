@@ -16,17 +16,20 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kGenerateUsage =
-    "usage: uavsim generate [--nodes=N] [--cells=C|CXxCY|auto] [--cell-size-m=M] [--placement=cells|uniform]\n"
-    "                       [--priorities=LOW-HIGH] [--same-priority] [--data-bytes=LOW-HIGH] [--seed=S]\n"
-    "                       [--name=NAME] [--output=FILE] [--key=value ...]\n\n"
-    "Writes a random scenario: N nodes on distinct cells of a grid of CX x CY cells of M metres (at the cell\n"
-    "centres; --placement=uniform: anywhere in the grid's field), priorities drawn uniformly from LOW..HIGH\n"
-    "(--same-priority: one drawn for them all), each node's data to upload drawn uniformly from --data-bytes,\n"
-    "the UAV at the grid's corner (0, 0). --cells=auto is the paper's density, 6 cells a node: a square of\n"
-    "ceil(sqrt(6 N)) cells a side (78 for 1000 nodes). Any other\n"
-    "--key=value is a scenario key written into the file (--revenue.w1=300, --policy=greedy,double-q). The same\n"
-    "arguments give the same file. Without --output, the scenario goes to stdout.\n\n";
+// The usage text as it prints, in a raw literal.
+constexpr const char* kGenerateUsage = R"usage(usage: uavsim generate [--nodes=N] [--cells=C|CXxCY|auto] [--cell-size-m=M] [--placement=cells|uniform]
+                       [--priorities=LOW-HIGH] [--same-priority] [--data-bytes=LOW-HIGH] [--seed=S]
+                       [--name=NAME] [--output=FILE] [--key=value ...]
+
+Writes a random scenario: N nodes on distinct cells of a grid of CX x CY cells of M metres (at the cell
+centres; --placement=uniform: anywhere in the grid's field), priorities drawn uniformly from LOW..HIGH
+(--same-priority: one drawn for them all), each node's data to upload drawn uniformly from --data-bytes,
+the UAV at the grid's corner (0, 0). --cells=auto is the paper's density, 6 cells a node: a square of
+ceil(sqrt(6 N)) cells a side (78 for 1000 nodes). Any other
+--key=value is a scenario key written into the file (--revenue.w1=300, --policy=greedy,double-q). The same
+arguments give the same file. Without --output, the scenario goes to stdout.
+
+)usage";
 
 po::options_description generate_options() {
   po::options_description o("Generator options");

@@ -23,15 +23,18 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kSweepUsage =
-    "usage: uavsim sweep [SCENARIO.ini ...] --output=DIR [--vary KEY=V1,V2,...]... [--case NAME:KEY=V[,KEY=V...]]...\n"
-    "                    [--seeds=LIST] [--jobs=N] [--engine=parallel|slurm] [--submit] [--sbatch=OPTION]...\n"
-    "                    [--gather-only] [--quiet] [--key=value ...]\n\n"
-    "Runs every combination of the scenario files, the cases, the --vary values and the seeds as its own uavsim\n"
-    "process, each writing into DIR/runs/<combination>/seed-<s>/, then gathers the results into DIR/runs.csv\n"
-    "(one row per run and policy) and DIR/summary.csv (mean and 95% confidence interval per combination,\n"
-    "policy and metric). Runs already complete are not run again. Any other --key=value (a scenario key, --cfg=)\n"
-    "goes to every run. docs/studies.md has the details.\n\n";
+// The usage text as it prints, in a raw literal.
+constexpr const char* kSweepUsage = R"usage(usage: uavsim sweep [SCENARIO.ini ...] --output=DIR [--vary KEY=V1,V2,...]... [--case NAME:KEY=V[,KEY=V...]]...
+                    [--seeds=LIST] [--jobs=N] [--engine=parallel|slurm] [--submit] [--sbatch=OPTION]...
+                    [--gather-only] [--quiet] [--key=value ...]
+
+Runs every combination of the scenario files, the cases, the --vary values and the seeds as its own uavsim
+process, each writing into DIR/runs/<combination>/seed-<s>/, then gathers the results into DIR/runs.csv
+(one row per run and policy) and DIR/summary.csv (mean and 95% confidence interval per combination,
+policy and metric). Runs already complete are not run again. Any other --key=value (a scenario key, --cfg=)
+goes to every run. docs/studies.md has the details.
+
+)usage";
 
 po::options_description sweep_options() {
   po::options_description o("Sweep options");

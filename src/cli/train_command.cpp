@@ -37,23 +37,26 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kTrainUsage =
-    "usage: uavsim train --nodes=MIN-MAX [SCENARIO.ini] [--cells=auto|C] [--cell-size-m=M]\n"
-    "                    [--placement=mixed|cells|uniform] [--priorities=LOW-HIGH] [--same-priority-share=F]\n"
-    "                    [--data-bytes=LOW-HIGH] [--key=value ...] [--seed=S] [--init-model=FILE]\n"
-    "                    [--time-limit-s=T] --model-out=FILE [--output=DIR] [--quiet]\n\n"
-    "Trains a ddqn (Deep Double Q-learning over a set Q-network) in the engine-free model on layouts drawn\n"
-    "afresh for each episode: MIN..MAX nodes (log-uniformly), on the cell centres or anywhere in a square field\n"
-    "of the paper's density (--cells=auto: ceil(sqrt(6 n)) cells of 50 m a side), priorities LOW..HIGH (on a\n"
-    "share F of the layouts one priority for all nodes, as in the rounds mode after equal drain), each node's\n"
-    "data drawn from --data-bytes (the rounds mode's unequal uploads), the UAV at (0, 0), every other setting\n"
-    "from SCENARIO.ini (default: the paper's scenario 1) and the --key=value scenario keys, the [ddqn]\n"
-    "learning keys among them (uavsim --help lists them). Writes the model with the\n"
-    "lowest gap to ils on its validation layouts to FILE (with --ddqn.keep=last, the network at the end of\n"
-    "training); with --output, also training.csv (the learning curve), validation.csv, summary.json, and at\n"
-    "each validation checkpoints/best.json, last.json and step-NNNNNNN.json (the network at that step). The\n"
-    "same arguments and seed give the same model, unless --time-limit-s cuts training short. --init-model=FILE\n"
-    "starts from FILE's network (and its shape) instead of a random one, to fine-tune it.\n\n";
+// The usage text as it prints, in a raw literal.
+constexpr const char* kTrainUsage = R"usage(usage: uavsim train --nodes=MIN-MAX [SCENARIO.ini] [--cells=auto|C] [--cell-size-m=M]
+                    [--placement=mixed|cells|uniform] [--priorities=LOW-HIGH] [--same-priority-share=F]
+                    [--data-bytes=LOW-HIGH] [--key=value ...] [--seed=S] [--init-model=FILE]
+                    [--time-limit-s=T] --model-out=FILE [--output=DIR] [--quiet]
+
+Trains a ddqn (Deep Double Q-learning over a set Q-network) in the engine-free model on layouts drawn
+afresh for each episode: MIN..MAX nodes (log-uniformly), on the cell centres or anywhere in a square field
+of the paper's density (--cells=auto: ceil(sqrt(6 n)) cells of 50 m a side), priorities LOW..HIGH (on a
+share F of the layouts one priority for all nodes, as in the rounds mode after equal drain), each node's
+data drawn from --data-bytes (the rounds mode's unequal uploads), the UAV at (0, 0), every other setting
+from SCENARIO.ini (default: the paper's scenario 1) and the --key=value scenario keys, the [ddqn]
+learning keys among them (uavsim --help lists them). Writes the model with the
+lowest gap to ils on its validation layouts to FILE (with --ddqn.keep=last, the network at the end of
+training); with --output, also training.csv (the learning curve), validation.csv, summary.json, and at
+each validation checkpoints/best.json, last.json and step-NNNNNNN.json (the network at that step). The
+same arguments and seed give the same model, unless --time-limit-s cuts training short. --init-model=FILE
+starts from FILE's network (and its shape) instead of a random one, to fine-tune it.
+
+)usage";
 
 po::options_description train_options() {
   po::options_description o("Training options");
