@@ -190,22 +190,27 @@ void add_uav_settings(std::vector<Setting>& t) {
                    [](auto& s) -> auto& { return s.uav.battery.reserve_j; }, kNonNegative));
   t.push_back(real("uav.swap_time_s", "on the ground at the base to swap the UAV's battery, s",
                    [](auto& s) -> auto& { return s.uav.battery.swap_time_s; }, kNonNegative));
-  t.push_back(real("uav.blade_profile_power_w", "P0, blade profile power in hover, W",
-                   [](auto& s) -> auto& { return s.uav.rotor.blade_profile_power_w; }, kNonNegative));
-  t.push_back(real("uav.induced_power_w", "Pi, induced power in hover, W",
-                   [](auto& s) -> auto& { return s.uav.rotor.induced_power_w; }, kNonNegative));
-  t.push_back(real("uav.tip_speed_mps", "U, tip speed of the rotor blade, m/s",
-                   [](auto& s) -> auto& { return s.uav.rotor.tip_speed_mps; }, kPositive));
-  t.push_back(real("uav.mean_induced_velocity_mps", "v0, mean rotor induced velocity in hover, m/s",
-                   [](auto& s) -> auto& { return s.uav.rotor.mean_induced_velocity_mps; }, kPositive));
-  t.push_back(real("uav.fuselage_drag_ratio", "d0, fuselage drag ratio",
-                   [](auto& s) -> auto& { return s.uav.rotor.fuselage_drag_ratio; }, kNonNegative));
-  t.push_back(real("uav.air_density_kgpm3", "rho, air density, kg/m^3",
-                   [](auto& s) -> auto& { return s.uav.rotor.air_density_kgpm3; }, kNonNegative));
-  t.push_back(real("uav.rotor_solidity", "s, rotor solidity",
-                   [](auto& s) -> auto& { return s.uav.rotor.rotor_solidity; }, kNonNegative));
-  t.push_back(real("uav.rotor_disc_area_m2", "A, rotor disc area, m^2",
-                   [](auto& s) -> auto& { return s.uav.rotor.rotor_disc_area_m2; }, kNonNegative));
+  // P(V)'s rotor parameters (Table I), one real of the rotor each.
+  const struct RotorKey {
+    const char* key;
+    const char* help;
+    double RotaryWingParams::*field;
+    Bounds bounds;
+  } rotor_keys[] = {
+      {"uav.blade_profile_power_w", "P0, blade profile power in hover, W", &RotaryWingParams::blade_profile_power_w,
+       kNonNegative},
+      {"uav.induced_power_w", "Pi, induced power in hover, W", &RotaryWingParams::induced_power_w, kNonNegative},
+      {"uav.tip_speed_mps", "U, tip speed of the rotor blade, m/s", &RotaryWingParams::tip_speed_mps, kPositive},
+      {"uav.mean_induced_velocity_mps", "v0, mean rotor induced velocity in hover, m/s",
+       &RotaryWingParams::mean_induced_velocity_mps, kPositive},
+      {"uav.fuselage_drag_ratio", "d0, fuselage drag ratio", &RotaryWingParams::fuselage_drag_ratio, kNonNegative},
+      {"uav.air_density_kgpm3", "rho, air density, kg/m^3", &RotaryWingParams::air_density_kgpm3, kNonNegative},
+      {"uav.rotor_solidity", "s, rotor solidity", &RotaryWingParams::rotor_solidity, kNonNegative},
+      {"uav.rotor_disc_area_m2", "A, rotor disc area, m^2", &RotaryWingParams::rotor_disc_area_m2, kNonNegative},
+  };
+  for (const RotorKey& r : rotor_keys) {
+    t.push_back(real(r.key, r.help, [field = r.field](auto& s) -> auto& { return s.uav.rotor.*field; }, r.bounds));
+  }
 
   t.push_back(real("uav.hover_timeout_s", "longest hover over a node for its upload before giving up, s",
                    [](auto& s) -> auto& { return s.uav.hover_timeout_s; }, kPositive));
