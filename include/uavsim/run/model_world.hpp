@@ -69,10 +69,16 @@ class ModelWorld final : public World {
   }
 
  private:
+  /// Where a visit's leg to its node started, and its flight time (what the battery spends besides the
+  /// hover).
+  struct LegFlight {
+    int from_location;
+    double flight_s;
+  };
+
   /// The flight of a visit to `node`: home for a battery swap first when the step could strand the UAV,
-  /// then the leg. Fills the visit's distance, flight, ground time and swaps, and returns the leg's own
-  /// flight time (what the battery spends besides the hover).
-  double fly_to(const State& state, int node, Visit& v) {
+  /// then the leg (from the base after a swap). Fills the visit's distance, flight, ground time and swaps.
+  LegFlight fly_to(const State& state, int node, Visit& v) {
     int from_location = state.location;
     if (problem_.needs_swap_before(state, node, battery_)) {
       const Leg home = problem_.home_leg(from_location);
@@ -87,7 +93,7 @@ class ModelWorld final : public World {
     const double leg_flight_s = elapse_s(leg_distance_m / problem_.speed_mps());
     v.distance_m += leg_distance_m;
     v.flight_s += leg_flight_s;
-    return leg_flight_s;
+    return {from_location, leg_flight_s};
   }
 
   /// The hover's energy and the battery's account, once the visit's flight and hover are measured.
@@ -100,19 +106,18 @@ class ModelWorld final : public World {
   /// the node holds when the UAV arrives (the decision problem's data at that instant).
   Visit plain_visit(const State& state, int node) {
     Visit v;
-    const double leg_flight_s = fly_to(state, node, v);
+    const LegFlight leg = fly_to(state, node, v);
     const double arrive_s = state.time_s + v.flight_s + v.ground_s;
     v.uploaded_bytes = problem_.upload_bytes_at(state, node, arrive_s);
     v.hover_s = elapse_upload_s(problem_.node(node).service, v.uploaded_bytes);
-    spend(v, leg_flight_s);
+    spend(v, leg.flight_s);
     return v;
   }
 
   /// Every other visit: the shared medium, collection in flight, the random channel, faults.
   [[gnu::noinline]] Visit channel_visit(const State& state, int node) {
     Visit v;
-    const double leg_flight_s = fly_to(state, node, v);
-    const int from_location = v.battery_swaps > 0 ? 0 : state.location;
+    const LegFlight leg = fly_to(state, node, v);
     // What the node holds when the UAV arrives: the decision problem's service time at that instant.
     const double arrive_s = state.time_s + v.flight_s + v.ground_s;
     double upload_start_s = arrive_s;  // when the node's upload takes its buffer
@@ -126,7 +131,7 @@ class ModelWorld final : public World {
       v.target_upload_s = hover.target_s;
     } else if (problem_.collects_in_flight()) {
       // The upload starts in range, on the way (model/in_flight.hpp), with what the node holds then.
-      const InFlightUpload upload = problem_.in_flight_upload_of(state, from_location, node, arrive_s);
+      const InFlightUpload upload = problem_.in_flight_upload_of(state, leg.from_location, node, arrive_s);
       v.hover_s = upload.hover_s;
       v.upload_lead_s = upload.lead_s;
       v.in_flight_bytes = upload.in_flight_bytes;
@@ -157,7 +162,7 @@ class ModelWorld final : public World {
       if (v.failure != ServiceFailure::none) v.uploaded_bytes = 0.0;
     }
     v.hover_s = lone_upload ? elapse_upload_s(problem_.node(node).service, v.uploaded_bytes) : elapse_s(v.hover_s);
-    spend(v, leg_flight_s);
+    spend(v, leg.flight_s);
     return v;
   }
 
