@@ -736,6 +736,7 @@ State state_from_tuple(const py::tuple& t) {
   s.key = t[4].cast<std::uint64_t>();
   const std::string priority = t[5].cast<std::string>();
   s.priority.assign(priority.begin(), priority.end());
+  s.waiting_mask = waiting_mask_of(s.priority);
   if (!t[6].is_none()) s.start_bytes = std::make_shared<const std::vector<double>>(t[6].cast<std::vector<double>>());
   return s;
 }

@@ -9,6 +9,7 @@
 
 #include "test_support.hpp"
 #include "uavsim/common/errors.hpp"
+#include "uavsim/policy/action_selection.hpp"
 #include "uavsim/policy/double_q.hpp"
 #include "uavsim/policy/greedy.hpp"
 #include "uavsim/policy/optimal.hpp"
@@ -363,4 +364,80 @@ TEST(TrainingMonitor, SeesEveryEpisodeAndCanStopTraining) {
   EXPECT_EQ(record.episodes.size(), 120u);
   EXPECT_TRUE(record.interrupted);
   EXPECT_TRUE(record.evaluation.order.empty());
+}
+
+namespace {
+/// A problem of `n` nodes on a grid, priorities 1..4 in turn (no data: every step is its flight).
+DecisionProblem grid_of(int n) {
+  DecisionProblem::Config c;
+  for (int i = 0; i < n; ++i) c.nodes.push_back({{20.0 + 40.0 * (i % 10), 20.0 + 40.0 * (i / 10)}, 1 + i % 4, 0.0});
+  return DecisionProblem(c);
+}
+
+/// The waiting nodes, read from the priority vector alone: what the mask must say.
+std::vector<int> waiting_by_hand(const State& s) {
+  std::vector<int> nodes;
+  for (int i = 0; i < static_cast<int>(s.priority.size()); ++i) {
+    if (s.priority[i] != 0) nodes.push_back(i);
+  }
+  return nodes;
+}
+}  // namespace
+
+// The waiting mask is kept with the priorities by every way a state changes (initial and assigned states,
+// steps, nodes collected in range), up to 64 nodes and not beyond; and the selections that walk it give
+// what a walk over the priority vector gives: the k-th waiting node, the first, and the argmax with its ties
+// to the lowest index and a NaN first value kept.
+TEST(ActionSelection, TheWaitingMaskAgreesWithThePriorities) {
+  for (const int n : {1, 6, 63, 64, 65, 130}) {
+    SCOPED_TRACE("n = " + std::to_string(n));
+    const DecisionProblem p = grid_of(n);
+    Rng walk = Rng::for_stream(7, "mask-walk");
+    for (int episode = 0; episode < 20; ++episode) {
+      State s = p.initial_state();
+      if (episode % 4 == 1) {  // an assigned state, some nodes already served
+        std::vector<std::uint8_t> priorities(n);
+        for (auto& sp : priorities) sp = static_cast<std::uint8_t>(walk.below(5));
+        p.assign_state(priorities, 0, 0.0, s);
+      }
+      while (!DecisionProblem::is_terminal(s)) {
+        const std::vector<int> waiting = waiting_by_hand(s);
+        std::uint64_t expected_mask = 0;
+        if (n <= 64) {
+          for (int node : waiting) expected_mask |= std::uint64_t{1} << node;
+        }
+        ASSERT_EQ(s.waiting_mask, expected_mask);
+        std::vector<int> listed;
+        for_each_waiting(s, [&](int node) { listed.push_back(node); });
+        ASSERT_EQ(listed, waiting);
+        ASSERT_EQ(first_waiting_node(s), waiting.front());
+
+        // The k-th waiting node for the generator's k: two generators in step, one through the selection.
+        Rng a = Rng::for_stream(static_cast<std::uint64_t>(episode), "pick");
+        Rng b = a;
+        const int picked = random_waiting_node(s, a);
+        ASSERT_EQ(picked, waiting[b.below(static_cast<std::uint32_t>(waiting.size()))]);
+
+        // The argmax over values with ties (a few distinct values), and with a NaN at the first waiting node.
+        std::vector<double> value(n);
+        for (auto& v : value) v = static_cast<double>(walk.below(3));
+        int best = waiting.front();
+        for (int node : waiting) {
+          if (value[node] > value[best]) best = node;
+        }
+        ASSERT_EQ(best_waiting_node_by(s, [&](int node) { return value[node]; }), best);
+        value[waiting.front()] = std::nan("");
+        ASSERT_EQ(best_waiting_node_by(s, [&](int node) { return value[node]; }), waiting.front());
+
+        const int next = waiting[walk.below(static_cast<std::uint32_t>(waiting.size()))];
+        s = p.next_state(s, next, 1.0);
+        if (s.waiting_count > 1 && walk.below(3) == 0) {  // one collected in range too
+          const std::vector<int> left = waiting_by_hand(s);
+          p.remove_waiting(s, left[walk.below(static_cast<std::uint32_t>(left.size()))]);
+        }
+      }
+      EXPECT_EQ(s.waiting_mask, 0u);
+      EXPECT_EQ(best_waiting_node_by(s, [](int) { return 0.0; }), -1);
+    }
+  }
 }

@@ -204,6 +204,7 @@ void DecisionProblem::assign_state(std::span<const std::uint8_t> priorities, int
     if (keyed_) out.key += sp * power_of_5_[i];
   }
   if (keyed_) out.key += static_cast<std::uint64_t>(location) * location_stride_;
+  out.waiting_mask = waiting_mask_of(out.priority);
 }
 
 DecisionProblem::SharedHover DecisionProblem::shared_hover(const State& state, int node, double arrive_s,
@@ -292,6 +293,7 @@ State DecisionProblem::initial_state(std::span<const int> priorities, int locati
     if (keyed_) state.key += sp * power_of_5_[i];
   }
   if (keyed_) state.key += static_cast<std::uint64_t>(location) * location_stride_;
+  state.waiting_mask = waiting_mask_of(state.priority);
   return state;
 }
 

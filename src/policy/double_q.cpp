@@ -42,8 +42,10 @@ int DoubleQPolicy::choose(const State& state) {
 void DoubleQPolicy::learn(const Transition& t) {
   const QTable::Row from = row_of(t.from.key);
   const bool update_a = selector_ == Selector::random ? rng_.coin() : acting_on_a_;
-  const int updated = update_a ? 0 : n_;  // where the updated table's values start in a row
-  const int other = update_a ? n_ : 0;
+  // Where the updated table's values start in a row, and the other's: arithmetic, not a branch on the coin,
+  // which no processor predicts.
+  const int updated = static_cast<int>(!update_a) * n_;
+  const int other = n_ - updated;
   double target = t.revenue;
   if (!DecisionProblem::is_terminal(t.to)) {
     const double* next = table_.at(row_of(t.to.key));   // stores s' (next to s): the next decision's row

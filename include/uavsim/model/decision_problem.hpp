@@ -52,6 +52,8 @@
 // hold one n x n table, not K. Only the tabular learners (a state key below 2^64: kMaxKeyedNodes) and the
 // exact optimum ((n + 1) 2^n values) have limits of their own.
 
+#include <bit>
+#include <cassert>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -74,6 +76,11 @@ namespace uavsim {
 /// about 4.0e19 > 1.8e19). The tabular learners refuse larger problems.
 inline constexpr int kMaxKeyedNodes = 25;
 inline constexpr int kMaxPriority = 4;  ///< service priorities are 1 (low) .. 4 (very high)
+/// Up to this many nodes, a state also keeps its waiting set as a bit mask (State::waiting_mask), which the
+/// learners' loops over the waiting nodes walk: testing each node of the priority vector is a branch that
+/// the processor cannot predict (which nodes wait changes at every step), a mask's loop mispredicts only at
+/// its end.
+inline constexpr int kMaskedNodes = 64;
 
 /// How long a node's upload takes: what it holds when the UAV arrives, over its uplink.
 struct NodeService {
@@ -141,7 +148,21 @@ struct State {
   std::uint64_t key = 0;  ///< (location, Omega) as one integer, in [0, state_count()), when keyed()
   std::vector<std::uint8_t> priority;  ///< Omega: sp 1..4 while waiting, 0 once served (a node waits iff > 0)
   StartData start_bytes;  ///< what node i held at the start (null: the scenario's data)
+  /// Node i waits iff bit i is set, while n <= kMaskedNodes (0 beyond): `priority` as bits, kept with it
+  /// by the decision problem (waiting_mask_of below for a state built otherwise).
+  std::uint64_t waiting_mask = 0;
 };
+
+/// The waiting nodes of a priority vector as State::waiting_mask has them.
+inline std::uint64_t waiting_mask_of(std::span<const std::uint8_t> priority) {
+  std::uint64_t mask = 0;
+  if (priority.size() > kMaskedNodes) return mask;
+  for (std::size_t node = 0; node < priority.size(); ++node) mask |= static_cast<std::uint64_t>(priority[node] != 0) << node;
+  return mask;
+}
+
+/// The bit of `node` in a State::waiting_mask (0 beyond kMaskedNodes).
+inline std::uint64_t waiting_bit(int node) { return node < kMaskedNodes ? std::uint64_t{1} << node : 0; }
 
 /// Exchanges two states member by member: an episode loop swaps its state and the next one at every step,
 /// and std::swap would move through a temporary State.
@@ -153,12 +174,18 @@ inline void swap(State& a, State& b) noexcept {
   std::swap(a.key, b.key);
   a.priority.swap(b.priority);
   a.start_bytes.swap(b.start_bytes);
+  std::swap(a.waiting_mask, b.waiting_mask);
 }
 
 /// Calls `f(node)` for every node waiting in `state`, lowest index first.
 template <class F>
 inline void for_each_waiting(const State& state, F&& f) {
   const int n = static_cast<int>(state.priority.size());
+  if (n <= kMaskedNodes) {
+    assert(state.waiting_mask == waiting_mask_of(state.priority));  // checked in the sanitizers' builds
+    for (std::uint64_t mask = state.waiting_mask; mask != 0; mask &= mask - 1) f(std::countr_zero(mask));
+    return;
+  }
   for (int node = 0; node < n; ++node) {
     if (state.priority[node] != 0) f(node);
   }
@@ -256,6 +283,7 @@ class DecisionProblem {
   void remove_waiting(State& state, int node) const {
     const int sp = state.priority[node];
     state.priority[node] = 0;
+    state.waiting_mask &= ~waiting_bit(node);
     state.priority_sum -= sp;
     --state.waiting_count;
     if (keyed_) state.key -= sp * power_of_5_[node];
@@ -273,6 +301,7 @@ class DecisionProblem {
     next.start_bytes = state.start_bytes;
     const int sp = state.priority[node];
     next.priority[node] = 0;
+    next.waiting_mask = state.waiting_mask & ~waiting_bit(node);
     next.priority_sum = state.priority_sum - sp;
     next.waiting_count = state.waiting_count - 1;
     next.time_s = state.time_s + elapsed_s;

@@ -9,6 +9,12 @@ namespace uavsim {
 /// A waiting node drawn uniformly.
 inline int random_waiting_node(const State& state, Rng& rng) {
   std::uint32_t skip = rng.below(static_cast<std::uint32_t>(state.waiting_count));
+  if (state.priority.size() <= kMaskedNodes) {
+    assert(state.waiting_mask == waiting_mask_of(state.priority));  // checked in the sanitizers' builds
+    std::uint64_t mask = state.waiting_mask;
+    for (; skip > 0; --skip) mask &= mask - 1;  // drop the lowest waiting node, `skip` times
+    return std::countr_zero(mask);
+  }
   int node = 0;
   for (;; ++node) {
     if (state.priority[node] != 0 && skip-- == 0) return node;
@@ -17,6 +23,7 @@ inline int random_waiting_node(const State& state, Rng& rng) {
 
 /// The lowest-indexed waiting node.
 inline int first_waiting_node(const State& state) {
+  if (state.priority.size() <= kMaskedNodes) return std::countr_zero(state.waiting_mask);
   int node = 0;
   while (state.priority[node] == 0) ++node;
   return node;
@@ -29,6 +36,22 @@ template <class Value>
 inline int best_waiting_node_by(const State& state, Value&& value) {
   const std::uint8_t* priority = state.priority.data();
   const int n = static_cast<int>(state.priority.size());
+  if (n <= kMaskedNodes) {
+    assert(state.waiting_mask == waiting_mask_of(state.priority));  // checked in the sanitizers' builds
+    std::uint64_t mask = state.waiting_mask;
+    if (mask == 0) return -1;
+    int best = std::countr_zero(mask);
+    double best_value = value(best);
+    for (mask &= mask - 1; mask != 0; mask &= mask - 1) {
+      const int node = std::countr_zero(mask);
+      const double v = value(node);
+      if (v > best_value) {
+        best = node;
+        best_value = v;
+      }
+    }
+    return best;
+  }
   int node = 0;
   while (node < n && priority[node] == 0) ++node;
   if (node == n) return -1;
