@@ -88,6 +88,8 @@ check_bad "command line: ddqn.search_width = '0': must be in 1..1000000" --polic
 check_bad "command line: ddqn.search_width = '2.5': not an integer" --policy=ddqn --ddqn.search_width=2.5
 check_bad "command line: ddqn.search_time_s = '-1': must be in [0, 1e+09]" --policy=ddqn --ddqn.search_time_s=-1
 check_bad "command line: ddqn.search_time_s = 'inf': must be finite" --policy=greedy --ddqn.search_time_s=inf
+check_bad "command line: ddqn.search_candidates = '-1': must be in 0..1000000" --policy=ddqn --ddqn.search_candidates=-1
+check_bad "command line: ddqn.search_candidates = '1.5': not an integer" --policy=ddqn --ddqn.search_candidates=1.5
 check_bad "command line: double_q.selector = 'bogus': must be one of random, alternate" --double_q.selector=bogus
 check_bad "command line: ddqn.batch = '0': must be in 1..65536" --policy=greedy --ddqn.batch=0
 check_bad "command line: ils.time_limit_s = 'nan': must be finite" --policy=greedy --ils.time_limit_s=nan

@@ -4,10 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
 #include <memory>
+#include <numeric>
 
 #include "test_support.hpp"
 #include "uavsim/policy/ddqn/ddqn_model.hpp"
@@ -164,4 +166,99 @@ TEST(DdqnSearch, PlansARoundOverTheNodesStillWaiting) {
   EXPECT_EQ(visited, 5);
   OptimalPolicy optimal(p, 0.95);
   EXPECT_NEAR(as_ddqn(*search).planned_return(), optimal.value(round), 1e-9 * std::abs(optimal.value(round)));
+}
+
+// The candidate view (search_candidates = C): a search's decision in a state of more than C waiting nodes
+// scores exactly the C waiting nodes nearest the UAV (found here by sorting every waiting node by distance),
+// with the values the shipped network gives those C rows of the whole state's features alone (computed here
+// from the model file, features and views directly), which are not the values it gives them among all the
+// waiting nodes; with C at least the waiting nodes, a search's values are the policy's.
+TEST(DdqnSearch, TheCandidateViewScoresTheNearestNodesOnly) {
+  Rng layouts(11);
+  const DecisionProblem p(layout(60, layouts));
+  const int c = 25;
+  Rng rng(1);
+  auto policy = served(p, rng, {{"search_candidates", std::to_string(c)}});
+  State s = p.initial_state();
+  for (const int node : {7, 31, 2}) s = p.next_state(s, node);  // the UAV over node 2, 57 waiting
+  ASSERT_GT(s.waiting_count, c);
+
+  std::vector<int> nearest;
+  for_each_waiting(s, [&](int node) { nearest.push_back(node); });
+  std::stable_sort(nearest.begin(), nearest.end(),
+                   [&](int a, int b) { return p.distance_m(s.location, a) < p.distance_m(s.location, b); });
+  nearest.resize(c);
+  std::sort(nearest.begin(), nearest.end());
+  std::vector<int> nodes;
+  const std::vector<float> q = as_ddqn(*policy).search_values(s, nodes);
+  ASSERT_EQ(nodes, nearest);
+  ASSERT_EQ(q.size(), static_cast<std::size_t>(c));
+
+  // The network on those rows of the whole state's features, the mean over the default views (mirror: the
+  // state and its mirror in x = y).
+  const DdqnModel model = read_ddqn_model(shipped_ddqn_model_path());
+  nn::SetQNetwork<float> network(model.network);
+  network.set_parameters(model.parameters);
+  const DdqnFeatures features(p, 0.95);
+  std::vector<int> all;
+  std::vector<float> rows, globals;
+  features.compute(s, all, rows, globals);
+  constexpr int f = DdqnFeatures::kNodeFeatures;
+  std::vector<float> chosen;
+  for (std::size_t row = 0; row < all.size(); ++row) {
+    if (std::binary_search(nearest.begin(), nearest.end(), all[row])) {
+      chosen.insert(chosen.end(), rows.begin() + static_cast<long>(row * f), rows.begin() + static_cast<long>((row + 1) * f));
+    }
+  }
+  const Eigen::Map<const nn::Vector<float>> g(globals.data(), DdqnFeatures::kStateFeatures);
+  std::vector<double> expected(c, 0.0);
+  for (const int view : {0, 1}) {
+    std::vector<float> v = chosen;
+    DdqnFeatures::to_view(view, v);
+    const Eigen::Map<const nn::RowMatrix<float>> items(v.data(), c, f);
+    const std::span<const float> qv = network.q_values(items, g);
+    for (int i = 0; i < c; ++i) expected[i] += qv[i] / 2.0;
+  }
+  const std::vector<float> whole = as_ddqn(*policy).q_values(s);  // every waiting node, in index order
+  double largest_difference = 0.0;
+  for (int i = 0; i < c; ++i) {
+    EXPECT_NEAR(q[i], expected[i], 1e-5 * (1.0 + std::abs(expected[i]))) << "node " << nodes[i];
+    const auto row = std::find(all.begin(), all.end(), nodes[i]) - all.begin();
+    largest_difference = std::max(largest_difference, std::abs(static_cast<double>(whole[row]) - q[i]));
+  }
+  EXPECT_GT(largest_difference, 1e-3);  // the attention over all 57 nodes gives other values
+
+  Rng rng2(1);
+  auto wide = served(p, rng2, {{"search_candidates", "57"}});
+  EXPECT_EQ(as_ddqn(*wide).search_values(s, nodes), as_ddqn(*wide).q_values(s));
+  EXPECT_EQ(nodes, all);
+}
+
+// With the candidate view (C = 15 on 60 nodes) the plan is still a tour of every node, and the world earns
+// what it planned (valued exactly on the whole problem); with C = 60 the view never applies, and the plan
+// is the one without it (C = 0), to the bit; with C = 15 it is another.
+TEST(DdqnSearch, ACandidateViewPlanIsATourValuedExactly) {
+  Rng layouts(12);
+  const DecisionProblem p(layout(60, layouts));
+  const auto fly = [&](const std::string& candidates) {
+    Rng rng(3);
+    auto search = served(p, rng, {{"search_width", "8"}, {"search_candidates", candidates}});
+    const Evaluation e = evaluate(*search, p);
+    EXPECT_EQ(info_value(*search, "plans"), "1");
+    return std::pair{e, as_ddqn(*search).planned_return()};
+  };
+  const auto [viewed, viewed_planned] = fly("15");
+  std::vector<int> served_nodes = viewed.order;
+  std::sort(served_nodes.begin(), served_nodes.end());
+  std::vector<int> every(60);
+  std::iota(every.begin(), every.end(), 0);
+  EXPECT_EQ(served_nodes, every);
+  const double j = viewed.totals.discounted_return;
+  EXPECT_NEAR(j, viewed_planned, 1e-9 * std::abs(j));
+
+  const auto [unviewed, unviewed_planned] = fly("0");
+  const auto [all_60, all_60_planned] = fly("60");
+  EXPECT_EQ(all_60.order, unviewed.order);
+  EXPECT_EQ(all_60.totals.discounted_return, unviewed.totals.discounted_return);
+  EXPECT_NE(viewed.order, unviewed.order);
 }

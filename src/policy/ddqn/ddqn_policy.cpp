@@ -1,8 +1,10 @@
 #include "uavsim/policy/ddqn/ddqn_policy.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <numeric>
 #include <system_error>
 
 #include "uavsim/common/errors.hpp"
@@ -41,8 +43,35 @@ DdqnPolicy::DdqnPolicy(std::shared_ptr<const DdqnLayout> layout, DdqnLearner& le
     : layout_(std::move(layout)), features_(&layout_->features), network_(&learner.online()), learner_(&learner),
       rng_(&learner.rng()) {}
 
+void DdqnPolicy::keep_candidates(const State& state) {
+  const std::size_t limit = static_cast<std::size_t>(candidate_limit_);
+  if (limit == 0 || nodes_.size() <= limit) return;
+  const DecisionProblem& problem = features_->problem();
+  candidate_rows_.resize(nodes_.size());
+  std::iota(candidate_rows_.begin(), candidate_rows_.end(), 0);
+  // nodes_ is in index order, so the lower row is the lower index.
+  const auto nearer = [&](int a, int b) {
+    const double da = problem.distance_m(state.location, nodes_[a]);
+    const double db = problem.distance_m(state.location, nodes_[b]);
+    return da < db || (da == db && a < b);
+  };
+  std::nth_element(candidate_rows_.begin(), candidate_rows_.begin() + static_cast<long>(limit), candidate_rows_.end(),
+                   nearer);
+  candidate_rows_.resize(limit);
+  std::sort(candidate_rows_.begin(), candidate_rows_.end());  // back to index order: ties as without the view
+  constexpr int f = DdqnFeatures::kNodeFeatures;
+  for (std::size_t kept = 0; kept < limit; ++kept) {
+    const auto row = static_cast<std::size_t>(candidate_rows_[kept]);
+    nodes_[kept] = nodes_[row];
+    std::copy_n(node_features_.begin() + static_cast<long>(row * f), f, node_features_.begin() + static_cast<long>(kept * f));
+  }
+  nodes_.resize(limit);
+  node_features_.resize(limit * f);
+}
+
 std::span<const float> DdqnPolicy::decision_values(const State& state, int only_view) {
   features_->compute(state, nodes_, node_features_, state_features_);
+  keep_candidates(state);
   const nn::VectorRef<float> globals(
       Eigen::Map<const nn::Vector<float>>(state_features_.data(), DdqnFeatures::kStateFeatures));
   const auto items = [&](const std::vector<float>& rows) {
@@ -89,6 +118,14 @@ std::vector<std::pair<std::string, std::string>> DdqnPolicy::info() const {
   out.emplace_back("time_limited_plans", std::to_string(follower_->time_limited_plans()));
   out.emplace_back("rollouts", std::to_string(rollouts_));
   return out;
+}
+
+std::vector<float> DdqnPolicy::search_values(const State& state, std::vector<int>& nodes) {
+  candidate_limit_ = search_.candidates;
+  const std::span<const float> q = decision_values(state);
+  candidate_limit_ = 0;
+  nodes = nodes_;
+  return {q.begin(), q.end()};
 }
 
 std::vector<float> DdqnPolicy::q_values(const State& state) {
@@ -155,6 +192,7 @@ std::unique_ptr<Policy> make_ddqn(const PolicyContext& c) {
   DdqnSearch search;
   search.width = static_cast<int>(c.options.integer("search_width"));
   search.time_s = c.options.real("search_time_s");
+  search.candidates = static_cast<int>(c.options.integer("search_candidates"));
   return std::make_unique<DdqnPolicy>(c.problem, std::move(network), c.rng, c.learning.gamma, symmetry,
                                       std::move(info), search);
 }
@@ -210,7 +248,8 @@ DdqnKey choice_key(std::string key, std::string help, Field field, std::vector<s
           show};
 }
 
-/// [ddqn]'s keys, each declared once: serving (model, transfer, symmetry, search_width, search_time_s), then
+/// [ddqn]'s keys, each declared once: serving (model, transfer, symmetry, search_width, search_time_s,
+/// search_candidates), then
 /// learning (read by uavsim train), their defaults from DdqnLearningSettings and DdqnTrainingPlan, the one
 /// place they are set.
 const std::vector<DdqnKey>& ddqn_keys() {
@@ -242,6 +281,12 @@ const std::vector<DdqnKey>& ddqn_keys() {
         "wall-clock budget of the run's searches, s, shared by its plans as ils.time_limit_s is (0: none); a plan "
         "makes at least one rollout, and one it cuts short depends on the machine",
         Bounds{0.0, 1e9})});
+    t.push_back({PolicyOption::integer(
+        "search_candidates", "60",
+        "the search's network scores, in a state of more waiting nodes, only the C waiting nodes nearest the UAV "
+        "(their features those of the whole state; 60: the largest layout the shipped model trained on; 0: every "
+        "node); plans of at most C nodes do not depend on it",
+        0, 1000000)});
     t.push_back(choice_key("architecture",
                            "pooled (mean and max of the node encodings) or attention (one self-attention layer first)",
                            [](auto& p) -> auto& { return p.learning.network.architecture; },

@@ -8,6 +8,13 @@
 //      the plan replans; ils's local search (polish_tour, RVND) improves the ceil(K / 4) best, and the best
 //      of those gets ceil(m / 20) ILS iterations. A polish never makes a tour worse.
 //
+// The candidate view ([ddqn] search_candidates = C, 60 by default: the shipped model's largest training
+// layout): every network decision of steps 1 and 2 in a state of more than C waiting nodes scores only the C
+// nearest the UAV, their features those of the whole state (DdqnPolicy::keep_candidates). A forward pass's
+// attention then costs C^2 instead of m^2: at 1000 nodes the first rollout took 0.16 s instead of 2.3 s
+// (docs/model.md). Only the network's input is limited: the rollouts serve the true states, and steps 2
+// and 3 see whole tours valued exactly.
+//
 // The time limit (the run's budget's share, TourFollower) is checked between rollouts and by the polish: the
 // first rollout is always made, so a plan takes at least one rollout's time. With no limit the plan depends
 // only on the model, the state and the policy's generator (the polish's draws).
@@ -33,6 +40,9 @@ PlannedTour DdqnPolicy::plan(const PlanRequest& request) {
   PlannedTour out;
   if (m == 0) return out;
   const DecisionProblem& problem = features_->problem();
+  // The network's decisions in this plan see the candidate view (DdqnSearch::candidates); the tours are
+  // still made and valued on the whole problem.
+  candidate_limit_ = search_.candidates;
 
   // The state the rollouts start from: the request's, with only the nodes planned for waiting (a fleet's
   // shared pool plans over a share of them).
@@ -87,6 +97,7 @@ PlannedTour DdqnPolicy::plan(const PlanRequest& request) {
   // The best first (a stable order: ties keep the rollouts' order).
   std::stable_sort(tours.begin(), tours.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   last_rollout_return_ = tours.front().first;
+  candidate_limit_ = 0;
 
   const auto left_s = [&] { return limited ? request.time_limit_s - elapsed_s() : 0.0; };
   const auto out_of_time = [&] { return limited && !(left_s() > 0.0); };

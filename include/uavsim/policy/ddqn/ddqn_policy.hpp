@@ -55,6 +55,11 @@ struct DdqnSearch {
   /// ILS iterations of the polish after its local search (polish_tour); -1: ceil(m / 20) for a plan of m
   /// nodes (the search's own choice, not a key).
   int polish_iterations = -1;
+  /// C, the candidate view ([ddqn] search_candidates; 0: none): in a search's network decisions (the first
+  /// nodes' ranking and the rollouts), a state of more than C waiting nodes is scored on the rows of its C
+  /// waiting nodes nearest the UAV only, their features those of the whole state. The network attends over
+  /// C nodes instead of m (C^2 instead of m^2 a forward pass), as many as the shipped model trained on.
+  int candidates = 60;
 };
 
 /// Deep Double Q-learning's policy on one layout; registered as "ddqn", options in [ddqn].
@@ -89,6 +94,10 @@ class DdqnPolicy final : public Policy, public FollowsTours {
   /// Searching: the planned tour from the last plan on (0-based nodes still to visit, next first); empty
   /// with search_width = 1.
   std::vector<int> remaining_tour() const { return follower_ ? follower_->remaining_tour() : std::vector<int>{}; }
+  /// The nodes a search's decision in `state` scores (the candidate view: at most [ddqn] search_candidates
+  /// of them, in index order), written to `nodes`, and their values, the views' mean, as the first nodes are
+  /// ranked on (at width 1 too: a search's view, whatever the width).
+  std::vector<float> search_values(const State& state, std::vector<int>& nodes);
   /// Searching: the discounted return the last plan expected from its start (0 with search_width = 1).
   double planned_return() const { return follower_ ? follower_->planned_return() : 0.0; }
   /// Searching: the wall time of the last plan's search, s.
@@ -117,9 +126,11 @@ class DdqnPolicy final : public Policy, public FollowsTours {
   std::vector<float> state_features_;
   std::vector<float> view_features_;
   std::vector<float> mean_q_;
+  std::vector<int> candidate_rows_;  // the candidate view's rows, nearest first
 
   DdqnSearch search_;
   std::unique_ptr<TourFollower> follower_;  // searching: plans and follows them; null at width 1
+  int candidate_limit_ = 0;                 // searching: C while a plan decides; 0 outside plans (every node)
   long rollouts_ = 0;                       // searching: rollouts made, all plans together
   double last_plan_s_ = 0.0;
   double last_rollout_return_ = 0.0;
@@ -127,6 +138,10 @@ class DdqnPolicy final : public Policy, public FollowsTours {
   /// The values q_values() returns, in scratch valid until the next call; with `only_view` >= 0, the
   /// network's on that view alone.
   std::span<const float> decision_values(const State& state, int only_view = -1);
+  /// Keeps of nodes_ and node_features_ (every waiting node of `state`, from DdqnFeatures::compute) the rows of
+  /// the candidate_limit_ waiting nodes nearest the UAV (ties to the lower index), in index order, when there
+  /// are more; none are dropped outside a plan.
+  void keep_candidates(const State& state);
   /// The greedy choice in `state` on decision_values(state, only_view), ties to the lowest index.
   int greedy_choice(const State& state, int only_view = -1);
   /// Searching: a tour for the request (ddqn_search.cpp).
