@@ -283,7 +283,7 @@ const std::vector<DdqnKey>& ddqn_keys() {
         Bounds{0.0, 1e9})});
     t.push_back({PolicyOption::integer(
         "search_candidates", "60",
-        "the search's network scores, in a state of more waiting nodes, only the C waiting nodes nearest the UAV "
+        "C: in a state of more than C waiting nodes, the search's network scores only the C nearest the UAV "
         "(their features those of the whole state; 60: the largest layout the shipped model trained on; 0: every "
         "node); plans of at most C nodes do not depend on it",
         0, 1000000)});

@@ -21,7 +21,8 @@
 // search_time_s). The search (ddqn_search.cpp; docs/model.md, "Searching with the network"): K rollouts of
 // the greedy decoding above, each from one of the K first nodes of the highest Q-values (the first is the
 // K = 1 tour), valued exactly on the tour problem with the warm start when replanning; the best of them
-// polished by ils's local search and ILS iterations (uavsim/plan/ils.hpp, polish_tour).
+// polished by ils's local search and ILS iterations (uavsim/plan/ils.hpp, polish_tour). Where more than
+// [ddqn] search_candidates nodes wait, the search's network scores only that many nearest the UAV.
 
 #include <map>
 #include <memory>
@@ -126,7 +127,7 @@ class DdqnPolicy final : public Policy, public FollowsTours {
   std::vector<float> state_features_;
   std::vector<float> view_features_;
   std::vector<float> mean_q_;
-  std::vector<int> candidate_rows_;  // the candidate view's rows, nearest first
+  std::vector<int> candidate_rows_;  // the candidate view's rows kept
 
   DdqnSearch search_;
   std::unique_ptr<TourFollower> follower_;  // searching: plans and follows them; null at width 1
