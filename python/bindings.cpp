@@ -287,7 +287,7 @@ class ModelCore {
                            " is not a step of this environment's scenario");
         }
         take_step(problem(), *world, state, node, next);
-        std::swap(state, next);
+        swap(state, next);  // uavsim::swap(State&, State&)
         done = DecisionProblem::is_terminal(state);
       }
     } else if (!snapshot.actions.empty()) {

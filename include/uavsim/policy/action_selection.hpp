@@ -23,7 +23,10 @@ inline int random_waiting_node(const State& state, Rng& rng) {
 
 /// The lowest-indexed waiting node.
 inline int first_waiting_node(const State& state) {
-  if (state.priority.size() <= kMaskedNodes) return std::countr_zero(state.waiting_mask);
+  if (state.priority.size() <= kMaskedNodes) {
+    assert(state.waiting_mask == waiting_mask_of(state.priority));  // checked in the sanitizers' builds
+    return std::countr_zero(state.waiting_mask);
+  }
   int node = 0;
   while (state.priority[node] == 0) ++node;
   return node;

@@ -84,7 +84,7 @@ PlannedTour DdqnPolicy::plan(const PlanRequest& request) {
     while (!DecisionProblem::is_terminal(state)) {
       node = greedy_choice(state, view);
       problem.next_state(state, node, problem.step(state, node).leg.duration_s(), next);
-      std::swap(state, next);
+      swap(state, next);  // uavsim::swap(State&, State&): member by member, no temporary State
       order.push_back(node_to_local[node]);
     }
     ++rollouts_;
