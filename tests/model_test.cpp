@@ -4,6 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "uavsim/common/errors.hpp"
 #include "uavsim/model/battery.hpp"
@@ -191,6 +195,89 @@ TEST(DecisionProblem, ServiceTimeFollowsWhatTheNodeHoldsOnArrival) {
   const State round = p.initial_state(std::vector<int>{3, 1}, 0, std::make_shared<const std::vector<double>>(
                                                                      std::vector<double>{2000.0, 0.0}));
   EXPECT_DOUBLE_EQ(p.service_time_s(round, 0, 10.0), 0.5 + 8.0 * 3000.0 / 80000.0);
+}
+
+namespace {
+// n nodes on a line of 3-m steps (y 0..16 m), each uploading 10 kB over 80 kbit/s after 0.5 s, sensing at
+// `generation_bps` (a buffer of 12 kB), the UAV giving up after `hover_timeout_s`.
+DecisionProblem line_of_nodes(int n, double hover_timeout_s, double generation_bps) {
+  DecisionProblem::Config c;
+  NodeService service;
+  service.latency_s = 0.5;
+  service.rate_bps = 80000.0;
+  service.initial_bytes = 10000.0;
+  service.generation_bps = generation_bps;
+  service.buffer_bytes = 12000.0;
+  for (int i = 0; i < n; ++i) c.nodes.push_back({{3.0 * (i + 1), 4.0 * (i % 5)}, 1 + i % 4, service});
+  c.hover_timeout_s = hover_timeout_s;
+  return DecisionProblem(c);
+}
+}  // namespace
+
+// Every leg's flight time, and the energy the UAV must hold before it (the flight there, the longest hover
+// it may need, the flight home), by hand from the positions: tabled up to kLegTableNodes nodes and computed
+// above; the budget a hover timeout, or the node's service time (of the scenario's data, of what sensing
+// nodes hold at the arrival, or of a round's own start data).
+TEST(DecisionProblem, LegFlightAndEnergyToServeAndReturnByHand) {
+  struct Case {
+    int n;
+    double hover_timeout_s;
+    double generation_bps;
+    bool round_data;  // the state's nodes held 2 kB at its start, not the scenario's 10 kB
+  };
+  const double kInf = std::numeric_limits<double>::infinity();
+  for (const Case& c : {Case{6, kInf, 0.0, false}, Case{6, kInf, 0.0, true}, Case{6, 30.0, 0.0, false},
+                        Case{6, 30.0, 0.0, true}, Case{6, kInf, 800.0, false}, Case{kLegTableNodes + 6, kInf, 0.0, false},
+                        Case{kLegTableNodes + 6, 30.0, 800.0, true}}) {
+    SCOPED_TRACE("n " + std::to_string(c.n) + ", timeout " + std::to_string(c.hover_timeout_s) + ", sensing " +
+                 std::to_string(c.generation_bps) + ", round data " + std::to_string(c.round_data));
+    const DecisionProblem p = line_of_nodes(c.n, c.hover_timeout_s, c.generation_bps);
+    const double v_mps = p.speed_mps();
+    auto position = [&](int location) {
+      return location == 0 ? std::pair{0.0, 0.0} : std::pair{3.0 * location, 4.0 * ((location - 1) % 5)};
+    };
+    std::vector<int> priorities(c.n, 1);
+    const StartData start_bytes =
+        c.round_data ? std::make_shared<const std::vector<double>>(c.n, 2000.0) : StartData{};
+    for (int from = 0; from <= c.n; from += (c.n > 10 ? 7 : 1)) {
+      const double now_s = 20.0;  // into the episode: the sensing nodes have gained 20 s of data
+      State state = p.initial_state(priorities, from, start_bytes);
+      state.time_s = now_s;
+      for (int to = 0; to < c.n; ++to) {
+        const auto [x0, y0] = position(from);
+        const auto [x1, y1] = position(to + 1);
+        const double flight_s = std::hypot(x1 - x0, y1 - y0) / v_mps;
+        EXPECT_DOUBLE_EQ(p.flight_s(from, to), flight_s) << "leg " << from << " -> " << to;
+        EXPECT_EQ(p.flight_s(from, to), p.distance_m(from, to) / v_mps);  // the same division: the same bits
+        const double held_bytes = std::min(12000.0, (c.round_data ? 2000.0 : 10000.0) +
+                                                        c.generation_bps / 8.0 * (now_s + flight_s));
+        const double budget_s = std::isinf(c.hover_timeout_s) ? 0.5 + 8.0 * std::floor(held_bytes) / 80000.0
+                                                              : c.hover_timeout_s;
+        const double home_s = std::hypot(x1, y1) / v_mps;
+        const double expected_j = p.flight_power_w() * (flight_s + home_s) + p.hover_power_w() * budget_s;
+        EXPECT_NEAR(p.energy_to_serve_and_return_j(state, to), expected_j, 1e-9 * expected_j)
+            << "leg " << from << " -> " << to;
+      }
+    }
+  }
+}
+
+// next_state copies the priority vector into a state that held another one (as the episode loop's two
+// states do), at every size around the word copies' bounds.
+TEST(DecisionProblem, NextStateCopiesThePrioritiesIntoAReusedState) {
+  for (int n = 1; n <= 20; ++n) {
+    SCOPED_TRACE("n " + std::to_string(n));
+    const DecisionProblem p = line_of_nodes(n, 30.0, 0.0);
+    const State s = p.initial_state();
+    State next = p.initial_state(std::vector<int>(n, 4), n);  // stale: same size, other values
+    for (int node = 0; node < n; ++node) {
+      p.next_state(s, node, 1.0, next);
+      std::vector<std::uint8_t> expected(n);
+      for (int i = 0; i < n; ++i) expected[i] = i == node ? 0 : 1 + i % 4;
+      EXPECT_EQ(next.priority, expected);
+      EXPECT_EQ(next.key, p.initial_state(std::vector<int>(expected.begin(), expected.end()), node + 1).key);
+    }
+  }
 }
 
 TEST(NodeBattery, IntegratesPiecewiseConstantPowerExactly) {

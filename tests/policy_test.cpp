@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <map>
 #include <numeric>
 
 #include "test_support.hpp"
@@ -241,6 +242,41 @@ TEST(QTable, HashedTableLearnsWhatTheDenseOneLearns) {
   }
   EXPECT_EQ(hashed.stored_states(), 3u);
   EXPECT_EQ(dense.find(17)[1], 3.0);
+}
+
+// The hashed table's cache of recent rows (a direct-mapped slot per key hash, grown from 256 to 16384 slots)
+// must never give a key another key's row: 40 000 keys, far more than its slots, so that many share a slot
+// and the cache grows through every size, are each given their own row, found again in any order, and hold
+// what was written there (checked against a std::map kept alongside, and through find(), which reads the
+// hash index alone).
+TEST(QTable, TheCacheOfRecentRowsNeverGivesAKeyAnotherKeysRow) {
+  constexpr int kWidth = 3;
+  QTable table(std::uint64_t{1} << 40, kWidth, 0);
+  ASSERT_FALSE(table.dense());
+  std::map<std::uint64_t, double> written;
+  Rng rng(7);
+  std::vector<std::uint64_t> keys;
+  for (int i = 0; i < 40000; ++i) {
+    // Structured keys as state keys are (multiples of 5^k and small offsets), plus random ones.
+    const std::uint64_t key = i % 2 == 0 ? static_cast<std::uint64_t>(i) * 15625 + i % 7
+                                         : (static_cast<std::uint64_t>(rng.below(1u << 31)) << 8) + rng.below(256);
+    keys.push_back(key);
+  }
+  for (int round = 0; round < 3; ++round) {
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      const std::uint64_t key = keys[(i * 7919 + round * 104729) % keys.size()];
+      double* values = table.values(key);
+      const auto [it, fresh] = written.try_emplace(key, 0.0);
+      ASSERT_EQ(values[1], it->second) << "key " << key << " was given a row holding another key's value";
+      values[1] = it->second = static_cast<double>(key % 1000003) + round + 0.25;
+    }
+  }
+  EXPECT_EQ(table.stored_states(), written.size());
+  for (const auto& [key, value] : written) {
+    ASSERT_NE(table.find(key), nullptr);
+    ASSERT_EQ(table.find(key)[1], value);
+    ASSERT_EQ(table.values(key)[1], value);
+  }
 }
 
 TEST(Random, ChoosesOnlyWaitingNodesAndAllOfThem) {

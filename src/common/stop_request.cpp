@@ -1,20 +1,12 @@
 #include "uavsim/common/stop_request.hpp"
 
-#include <atomic>
-
 namespace uavsim {
 
-namespace {
-
-std::atomic<bool> g_stop_requested{false};
+std::atomic<bool> detail::stop_requested_flag{false};
 static_assert(std::atomic<bool>::is_always_lock_free, "request_stop() is called from a signal handler");
 
-}  // namespace
+void request_stop() noexcept { detail::stop_requested_flag.store(true, std::memory_order_relaxed); }
 
-void request_stop() noexcept { g_stop_requested.store(true, std::memory_order_relaxed); }
-
-bool stop_requested() noexcept { return g_stop_requested.load(std::memory_order_relaxed); }
-
-void clear_stop_request() noexcept { g_stop_requested.store(false, std::memory_order_relaxed); }
+void clear_stop_request() noexcept { detail::stop_requested_flag.store(false, std::memory_order_relaxed); }
 
 }  // namespace uavsim

@@ -29,6 +29,7 @@ DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
   }
   fixed_hover_s_.resize(n);
   fixed_upload_bytes_.resize(n);
+  fixed_transfer_s_.resize(n);
   for (int i = 0; i < n; ++i) {
     const NodeSite& site = config_.nodes[i];
     const NodeService& service = site.service;
@@ -38,6 +39,7 @@ DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
     }
     fixed_upload_bytes_[i] = NodeService::upload_bytes(service.bytes_at(service.initial_bytes, 0.0));
     fixed_hover_s_[i] = service.upload_time_s(fixed_upload_bytes_[i]);
+    fixed_transfer_s_[i] = service.transfer_s(fixed_upload_bytes_[i]);
     const double longest_s = service.longest_upload_s();
     if (!(fixed_hover_s_[i] >= 0.0) || !(longest_s >= 0.0) || !std::isfinite(longest_s)) {
       throw SettingError("nodes.data_bytes", "node-" + std::to_string(i + 1),
@@ -102,6 +104,7 @@ DecisionProblem::DecisionProblem(Config config) : config_(std::move(config)) {
     }
   }
   build_keys();
+  build_leg_tables();
 }
 
 DecisionProblem::DecisionProblem(const DecisionProblem& same_nodes, Position start_m)
@@ -112,12 +115,14 @@ DecisionProblem::DecisionProblem(const DecisionProblem& same_nodes, Position sta
       node_distances_m_(same_nodes.node_distances_m_),
       fixed_hover_s_(same_nodes.fixed_hover_s_),
       fixed_upload_bytes_(same_nodes.fixed_upload_bytes_),
+      fixed_transfer_s_(same_nodes.fixed_transfer_s_),
       time_dependent_(same_nodes.time_dependent_) {
   config_.start_m = start_m;
   // The nodes, the speed and the powers are same_nodes's, checked there; what depends on the start is not.
   build_start_distances();
   build_home_legs();
   build_keys();
+  build_leg_tables();
 }
 
 void DecisionProblem::check_leg(int from, int to, double d_m) const {
@@ -186,6 +191,31 @@ void DecisionProblem::build_keys() {
     }
     location_stride_ = power;
   }
+}
+
+void DecisionProblem::build_leg_tables() {
+  const int n = node_count();
+  hover_budget_is_service_ = std::isinf(config_.hover_timeout_s);
+  if (n > kLegTableNodes) return;
+  auto tables = std::make_shared<LegTables>();
+  tables->flight_s.resize(static_cast<std::size_t>(n + 1) * n);
+  for (int from = 0; from <= n; ++from) {
+    for (int to = 0; to < n; ++to) tables->flight_s[leg_index(from, to)] = distance_m(from, to) / config_.speed_mps;
+  }
+  leg_flight_s_ = tables->flight_s.data();
+  // The energy to serve and return depends on the leg alone unless the hover budget is a service time that
+  // depends on more: collection in flight (the upload starts on the way), or sensing nodes (on the arrival
+  // time). A state whose nodes hold other data than the scenario's (State::start_bytes) is computed too.
+  if (!collects_in_flight() && (!hover_budget_is_service_ || !time_dependent_)) {
+    State at;  // the scenario's data (start_bytes null)
+    tables->serve_and_return_j.resize(tables->flight_s.size());
+    for (int from = 0; from <= n; ++from) {
+      at.location = from;
+      for (int to = 0; to < n; ++to) tables->serve_and_return_j[leg_index(from, to)] = serve_and_return_j(at, to);
+    }
+    serve_and_return_j_ = tables->serve_and_return_j.data();
+  }
+  leg_tables_ = std::move(tables);
 }
 
 void DecisionProblem::assign_state(std::span<const std::uint8_t> priorities, int location, double time_s,

@@ -4,6 +4,7 @@
 
 #include <absl/container/flat_hash_map.h>
 #include <algorithm>
+#include <bit>
 #include <new>
 #include <utility>
 
@@ -42,6 +43,8 @@ QTable::QTable(std::uint64_t state_count, int width, std::size_t dense_limit_byt
     dense_values_ = ZeroPages(static_cast<std::size_t>(state_count) * width);
   } else {
     index_ = std::make_unique<HashIndex>();
+    recent_.assign(kMinRecentRows, RecentRow{kNoKey, 0});
+    recent_shift_ = 64 - std::countr_zero(kMinRecentRows);
   }
 }
 
@@ -51,8 +54,17 @@ QTable& QTable::operator=(QTable&&) noexcept = default;
 
 QTable::Row QTable::hashed_row(std::uint64_t key) {
   auto [slot, inserted] = index_->rows.try_emplace(key, values_.size());
-  if (inserted) values_.resize(values_.size() + width_, 0.0);
-  return slot->second;
+  const Row row = slot->second;
+  if (inserted) {
+    values_.resize(values_.size() + width_, 0.0);
+    // Fewer than 4 slots per stored state: twice the slots, refilled as keys are asked for again.
+    if (recent_.size() < kMaxRecentRows && index_->rows.size() * 4 > recent_.size()) {
+      recent_.assign(recent_.size() * 2, RecentRow{kNoKey, 0});
+      --recent_shift_;
+    }
+  }
+  recent_[recent_slot(key)] = RecentRow{key, row};
+  return row;
 }
 
 const double* QTable::hashed_find(std::uint64_t key) const {
@@ -92,7 +104,8 @@ std::size_t QTable::memory_bytes() const {
   // absl::flat_hash_map: one slot (key and row) and one control byte per bucket, plus a group of control
   // bytes for the probe's wrap-around.
   const std::size_t buckets = index_->rows.bucket_count();
-  return values_.capacity() * sizeof(double) + buckets * (sizeof(std::uint64_t) + sizeof(Row) + 1) + 16;
+  return values_.capacity() * sizeof(double) + buckets * (sizeof(std::uint64_t) + sizeof(Row) + 1) + 16 +
+         recent_.capacity() * sizeof(RecentRow);
 }
 
 }  // namespace uavsim

@@ -19,12 +19,14 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
 
   if (reset) world.reset();
   const double start_s = record_legs ? world.now_s() : 0.0;
-  State& state = out.state;
-  State& next = out.next;
-  state = initial;  // the priority vectors keep their storage from the previous episode
+  // The two states, by pointer: a step writes the next state into the other slot, then the two pointers
+  // trade places (three moves, where swapping the States member by member costs about forty instructions).
+  State* state = &out.state;
+  State* next = &out.next;
+  *state = initial;  // the priority vectors keep their storage from the previous episode
   double discount = 1.0;
   policy.begin_episode(context);
-  while (!DecisionProblem::is_terminal(state) &&
+  while (!DecisionProblem::is_terminal(*state) &&
          (context.max_decisions <= 0 || out.totals.decisions < context.max_decisions)) {
     if (stoppable_ && stop_requested()) {  // SIGINT: the episode ends here, cut short (one relaxed load a decision)
       out.cut_short = true;
@@ -32,21 +34,22 @@ void EpisodeRunner::run_in(Policy& policy, AnyWorld& world, const EpisodeContext
     }
     // Recorded episodes (evaluations, rounds) time each decision; training episodes are not slowed by it.
     double decision_wall_s = 0.0;
-    const int node = checked_choice(policy, state, n_, record_legs, decision_wall_s);
+    const int node = checked_choice(policy, *state, n_, record_legs, decision_wall_s);
     const double depart_s = record_legs ? world.now_s() - start_s : 0.0;
-    const StepResult step = take_step(problem_, world, state, node, next);
-    const Transition transition{state, node, step.revenue, next, step.end};
+    const StepResult step = take_step(problem_, world, *state, node, *next);
+    const Transition transition{*state, node, step.revenue, *next, step.end};
     policy.observe(transition);
     if (context.learning) policy.learn(transition);
 
     out.order[out.totals.decisions] = node;
     add_step(out.totals, discount, gamma_, step.visit, step.revenue, step.end == ServiceEnd::served);
     if (record_legs) {
-      out.legs.push_back(leg_record(out.totals.decisions, state, node, problem_.node(node).position_m, depart_s,
+      out.legs.push_back(leg_record(out.totals.decisions, *state, node, problem_.node(node).position_m, depart_s,
                                     step.visit, step.revenue, decision_wall_s));
     }
-    swap(state, next);  // uavsim::swap(State&, State&)
+    std::swap(state, next);
   }
+  if (state != &out.state) swap(out.state, out.next);  // out.state: where the episode ended
   out.order.resize(out.totals.decisions);
   policy.end_episode();
 }

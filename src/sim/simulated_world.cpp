@@ -63,7 +63,7 @@ Visit SimulatedWorld::visit(const State& state, int node) {
     battery_.spend(problem_.energy_j(v.flight_s - home_flight_s, v.hover_s));
     return v;
   }
-  sg4::this_actor::sleep_for(leg_distance_m / problem_.speed_mps());
+  sg4::this_actor::sleep_for(problem_.flight_s(from_location, node));
   const double arrive_s = sg4::Engine::get_clock();
   const double leg_flight_s = arrive_s - leg_depart_s;
 

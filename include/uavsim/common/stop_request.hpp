@@ -7,12 +7,19 @@
 //
 // Lock-free atomics only, so that a signal handler may call request_stop().
 
+#include <atomic>
+
 namespace uavsim {
+
+namespace detail {
+/// The request itself (stop_request.cpp), read inline: the episode loops poll it before every decision.
+extern std::atomic<bool> stop_requested_flag;
+}  // namespace detail
 
 /// Asks every long loop to stop. Async-signal-safe.
 void request_stop() noexcept;
 /// Whether a stop was requested since the last clear_stop_request().
-bool stop_requested() noexcept;
+inline bool stop_requested() noexcept { return detail::stop_requested_flag.load(std::memory_order_relaxed); }
 /// Forgets the request (a new run starts).
 void clear_stop_request() noexcept;
 

@@ -56,6 +56,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <span>
@@ -81,6 +82,10 @@ inline constexpr int kMaxPriority = 4;  ///< service priorities are 1 (low) .. 4
 /// the processor cannot predict (which nodes wait changes at every step), a mask's loop mispredicts only at
 /// its end.
 inline constexpr int kMaskedNodes = 64;
+/// Up to this many nodes, a problem tables each leg's flight time and the energy the UAV must hold before it
+/// (DecisionProblem::flight_s, energy_to_serve_and_return_j): (n + 1) x n doubles each, 33 KB at 64 nodes.
+/// Every decision reads both, and they cost two divisions otherwise; above, they are computed at each call.
+inline constexpr int kLegTableNodes = 64;
 
 /// How long a node's upload takes: what it holds when the UAV arrives, over its uplink.
 struct NodeService {
@@ -105,6 +110,9 @@ struct NodeService {
   /// The upload of `bytes`: latency + 8 bytes / rate (radio.hpp: what SimGrid's CM02 model gives a lone
   /// transfer).
   double upload_time_s(double bytes) const { return ::uavsim::upload_time_s(bytes, rate_bps, latency_s); }
+  /// The transfer of `bytes` after the latency as SimGrid's clock carries it: at the link's bandwidth in
+  /// bytes per second, bytes / (rate / 8) (0 without data). upload_time_s but for the last bits.
+  double transfer_s(double bytes) const { return bytes > 0.0 ? bytes / (rate_bps / 8.0) : 0.0; }
   /// The longest an upload can take: of a full buffer when the node senses, else of its initial data.
   double longest_upload_s() const {
     return upload_time_s(upload_bytes(generation_bps > 0.0 ? buffer_bytes : std::min(initial_bytes, buffer_bytes)));
@@ -267,6 +275,12 @@ class DecisionProblem {
                ? start_distances_m_[node]
                : node_distances_m_[static_cast<std::size_t>(from_location - 1) * config_.nodes.size() + node];
   }
+  /// The flight time from `from_location` to node `node` at speed V: distance_m / V (tabled up to
+  /// kLegTableNodes nodes; the same division, so the same bits).
+  double flight_s(int from_location, int node) const {
+    return leg_flight_s_ != nullptr ? leg_flight_s_[leg_index(from_location, node)]
+                                    : distance_m(from_location, node) / config_.speed_mps;
+  }
 
   /// The UAV at its start, every node waiting with its scenario priority.
   State initial_state() const;
@@ -297,7 +311,7 @@ class DecisionProblem {
   /// The state after serving `node` (which must be waiting), or failing to, `elapsed_s` after `state`:
   /// the UAV over it, its sp set to 0. Written into `next`, whose storage is reused.
   void next_state(const State& state, int node, double elapsed_s, State& next) const {
-    next.priority = state.priority;  // same size after the first step: no allocation
+    copy_priorities(state, next);
     next.start_bytes = state.start_bytes;
     const int sp = state.priority[node];
     next.priority[node] = 0;
@@ -326,10 +340,17 @@ class DecisionProblem {
     const NodeService& s = config_.nodes[node].service;
     return s.bytes_at(state.start_bytes ? (*state.start_bytes)[node] : s.initial_bytes, arrive_s);
   }
+  /// Whether every node of `state`'s episode uploads the same whatever the time: no node senses, and they
+  /// held the scenario's data at its start. Then an upload is fixed_upload_bytes() in fixed_transfer_s().
+  bool fixed_uploads(const State& state) const { return !time_dependent_ && !state.start_bytes; }
+  /// What node `node`'s upload carries when fixed_uploads(): the bytes of its scenario data.
+  double fixed_upload_bytes(int node) const { return fixed_upload_bytes_[node]; }
+  /// Their transfer, NodeService::transfer_s, computed once.
+  double fixed_transfer_s(int node) const { return fixed_transfer_s_[node]; }
   /// What node `node`'s upload carries when the UAV arrives over it `arrive_s` after the start of
   /// `state`'s episode: the whole bytes it holds then.
   double upload_bytes_at(const State& state, int node, double arrive_s) const {
-    if (!time_dependent_ && !state.start_bytes) return fixed_upload_bytes_[node];  // the same, computed once
+    if (fixed_uploads(state)) return fixed_upload_bytes_[node];  // the same, computed once
     return NodeService::upload_bytes(bytes_at(state, node, arrive_s));
   }
   /// The service time of `node` for a UAV arriving over it `arrive_s` after the start of `state`'s episode
@@ -359,7 +380,7 @@ class DecisionProblem {
   /// The leg from `state`'s location to `node`, with the service time at the arrival: the exact step (with
   /// the shared medium, the hover over every node it collects there: shared_hover()).
   Leg leg(const State& state, int node) const {
-    const double flight_s = distance_m(state.location, node) / config_.speed_mps;
+    const double flight_s = this->flight_s(state.location, node);
     if (shares_medium()) return make_leg(state.location, node, predicted_shared_hover(state, node, flight_s).hover_s);
     return make_leg(state.location, node, service_time_s(state, node, state.time_s + flight_s));
   }
@@ -386,11 +407,11 @@ class DecisionProblem {
   /// there, the longest hover it may need (the hover timeout, or the node's predicted service time when the
   /// UAV never gives up) and the flight home from the node. The UAV never takes a step that could strand it.
   double energy_to_serve_and_return_j(const State& state, int node) const {
-    const double flight_s = distance_m(state.location, node) / config_.speed_mps;
-    const double hover_budget_s = std::isinf(config_.hover_timeout_s)
-                                      ? service_time_s(state, node, state.time_s + flight_s)
-                                      : config_.hover_timeout_s;
-    return energy_j(flight_s, hover_budget_s) + home_leg(node + 1).energy_j;
+    // Tabled when it depends on the leg alone: a hover timeout, or the service time of the scenario's data.
+    if (serve_and_return_j_ != nullptr && (!hover_budget_is_service_ || !state.start_bytes)) {
+      return serve_and_return_j_[leg_index(state.location, node)];
+    }
+    return serve_and_return_j(state, node);
   }
   /// Whether the UAV, with `battery` as it is, must fly home and swap its battery before the step from
   /// `state` to `node`: when the step could strand it (energy_to_serve_and_return_j). Then it flies
@@ -422,7 +443,7 @@ class DecisionProblem {
   /// range count in the revenue as served).
   StepOutcome step(const State& state, int node) const {
     if (shares_medium()) {
-      const double flight_s = distance_m(state.location, node) / config_.speed_mps;
+      const double flight_s = this->flight_s(state.location, node);
       const SharedHover hover = predicted_shared_hover(state, node, flight_s);
       const Leg l = make_leg(state.location, node, hover.hover_s);
       const int served = state.priority[node] + hover.collected_priority;
@@ -478,7 +499,7 @@ class DecisionProblem {
   Leg make_leg(int from_location, int node, double hover_s) const {
     Leg l;
     l.distance_m = distance_m(from_location, node);
-    l.flight_s = l.distance_m / config_.speed_mps;
+    l.flight_s = flight_s(from_location, node);
     l.hover_s = hover_s;
     l.energy_j = energy_j(l.flight_s, l.hover_s);
     return l;
@@ -494,6 +515,45 @@ class DecisionProblem {
   void build_start_distances();  // start_distances_m_, each checked
   void build_home_legs();        // home_legs_, then the check that a full battery reaches every node
   void build_keys();             // keyed_, power_of_5_, location_stride_
+  void build_leg_tables();       // leg_tables_ (after the home legs), up to kLegTableNodes nodes
+  /// Where the leg from `from_location` to `node` is in a leg table.
+  std::size_t leg_index(int from_location, int node) const {
+    return static_cast<std::size_t>(from_location) * config_.nodes.size() + node;
+  }
+  /// next.priority = state.priority. Once the sizes agree (every step after an episode's first), 4 to 16
+  /// bytes (a tabular learner's states) are copied as two words that overlap: the vector's assignment
+  /// calls memmove through the PLT, and a loop over the bytes takes as many instructions.
+  static void copy_priorities(const State& state, State& next) {
+    const std::size_t n = state.priority.size();
+    if (next.priority.size() != n) {
+      next.priority = state.priority;
+      return;
+    }
+    const std::uint8_t* from = state.priority.data();
+    std::uint8_t* to = next.priority.data();
+    if (n >= 8 && n <= 16) {
+      copy_word<std::uint64_t>(from, to);
+      copy_word<std::uint64_t>(from + n - 8, to + n - 8);
+    } else if (n >= 4 && n < 8) {
+      copy_word<std::uint32_t>(from, to);
+      copy_word<std::uint32_t>(from + n - 4, to + n - 4);
+    } else {
+      std::memcpy(to, from, n);
+    }
+  }
+  template <class Word>
+  static void copy_word(const std::uint8_t* from, std::uint8_t* to) {
+    Word w;
+    std::memcpy(&w, from, sizeof w);
+    std::memcpy(to, &w, sizeof w);
+  }
+  /// energy_to_serve_and_return_j computed: the flight there, the hover budget, the flight home.
+  double serve_and_return_j(const State& state, int node) const {
+    const double flight_s = this->flight_s(state.location, node);
+    const double hover_budget_s = hover_budget_is_service_ ? service_time_s(state, node, state.time_s + flight_s)
+                                                           : config_.hover_timeout_s;
+    return energy_j(flight_s, hover_budget_s) + home_leg(node + 1).energy_j;
+  }
 
   Config config_;
   double flight_power_w_;
@@ -503,7 +563,18 @@ class DecisionProblem {
   const double* node_distances_m_ = nullptr;  // tables_->distances_m.data(): the hot path's one load
   std::vector<double> fixed_hover_s_;  // per node: the upload of its scenario data at time 0
   std::vector<double> fixed_upload_bytes_;  // per node: the bytes of that upload
+  std::vector<double> fixed_transfer_s_;    // per node: their transfer after the latency, as SimGrid's clock carries it
   std::vector<Leg> home_legs_;         // n + 1: from each location to the base (weighed before every step)
+  // Per leg, (n + 1) x n from each location to each node (leg_index), up to kLegTableNodes nodes: what every
+  // decision reads. Shared by copies of this problem, read-only once built.
+  struct LegTables {
+    std::vector<double> flight_s;            // distance_m / V
+    std::vector<double> serve_and_return_j;  // energy_to_serve_and_return_j, where it depends on the leg alone
+  };
+  std::shared_ptr<const LegTables> leg_tables_;
+  const double* leg_flight_s_ = nullptr;       // leg_tables_->flight_s.data(), or null: computed
+  const double* serve_and_return_j_ = nullptr; // leg_tables_->serve_and_return_j.data(), or null: computed
+  bool hover_budget_is_service_ = false;       // no hover timeout: the UAV must hold enough for the service time
   bool time_dependent_ = false;        // some node senses: service times depend on the arrival time
   bool keyed_;
   std::uint64_t location_stride_ = 0;     // 5^n

@@ -2,7 +2,10 @@
 // Values of a tabular learner: one row of `width` values per state key (the actions; double-q keeps both
 // of its tables' actions side by side in one row, so that one look-up finds both). Dense (one flat array
 // over all (n + 1) * 5^n keys) while that fits in `dense_limit_bytes`, else only the states stored, in a
-// hash index (absl::flat_hash_map, open addressing) over rows kept back to back.
+// hash index (absl::flat_hash_map, open addressing) over rows kept back to back, with a small
+// direct-mapped cache of the rows last found in front of it, inline: a learner looks up the row of each
+// step's next state, and the map's look-up, out of line, took about a tenth of a training decision's
+// instructions.
 //
 // Memory that a process touches for the first time is expensive (a page fault per 4 KiB page: bench_model's
 // BM_FirstTouch measures it), so a table is laid out to touch few pages: the dense array is anonymous
@@ -39,7 +42,11 @@ class QTable {
   QTable& operator=(QTable&&) noexcept;  ///< moves the rows; the source is left empty
 
   /// The row of `key`; a state seen for the first time is stored, with zeros.
-  Row row(std::uint64_t key) { return dense_ ? key * width_ : hashed_row(key); }
+  Row row(std::uint64_t key) {
+    if (dense_) return key * width_;
+    const RecentRow& recent = recent_[recent_slot(key)];
+    return recent.key == key ? recent.row : hashed_row(key);
+  }
   /// The values of a row.
   double* at(Row row) { return storage() + row; }
   /// The values of a row, read-only.
@@ -64,7 +71,7 @@ class QTable {
   /// States that have a row: all of them when dense, the stored ones when hashed.
   std::size_t stored_states() const;
   /// Memory held, in bytes (dense: the address space reserved, which the kernel backs only where rows
-  /// were touched; hashed: rows, index slots and control bytes).
+  /// were touched; hashed: rows, index slots and control bytes, and the cache of recent rows).
   std::size_t memory_bytes() const;
 
  private:
@@ -84,10 +91,25 @@ class QTable {
     std::size_t count_ = 0;
   };
   struct HashIndex;  // in q_table.cpp: the hash map stays out of this header
+  /// A slot of the cache in front of the hash index: a key and its row (kNoKey: empty).
+  struct RecentRow {
+    std::uint64_t key;
+    Row row;
+  };
+  static constexpr std::uint64_t kNoKey = ~std::uint64_t{0};  // no key is all ones (keys < state_count)
+  /// The cache starts with this many slots and doubles while it holds fewer than 4 per stored state, up to
+  /// kMaxRecentRows (256 KiB).
+  static constexpr std::size_t kMinRecentRows = 256;
+  static constexpr std::size_t kMaxRecentRows = std::size_t{1} << 14;
+  /// Fibonacci hashing: the key's multiple by 2^64 / phi, top bits. State keys are structured (base-5
+  /// digits), and the multiply spreads neighbouring keys over the slots.
+  std::size_t recent_slot(std::uint64_t key) const {
+    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> recent_shift_);
+  }
 
   double* storage() { return dense_ ? dense_values_.data() : values_.data(); }
   const double* storage() const { return dense_ ? dense_values_.data() : values_.data(); }
-  Row hashed_row(std::uint64_t key);
+  Row hashed_row(std::uint64_t key);  // the hash index's row of `key` (stored if new), then cached
   const double* hashed_find(std::uint64_t key) const;
 
   std::uint64_t state_count_;
@@ -96,6 +118,8 @@ class QTable {
   ZeroPages dense_values_;            // dense: the row of key k at k * width_
   std::vector<double> values_;        // hashed: the rows, back to back in the order stored
   std::unique_ptr<HashIndex> index_;  // hashed: key -> offset into values_
+  std::vector<RecentRow> recent_;     // hashed: the cache in front of index_, a power of two of slots
+  int recent_shift_ = 64;             // 64 - log2(recent_.size())
 };
 
 /// The row of the last key asked for, kept: a learner asks for the row of the state it is in when it

@@ -90,7 +90,7 @@ class ModelWorld final : public World {
       from_location = 0;
     }
     const double leg_distance_m = problem_.distance_m(from_location, node);
-    const double leg_flight_s = elapse_s(leg_distance_m / problem_.speed_mps());
+    const double leg_flight_s = elapse_s(problem_.flight_s(from_location, node));
     v.distance_m += leg_distance_m;
     v.flight_s += leg_flight_s;
     return {from_location, leg_flight_s};
@@ -107,9 +107,15 @@ class ModelWorld final : public World {
   Visit plain_visit(const State& state, int node) {
     Visit v;
     const LegFlight leg = fly_to(state, node, v);
-    const double arrive_s = state.time_s + v.flight_s + v.ground_s;
-    v.uploaded_bytes = problem_.upload_bytes_at(state, node, arrive_s);
-    v.hover_s = elapse_upload_s(problem_.node(node).service, v.uploaded_bytes);
+    const double latency_s = problem_.node(node).service.latency_s;
+    if (problem_.fixed_uploads(state)) {  // the scenario's data, whenever the UAV arrives
+      v.uploaded_bytes = problem_.fixed_upload_bytes(node);
+      v.hover_s = elapse_upload_s(latency_s, problem_.fixed_transfer_s(node));
+    } else {
+      const double arrive_s = state.time_s + v.flight_s + v.ground_s;
+      v.uploaded_bytes = problem_.upload_bytes_at(state, node, arrive_s);
+      v.hover_s = elapse_upload_s(latency_s, problem_.node(node).service.transfer_s(v.uploaded_bytes));
+    }
     spend(v, leg.flight_s);
     return v;
   }
@@ -161,7 +167,8 @@ class ModelWorld final : public World {
       v.failure = upload.failure;
       if (v.failure != ServiceFailure::none) v.uploaded_bytes = 0.0;
     }
-    v.hover_s = lone_upload ? elapse_upload_s(problem_.node(node).service, v.uploaded_bytes) : elapse_s(v.hover_s);
+    const NodeService& service = problem_.node(node).service;
+    v.hover_s = lone_upload ? elapse_upload_s(service.latency_s, service.transfer_s(v.uploaded_bytes)) : elapse_s(v.hover_s);
     spend(v, leg.flight_s);
     return v;
   }
@@ -176,14 +183,13 @@ class ModelWorld final : public World {
     return clock_s_ - start_s;
   }
 
-  /// Advances the clock over a lone upload of `bytes` and returns its duration as the simulation's clock
-  /// measures it: SimGrid ends the route's latency first, then carries the bytes at the link's bandwidth
-  /// in bytes per second, so its clock reads (t + latency) + bytes / (rate / 8). The duration is
-  /// model/radio.hpp's upload_time_s but for the last bits.
-  double elapse_upload_s(const NodeService& service, double bytes) {
+  /// Advances the clock over a lone upload and returns its duration as the simulation's clock measures it:
+  /// SimGrid ends the route's latency first, then carries the bytes (NodeService::transfer_s), so its clock
+  /// reads (t + latency) + transfer. The duration is model/radio.hpp's upload_time_s but for the last bits.
+  double elapse_upload_s(double latency_s, double transfer_s) {
     const double start_s = clock_s_;
-    clock_s_ += service.latency_s;
-    if (bytes > 0.0) clock_s_ += bytes / (service.rate_bps / 8.0);
+    clock_s_ += latency_s;
+    clock_s_ += transfer_s;  // + 0 without data: the clock (>= 0) unchanged
     return clock_s_ - start_s;
   }
 

@@ -41,8 +41,10 @@ struct Visit {
   /// stayed for uploads in range after it.
   double target_end_s() const { return range.empty() ? hover_s : target_upload_s; }
 };
-// Every decision builds a Visit, and GCC zeroes it with `rep stosq`, which costs markedly more from 16
-// quadwords on on the machines measured (docs/radio.md, "Speed", has the timings): keep it within 120 bytes.
+// Every decision builds a Visit. GCC's generic tuning zeroes it with `rep stosq`, which costs markedly more
+// from 16 quadwords on on the machines measured (docs/radio.md, "Speed", has the timings); the build asks GCC
+// for vector stores instead (-mmemset-strategy, CMakeLists.txt), but a build without that flag (another
+// compiler, other flags) still meets the cliff: keep it within 120 bytes.
 static_assert(sizeof(void*) != 8 || sizeof(Visit) <= 120, "Visit grew past 15 quadwords: see the comment above");
 
 /// What a node holds at some instant: the world's ground truth, for the metrics (the UAV knows only what
