@@ -49,7 +49,8 @@ endif()
 
 # GCC's generic tuning zeroes a fixed-size object of a hundred bytes or so (the Visit that every decision
 # builds) with `rep stosq`, whose start-up costs several times the stores it replaces (docs/performance.md,
-# "The offline trainer's per-decision path"): plain stores up to 256 bytes, the C library's memset above.
+# "The offline trainer's per-decision path"): 16-byte vector stores up to 256 bytes, the C library's memset
+# above.
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag("-mmemset-strategy=vector_loop:256:noalign,libcall:-1:noalign" UAVSIM_HAS_MEMSET_STRATEGY)
 if(UAVSIM_HAS_MEMSET_STRATEGY)

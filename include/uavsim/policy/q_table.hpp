@@ -4,8 +4,7 @@
 // over all (n + 1) * 5^n keys) while that fits in `dense_limit_bytes`, else only the states stored, in a
 // hash index (absl::flat_hash_map, open addressing) over rows kept back to back, with a small
 // direct-mapped cache of the rows last found in front of it, inline: a learner looks up the row of each
-// step's next state, and the map's look-up, out of line, took about a tenth of a training decision's
-// instructions.
+// step's next state, and the map's look-up is out of line and several times as long (docs/performance.md).
 //
 // Memory that a process touches for the first time is expensive (a page fault per 4 KiB page: bench_model's
 // BM_FirstTouch measures it), so a table is laid out to touch few pages: the dense array is anonymous
