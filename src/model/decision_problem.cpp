@@ -200,7 +200,7 @@ void DecisionProblem::build_leg_tables() {
   auto tables = std::make_shared<LegTables>();
   tables->flight_s.resize(static_cast<std::size_t>(n + 1) * n);
   for (int from = 0; from <= n; ++from) {
-    for (int to = 0; to < n; ++to) tables->flight_s[leg_index(from, to)] = distance_m(from, to) / config_.speed_mps;
+    for (int to = 0; to < n; ++to) tables->flight_s[leg_index(from, to)] = flight_s(from, to);  // computed: no table yet
   }
   leg_flight_s_ = tables->flight_s.data();
   // The energy to serve and return depends on the leg alone unless the hover budget is a service time that

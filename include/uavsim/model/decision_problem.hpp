@@ -357,7 +357,7 @@ class DecisionProblem {
   /// (with collection in flight, after a flight from the state's location).
   double service_time_s(const State& state, int node, double arrive_s) const {
     if (collects_in_flight()) return in_flight_upload_of(state, state.location, node, arrive_s).hover_s;
-    if (!time_dependent_ && !state.start_bytes) return fixed_hover_s_[node];
+    if (fixed_uploads(state)) return fixed_hover_s_[node];
     return config_.nodes[node].service.upload_time_s(upload_bytes_at(state, node, arrive_s));
   }
 
